@@ -1,0 +1,31 @@
+//! Normal damping: returning (RD) and non-returning (NRD), eqs. 25-27.
+
+use super::Damping;
+
+/// Damping ratio from a restitution coefficient (eq. 3):
+/// `beta(e) = ln(1/e) / sqrt(pi^2 + ln(1/e)^2)`.
+pub fn beta_from_restitution(e: f64) -> f64 {
+    let l = (1.0 / e).ln();
+    l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
+}
+
+/// Restitution a linear spring-dashpot gives under NRD for damping ratio `beta`
+/// (damping on approach only, free elastic return):
+/// `e = exp(-beta/sqrt(1-beta^2) * atan(sqrt(1-beta^2)/beta))`.
+pub fn nrd_restitution(beta: f64) -> f64 {
+    let s = (1.0 - beta * beta).sqrt();
+    (-beta / s * (s / beta).atan()).exp()
+}
+
+/// Signed magnitude of the normal damping force along `-n` on particle i (N),
+/// for dashpot coefficient `nu` (kg/s) and approach speed `v_n` (m/s, positive
+/// while closing in).
+/// - RD (eq. 26): `nu v_n` always (may pull while separating).
+/// - NRD (eq. 27): `max(nu v_n, 0)`: damping on approach only.
+#[inline]
+pub fn normal_damping(mode: Damping, nu: f64, v_n: f64) -> f64 {
+    match mode {
+        Damping::Rd => nu * v_n,
+        Damping::Nrd => (nu * v_n).max(0.0),
+    }
+}

@@ -1,0 +1,336 @@
+//! The contact law: a fixed pipeline of sub-models, evaluated per contact.
+//!
+//! `geometry -> normal (eq. 2) -> damping (eqs. 25-27) -> sliding (eq. 1)
+//! -> rolling (eqs. 4-16) -> twisting (eqs. 17-22)`.
+//!
+//! Each stage is selected by a small `Copy` enum resolved once from the
+//! scenario ([`ContactLaw`]); its coefficients for a pair kind come from a
+//! [`PairCoeffs`] derived once at set-up. [`evaluate`] is a pure function of
+//! plain data plus the contact's [`History`], the same for particle-particle
+//! and wall-particle contacts (a wall is body `j`).
+
+pub mod bending;
+pub mod damping;
+pub mod history;
+pub mod normal;
+pub mod rolling;
+pub mod sliding;
+pub mod twisting;
+
+pub use history::History;
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Normal (and matching tangential stiffness) law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalModel {
+    /// Linear spring `k_n`, tangential spring `k_s` (the paper's law).
+    Hooke,
+    /// Hertz normal spring with Mindlin tangential stiffness, from E and nu.
+    Hertz,
+}
+
+/// Normal damping mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Damping {
+    /// Returning damping (eq. 26): acts on approach and separation.
+    Rd,
+    /// Non-returning damping (eq. 27): acts on approach only.
+    Nrd,
+}
+
+/// Rolling resistance model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rolling {
+    /// No rolling resistance.
+    None,
+    /// Direction-constant torque (eqs. 4-6).
+    Cdt,
+    /// Viscous rolling resistance (eq. 7).
+    Viscous,
+    /// Elastic-plastic spring-dashpot (eqs. 9-16), the paper's model.
+    Epsd,
+}
+
+/// Bending velocity kinematics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bending {
+    /// Relative speed of rotation (eq. 10).
+    Rsr,
+    /// Summed speed of rotation (eq. 23).
+    Ssr,
+    /// `R_r (w_i - w_j) x n`, as in LAMMPS and LIGGGHTS.
+    Objective,
+}
+
+/// Which sub-model runs at each stage of the pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ContactLaw {
+    pub normal: NormalModel,
+    pub damping: Damping,
+    pub rolling: Rolling,
+    pub bending: Bending,
+    pub twisting: bool,
+}
+
+impl Default for ContactLaw {
+    /// The paper's full model: Hooke, NRD, EPSD rolling, SSR, twisting on.
+    fn default() -> Self {
+        ContactLaw {
+            normal: NormalModel::Hooke,
+            damping: Damping::Nrd,
+            rolling: Rolling::Epsd,
+            bending: Bending::Ssr,
+            twisting: true,
+        }
+    }
+}
+
+/// Coefficients of one pair kind (particle-particle or wall-particle),
+/// derived once at set-up.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairCoeffs {
+    /// Normal stiffness `k_n` (N/m), Hooke.
+    pub kn: f64,
+    /// Tangential stiffness `k_s` (N/m), Hooke.
+    pub ks: f64,
+    /// Effective Young's modulus `E*` (Pa), Hertz.
+    pub e_star: f64,
+    /// Effective shear modulus `G*` (Pa), Hertz.
+    pub g_star: f64,
+    /// Damping ratio `beta(e)` from the restitution coefficient (eq. 3).
+    pub beta: f64,
+    /// Sliding friction `mu_s`.
+    pub mu_s: f64,
+    /// Rolling friction `mu_r`.
+    pub mu_r: f64,
+    /// Twisting friction `mu_t`.
+    pub mu_t: f64,
+    /// Viscous rolling coefficient `mu_v` (s/m).
+    pub mu_v: f64,
+    /// Rolling/twisting damping ratio `eta_r`.
+    pub eta_r: f64,
+    /// Rolling stiffness `k_r` (N/m); `None`: the current tangential stiffness.
+    pub kr: Option<f64>,
+    /// Twisting stiffness `k_t` (N m/rad); `None`: tangential stiffness times `R_r^2`.
+    pub kt: Option<f64>,
+    /// CDT threshold on `|w_rel|` (rad/s).
+    pub cdt_threshold: f64,
+}
+
+/// Kinematics and inertia of one contact; body j is a particle or a wall.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Geometry {
+    /// Unit normal from i towards j.
+    pub n: DVec3,
+    /// Overlap `d` (m), positive in contact.
+    pub overlap: f64,
+    /// Branch vector of i, `R_i n` (m).
+    pub r_i: DVec3,
+    /// Branch vector of j: `-R_j n` for a particle, `p - c_w` for a wall (m).
+    pub r_j: DVec3,
+    pub v_i: DVec3,
+    pub w_i: DVec3,
+    /// Translational velocity of j (m/s); a wall's, without its rotation.
+    pub v_j: DVec3,
+    /// Angular velocity of j (rad/s); a wall's `W_w`.
+    pub w_j: DVec3,
+    /// Effective mass `m*` (kg).
+    pub m_eff: f64,
+    /// Effective rolling mass `m_r*` (kg), eq. 12 with `1.4 m` per sphere.
+    pub m_roll: f64,
+    /// Effective twisting inertia `I_t*` (kg m^2).
+    pub i_twist: f64,
+    /// Rolling radius `R_r` (m), eq. 6.
+    pub r_roll: f64,
+    /// Hertz effective radius `R*` (m) (= `R_r`).
+    pub r_eff: f64,
+    /// Radius of i (m).
+    pub radius_i: f64,
+}
+
+impl Geometry {
+    /// Geometry of a particle-particle contact, `n` from i to j.
+    #[inline]
+    pub fn particles(
+        n: DVec3,
+        overlap: f64,
+        (r_a, m_a, i_a, v_a, w_a): (f64, f64, f64, DVec3, DVec3),
+        (r_b, m_b, i_b, v_b, w_b): (f64, f64, f64, DVec3, DVec3),
+    ) -> Self {
+        let r_roll = r_a * r_b / (r_a + r_b);
+        Geometry {
+            n,
+            overlap,
+            r_i: r_a * n,
+            r_j: -r_b * n,
+            v_i: v_a,
+            w_i: w_a,
+            v_j: v_b,
+            w_j: w_b,
+            m_eff: m_a * m_b / (m_a + m_b),
+            m_roll: 1.4 * m_a * m_b / (m_a + m_b),
+            i_twist: i_a * i_b / (i_a + i_b),
+            r_roll,
+            r_eff: r_roll,
+            radius_i: r_a,
+        }
+    }
+
+    /// Geometry of a wall contact: `n` from the particle to the contact point
+    /// `p`, wall axis point `c_w` nearest `p`, wall angular velocity `omega`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn wall(
+        n: DVec3,
+        overlap: f64,
+        radius: f64,
+        mass: f64,
+        inertia: f64,
+        v: DVec3,
+        w: DVec3,
+        p_minus_c: DVec3,
+        omega: DVec3,
+    ) -> Self {
+        Geometry {
+            n,
+            overlap,
+            r_i: radius * n,
+            r_j: p_minus_c,
+            v_i: v,
+            w_i: w,
+            v_j: DVec3::ZERO,
+            w_j: omega,
+            m_eff: mass,
+            m_roll: 1.4 * mass,
+            i_twist: inertia,
+            r_roll: radius,
+            r_eff: radius,
+            radius_i: radius,
+        }
+    }
+}
+
+/// Result of one contact evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactOut {
+    /// Force on i (N); j gets the opposite.
+    pub force_i: DVec3,
+    /// Torque on i (N m).
+    pub torque_i: DVec3,
+    /// Torque on j (N m).
+    pub torque_j: DVec3,
+    /// Elastic normal force magnitude `|F_n|` (N).
+    pub fn_elastic: f64,
+}
+
+/// Evaluates the full contact law for one contact in overlap and advances
+/// its history by one step of `dt` (s).
+#[inline]
+pub fn evaluate(
+    law: ContactLaw,
+    c: &PairCoeffs,
+    g: &Geometry,
+    h: &mut History,
+    dt: f64,
+) -> ContactOut {
+    let n = g.n;
+    // normal: elastic (eq. 2) + damping (eqs. 26-27)
+    let (fn_el, k_n, k_tan) = normal::elastic(law.normal, c, g.overlap, g.r_eff);
+    let v_n = (g.v_i - g.v_j).dot(n);
+    let nu_n = normal::dashpot(law.normal, c.beta, k_n, g.m_eff);
+    let f_norm = fn_el + damping::normal_damping(law.damping, nu_n, v_n);
+    let mut force_i = -f_norm * n;
+
+    // sliding (eq. 1): contact-point relative velocity, tangential part
+    let v_c = (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j));
+    let v_t = v_c - v_c.dot(n) * n;
+    let nu_s = normal::dashpot(law.normal, c.beta, k_tan, g.m_eff);
+    let f_t = sliding::tangential(&mut h.s, n, v_t, k_tan, nu_s, c.mu_s, fn_el, dt);
+    force_i += f_t;
+    let mut torque_i = g.r_i.cross(f_t);
+    let mut torque_j = g.r_j.cross(-f_t);
+
+    // rolling (eqs. 4-16, 24)
+    if law.rolling != Rolling::None {
+        let k_r = c.kr.unwrap_or(k_tan);
+        let p = rolling::RollingParams {
+            mu_r: c.mu_r,
+            mu_v: c.mu_v,
+            k_r,
+            nu_r: 2.0 * c.eta_r * (k_r * g.m_roll).sqrt(),
+            cdt_threshold: c.cdt_threshold,
+        };
+        let (ti, tj) = rolling::rolling_torques(law.rolling, law.bending, g, &p, fn_el, h, dt);
+        torque_i += ti;
+        torque_j += tj;
+    }
+
+    // twisting (eqs. 17-22)
+    if law.twisting {
+        let k_t = c.kt.unwrap_or(k_tan * g.r_roll * g.r_roll);
+        let p = twisting::TwistingParams {
+            mu_t: c.mu_t,
+            k_t,
+            nu_t: 2.0 * c.eta_r * (k_t * g.i_twist).sqrt(),
+        };
+        let t = twisting::twisting_torque(g, &p, fn_el, h, dt);
+        torque_i += t;
+        torque_j -= t;
+    }
+    h.started = true;
+    ContactOut {
+        force_i,
+        torque_i,
+        torque_j,
+        fn_elastic: fn_el,
+    }
+}
+
+impl PairCoeffs {
+    /// Linear spring-dashpot coefficients with restitution `e`, no friction;
+    /// set the friction fields afterwards as needed.
+    pub fn hooke(kn: f64, ks: f64, e: f64) -> Self {
+        PairCoeffs {
+            kn,
+            ks,
+            e_star: 0.0,
+            g_star: 0.0,
+            beta: damping::beta_from_restitution(e),
+            mu_s: 0.0,
+            mu_r: 0.0,
+            mu_t: 0.0,
+            mu_v: 0.0,
+            eta_r: 0.0,
+            kr: None,
+            kt: None,
+            cdt_threshold: DEFAULT_CDT_THRESHOLD,
+        }
+    }
+
+    /// Hertz-Mindlin coefficients from the effective moduli `E*`, `G*` (Pa).
+    pub fn hertz(e_star: f64, g_star: f64, e: f64) -> Self {
+        PairCoeffs {
+            e_star,
+            g_star,
+            ..Self::hooke(0.0, 0.0, e)
+        }
+    }
+}
+
+/// Default CDT switch-off threshold on the relative angular speed (rad/s).
+pub const DEFAULT_CDT_THRESHOLD: f64 = 1e-3;
+
+/// Effective Young's modulus `E* = [(1-nu1^2)/E1 + (1-nu2^2)/E2]^-1` (Pa).
+pub fn effective_youngs(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
+    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+}
+
+/// Effective shear modulus `G* = [2(2-nu1)(1+nu1)/E1 + 2(2-nu2)(1+nu2)/E2]^-1` (Pa).
+pub fn effective_shear(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
+    1.0 / (2.0 * (2.0 - nu1) * (1.0 + nu1) / e1 + 2.0 * (2.0 - nu2) * (1.0 + nu2) / e2)
+}

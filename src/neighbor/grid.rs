@@ -1,0 +1,95 @@
+//! Uniform cell grid over the particles' bounding box (cell-linked lists).
+
+use glam::DVec3;
+
+/// Particles binned into cubic cells, stored as a counting sort.
+pub struct CellGrid {
+    pub origin: DVec3,
+    pub cell: f64,
+    pub dims: [usize; 3],
+    /// `start[c]..start[c + 1]` indexes `items` for cell `c`.
+    pub start: Vec<u32>,
+    /// Storage indices sorted by cell.
+    pub items: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Bins `x` into cells at least `min_cell` (m) wide; the cell is widened
+    /// when needed so that there are at most `4 len + 64` cells.
+    pub fn build(x: &[DVec3], min_cell: f64) -> Self {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        for p in x {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        if x.is_empty() {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        let ext = (hi - lo).max(DVec3::splat(min_cell));
+        let max_cells = (4 * x.len() + 64) as f64;
+        let mut cell = min_cell.max(1e-12);
+        while (ext.x / cell).ceil() * (ext.y / cell).ceil() * (ext.z / cell).ceil() > max_cells {
+            cell *= 1.26;
+        }
+        let dims = [
+            ((ext.x / cell).floor() as usize + 1),
+            ((ext.y / cell).floor() as usize + 1),
+            ((ext.z / cell).floor() as usize + 1),
+        ];
+        let ncell = dims[0] * dims[1] * dims[2];
+        let mut grid = CellGrid {
+            origin: lo,
+            cell,
+            dims,
+            start: vec![0; ncell + 1],
+            items: vec![0; x.len()],
+        };
+        let ids: Vec<usize> = x.iter().map(|p| grid.cell_index(*p)).collect();
+        for &c in &ids {
+            grid.start[c + 1] += 1;
+        }
+        for c in 0..ncell {
+            grid.start[c + 1] += grid.start[c];
+        }
+        let mut fill = grid.start.clone();
+        for (k, &c) in ids.iter().enumerate() {
+            grid.items[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        }
+        grid
+    }
+
+    #[inline]
+    pub fn coords(&self, p: DVec3) -> [usize; 3] {
+        let r = (p - self.origin) / self.cell;
+        [
+            (r.x.max(0.0) as usize).min(self.dims[0] - 1),
+            (r.y.max(0.0) as usize).min(self.dims[1] - 1),
+            (r.z.max(0.0) as usize).min(self.dims[2] - 1),
+        ]
+    }
+
+    #[inline]
+    pub fn cell_index(&self, p: DVec3) -> usize {
+        let c = self.coords(p);
+        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
+    }
+
+    /// Calls `f` with every storage index in the 27 cells around `p`.
+    #[inline]
+    pub fn for_each_near(&self, p: DVec3, mut f: impl FnMut(u32)) {
+        let c = self.coords(p);
+        for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.dims[2] - 1) {
+            for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.dims[1] - 1) {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let x0 = row + c[0].saturating_sub(1);
+                let x1 = row + (c[0] + 1).min(self.dims[0] - 1);
+                for &k in &self.items[self.start[x0] as usize..self.start[x1 + 1] as usize] {
+                    f(k);
+                }
+            }
+        }
+    }
+}

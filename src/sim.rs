@@ -1,0 +1,357 @@
+//! The step loop: kick, drift, walls, neighbours, forces, kick.
+//!
+//! Forces are computed in two passes so that the result does not depend on
+//! the thread count or on the storage order: (1) every listed pair is
+//! evaluated independently into its own slot; (2) every particle gathers its
+//! pair contributions in the order of its partners' global ids, then its wall
+//! contacts in surface order, then gravity.
+
+use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs};
+use crate::integrate;
+use crate::neighbor::{CellGrid, NeighborList, WallCandidate};
+use crate::state::Particles;
+use crate::walls::WallSet;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Every tunable of the step loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimParams {
+    /// Time step (s).
+    pub dt: f64,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: DVec3,
+    /// Verlet skin (m).
+    pub skin: f64,
+    /// Re-order particles in cell order every this many steps (0: never).
+    pub reorder_interval: u64,
+}
+
+impl Default for SimParams {
+    fn default() -> Self {
+        SimParams {
+            dt: 1e-5,
+            gravity: DVec3::new(0.0, 0.0, -9.81),
+            skin: 1e-3,
+            reorder_interval: 0,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct PairOut {
+    f: DVec3,
+    ti: DVec3,
+    tj: DVec3,
+    ratio: f64,
+    touching: bool,
+}
+
+/// Particles per task of the gather pass.
+const CHUNK: usize = 256;
+
+/// A running DEM simulation.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    pub params: SimParams,
+    pub law: ContactLaw,
+    /// Particle-particle coefficients.
+    pub pp: PairCoeffs,
+    /// Wall-particle coefficients.
+    pub wp: PairCoeffs,
+    pub particles: Particles,
+    pub walls: WallSet,
+    pub nl: NeighborList,
+    /// Steps taken.
+    pub step: u64,
+    /// Contacts (pairs and wall contacts) at the last force evaluation.
+    pub contacts: usize,
+    /// Largest overlap / smaller radius at the last force evaluation.
+    pub max_overlap_ratio: f64,
+    /// Force on each wall (N) at the last force evaluation.
+    pub wall_force: Vec<DVec3>,
+    /// Torque on each wall about its reference point (N m).
+    pub wall_torque: Vec<DVec3>,
+    pair_out: Vec<PairOut>,
+}
+
+impl Simulation {
+    /// Sets up the lists and evaluates the initial forces.
+    pub fn new(
+        params: SimParams,
+        law: ContactLaw,
+        pp: PairCoeffs,
+        wp: PairCoeffs,
+        particles: Particles,
+        walls: WallSet,
+    ) -> Self {
+        let nwalls = walls.walls.len();
+        let mut sim = Simulation {
+            nl: NeighborList::new(params.skin),
+            params,
+            law,
+            pp,
+            wp,
+            particles,
+            walls,
+            step: 0,
+            contacts: 0,
+            max_overlap_ratio: 0.0,
+            wall_force: vec![DVec3::ZERO; nwalls],
+            wall_torque: vec![DVec3::ZERO; nwalls],
+            pair_out: Vec::new(),
+        };
+        sim.nl.build(&sim.particles, &sim.walls);
+        sim.compute_forces();
+        sim
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.params.dt
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) {
+        let dt = self.params.dt;
+        integrate::kick(&mut self.particles, 0.5 * dt);
+        integrate::drift(&mut self.particles, dt);
+        self.step += 1;
+        self.walls.update(self.time());
+        let ri = self.params.reorder_interval;
+        if ri > 0 && self.step.is_multiple_of(ri) {
+            self.reorder();
+        }
+        if self.nl.needs_rebuild(&self.particles, &self.walls) {
+            self.nl.build(&self.particles, &self.walls);
+        }
+        self.compute_forces();
+        integrate::kick(&mut self.particles, 0.5 * dt);
+    }
+
+    /// Re-orders particle storage in cell order (ties by id); histories
+    /// follow through their id keys.
+    pub fn reorder(&mut self) {
+        let p = &self.particles;
+        let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
+        let grid = CellGrid::build(&p.x, 2.0 * rmax + self.params.skin);
+        let mut order: Vec<usize> = (0..p.len()).collect();
+        order.sort_by_key(|&k| (grid.cell_index(p.x[k]), p.id[k]));
+        self.apply_order(&order);
+    }
+
+    /// Re-orders particle storage by an explicit permutation (new k holds old `order[k]`).
+    pub fn apply_order(&mut self, order: &[usize]) {
+        self.particles.permute(order);
+        // the lists hold storage indices: rebuild them (histories carry over by key)
+        self.nl.build(&self.particles, &self.walls);
+    }
+
+    /// Evaluates all contact forces and torques at the current state.
+    pub fn compute_forces(&mut self) {
+        let dt = self.params.dt;
+        let law = self.law;
+        let pp = self.pp;
+        let wp = self.wp;
+        let gravity = self.params.gravity;
+        let p = &mut self.particles;
+        let nl = &mut self.nl;
+        let n = p.len();
+
+        // pass 1: pairs
+        self.pair_out.resize(nl.pairs.len(), PairOut::default());
+        {
+            let (x, v, w, r, m, inertia) = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
+            nl.pairs
+                .par_iter()
+                .zip(nl.hist.par_iter_mut())
+                .zip(self.pair_out.par_iter_mut())
+                .with_min_len(CHUNK)
+                .for_each(|((pr, h), out)| {
+                    let (a, b) = (pr[0] as usize, pr[1] as usize);
+                    let d = x[b] - x[a];
+                    let reach = r[a] + r[b];
+                    let dist2 = d.length_squared();
+                    if dist2 >= reach * reach {
+                        *h = History::default();
+                        out.touching = false;
+                        return;
+                    }
+                    let dist = dist2.sqrt();
+                    let overlap = reach - dist;
+                    let g = Geometry::particles(
+                        d / dist,
+                        overlap,
+                        (r[a], m[a], inertia[a], v[a], w[a]),
+                        (r[b], m[b], inertia[b], v[b], w[b]),
+                    );
+                    let o = contact::evaluate(law, &pp, &g, h, dt);
+                    *out = PairOut {
+                        f: o.force_i,
+                        ti: o.torque_i,
+                        tj: o.torque_j,
+                        ratio: overlap / r[a].min(r[b]),
+                        touching: true,
+                    };
+                });
+        }
+
+        // pass 2: gather per particle, walls, gravity
+        let mut jobs: Vec<&mut [WallCandidate]> = Vec::with_capacity(n.div_ceil(CHUNK));
+        {
+            let mut rest: &mut [WallCandidate] = &mut nl.walls;
+            for lo in (0..n).step_by(CHUNK) {
+                let hi = (lo + CHUNK).min(n);
+                let cnt = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
+                let (head, tail) = rest.split_at_mut(cnt);
+                jobs.push(head);
+                rest = tail;
+            }
+        }
+        let pair_out = &self.pair_out;
+        let (inc_start, incident) = (&nl.inc_start, &nl.incident);
+        let walls = &self.walls;
+        let Particles {
+            x,
+            v,
+            w,
+            f,
+            t,
+            radius,
+            mass,
+            inertia,
+            coordination,
+            ..
+        } = p;
+        let stats: Vec<(usize, f64)> = f
+            .par_chunks_mut(CHUNK)
+            .zip(t.par_chunks_mut(CHUNK))
+            .zip(coordination.par_chunks_mut(CHUNK))
+            .zip(jobs.into_par_iter())
+            .enumerate()
+            .map(|(chunk, (((fs, ts), cs), wc))| {
+                let base = chunk * CHUNK;
+                let mut contacts = 0usize;
+                let mut ratio = 0.0f64;
+                let mut wc_iter = wc.iter_mut().peekable();
+                for (off, ((fk, tk), ck)) in fs
+                    .iter_mut()
+                    .zip(ts.iter_mut())
+                    .zip(cs.iter_mut())
+                    .enumerate()
+                {
+                    let k = base + off;
+                    let mut fsum = DVec3::ZERO;
+                    let mut tsum = DVec3::ZERO;
+                    let mut coord = 0u32;
+                    for &e in &incident[inc_start[k] as usize..inc_start[k + 1] as usize] {
+                        let o = &pair_out[(e >> 1) as usize];
+                        if !o.touching {
+                            continue;
+                        }
+                        coord += 1;
+                        if e & 1 == 0 {
+                            fsum += o.f;
+                            tsum += o.ti;
+                            contacts += 1;
+                            ratio = ratio.max(o.ratio);
+                        } else {
+                            fsum -= o.f;
+                            tsum += o.tj;
+                        }
+                    }
+                    while let Some(c) = wc_iter.next_if(|c| c.particle as usize == k) {
+                        let surf = &walls.surfaces[c.surface as usize];
+                        let hit = if surf.active {
+                            surf.shape.hit(x[k], radius[k], 0.0)
+                        } else {
+                            None
+                        };
+                        let Some(hit) = hit else {
+                            c.hist = History::default();
+                            c.touching = false;
+                            continue;
+                        };
+                        let wall = &walls.walls[surf.wall as usize];
+                        let omega = walls.omega[surf.wall as usize];
+                        let r_j = hit.p - wall.lever_origin(hit.p);
+                        let g = Geometry::wall(
+                            hit.n,
+                            hit.overlap,
+                            radius[k],
+                            mass[k],
+                            inertia[k],
+                            v[k],
+                            w[k],
+                            r_j,
+                            omega,
+                        );
+                        let o = contact::evaluate(law, &wp, &g, &mut c.hist, dt);
+                        fsum += o.force_i;
+                        tsum += o.torque_i;
+                        coord += 1;
+                        contacts += 1;
+                        ratio = ratio.max(hit.overlap / radius[k]);
+                        // torque on the wall about its reference point: the contact force at p
+                        // plus the pseudo-torques (rolling, twisting) the law puts on body j
+                        let origin = wall
+                            .rotation
+                            .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
+                        let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
+                        c.touching = true;
+                        c.force = -o.force_i;
+                        c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+                    }
+                    *fk = fsum + gravity * mass[k];
+                    *tk = tsum;
+                    *ck = coord;
+                }
+                (contacts, ratio)
+            })
+            .collect();
+        self.contacts = stats.iter().map(|s| s.0).sum();
+        self.max_overlap_ratio = stats.iter().map(|s| s.1).fold(0.0, f64::max);
+        for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
+            *fw = DVec3::ZERO;
+            *tw = DVec3::ZERO;
+        }
+        for c in nl.walls.iter().filter(|c| c.touching) {
+            let wall = self.walls.surfaces[c.surface as usize].wall as usize;
+            self.wall_force[wall] += c.force;
+            self.wall_torque[wall] += c.torque;
+        }
+    }
+
+    /// Elastic energy stored in the normal and tangential springs (J), for
+    /// energy balances. Hooke: `k_n d^2/2 + k_s |s|^2/2`; Hertz: `8/15 E* sqrt(R*) d^(5/2)`.
+    pub fn spring_energy(&self) -> f64 {
+        let p = &self.particles;
+        let mut e = 0.0;
+        let mut add = |c: &PairCoeffs, d: f64, r_eff: f64, s: DVec3| {
+            e += match self.law.normal {
+                contact::NormalModel::Hooke => 0.5 * c.kn * d * d + 0.5 * c.ks * s.length_squared(),
+                contact::NormalModel::Hertz => 8.0 / 15.0 * c.e_star * r_eff.sqrt() * d.powf(2.5),
+            };
+        };
+        for (pr, h) in self.nl.pairs.iter().zip(&self.nl.hist) {
+            let (a, b) = (pr[0] as usize, pr[1] as usize);
+            let d = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).length();
+            if d > 0.0 {
+                add(
+                    &self.pp,
+                    d,
+                    p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]),
+                    h.s,
+                );
+            }
+        }
+        for c in &self.nl.walls {
+            let k = c.particle as usize;
+            let s = &self.walls.surfaces[c.surface as usize];
+            if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
+                add(&self.wp, hit.overlap, p.radius[k], c.hist.s);
+            }
+        }
+        e
+    }
+}
