@@ -1,6 +1,9 @@
+pub mod cli;
 pub mod contact;
+pub mod insert;
 pub mod integrate;
 pub mod neighbor;
+pub mod scenario;
 pub mod sim;
 pub mod state;
 pub mod walls;

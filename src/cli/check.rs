@@ -1,0 +1,73 @@
+//! `scree check`: validate a scenario and print what follows from it.
+
+use crate::scenario::{Loaded, Prepared};
+
+/// Human-readable report of a prepared scenario.
+pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
+    let d = &prep.derived;
+    let s = &loaded.setup;
+    let mut out = String::new();
+    let mut line = |t: String| {
+        out.push_str(&t);
+        out.push('\n');
+    };
+    line(format!("scenario: {}", loaded.name));
+    line(format!(
+        "contact law: normal {:?}, damping {:?}, rolling {:?}, bending {:?}, twisting {}",
+        s.law.normal,
+        s.law.damping,
+        s.law.rolling,
+        s.law.bending,
+        if s.law.twisting { "on" } else { "off" }
+    ));
+    for (k, (r, g)) in prep.reports.iter().zip(&s.groups).enumerate() {
+        let asked = match g.target {
+            crate::insert::Target::Count(n) => format!("{n} particles"),
+            crate::insert::Target::Mass(m) => format!("{m} kg"),
+        };
+        line(format!(
+            "particles[{k}]: placed {} particles, {:.4} kg (asked: {asked})",
+            r.placed, r.mass
+        ));
+    }
+    line(format!(
+        "particles: {} in all, total mass {:.4} kg",
+        d.particles, d.total_mass
+    ));
+    line(format!(
+        "radius: min {:.4e} m, mean {:.4e} m, max {:.4e} m",
+        d.radius_min, d.radius_mean, d.radius_max
+    ));
+    line(format!(
+        "contact duration (smallest pair): {:.4e} s",
+        d.contact_duration
+    ));
+    line(format!(
+        "critical time (shortest spring half-period): {:.4e} s; dt = {:.3e} s is {:.4} of it (allowed up to {}, i.e. dt <= {:.3e} s)",
+        d.critical_time, s.params.dt, d.dt_fraction, loaded.scenario.run.max_dt_fraction, d.dt_max
+    ));
+    line(format!(
+        "steps: {} ({} s at dt = {} s)",
+        (s.duration / s.params.dt).round() as u64,
+        s.duration,
+        s.params.dt
+    ));
+    line(format!("neighbour skin: {:.4e} m", d.skin));
+    for w in &d.drums {
+        line(format!(
+            "drum `{}`: {:.2} rpm, critical speed (eq. 28) {:.2} rpm ({:.1} % of critical), Froude number {:.3}",
+            w.wall,
+            w.rpm,
+            w.critical_rpm,
+            100.0 * w.rpm.abs() / w.critical_rpm,
+            w.froude
+        ));
+    }
+    for n in &d.notes {
+        line(format!("note: {n}"));
+    }
+    if let Some(w) = &prep.dt_warning {
+        line(format!("warning: run.dt: {w} (run.allow_large_dt = true)"));
+    }
+    out
+}

@@ -1,0 +1,96 @@
+//! The `scree` command line: one file per subcommand.
+
+pub mod check;
+pub mod run;
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// scree: soft-sphere DEM for granular flow (Holmes et al. contact model:
+/// spring-dashpot with RD/NRD damping, sliding, rolling and twisting friction).
+#[derive(Parser, Debug)]
+#[command(name = "scree", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run a scenario and write its results (series.csv, ParaView frames, summary.json) into DIR.
+    Run(RunArgs),
+    /// Validate a scenario and print derived quantities (particles, contact duration, dt margin, drum speeds).
+    Check(CheckArgs),
+}
+
+/// Options shared by the commands that read a scenario.
+#[derive(Args, Debug, Clone)]
+pub struct ScenarioArgs {
+    /// Scenario file (TOML); see docs/scenario.md.
+    pub scenario: PathBuf,
+    /// Override a scenario key, checked like the file: `--set run.duration=0.5 --set contact.damping=rd`.
+    /// List elements by index or name: `--set walls.drum.rotation.rpm=100`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory; must not exist or be empty unless --force.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Replace scree's own files in a non-empty output directory (other files are kept).
+    #[arg(long)]
+    pub force: bool,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress bar or report, only errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Print the derived quantities as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs the parsed command line; returns the process exit code.
+pub fn main_with(cli: Cli) -> i32 {
+    match cli.command {
+        Command::Run(a) => run::run(&a),
+        Command::Check(a) => check_cmd(&a),
+    }
+}
+
+fn check_cmd(a: &CheckArgs) -> i32 {
+    let loaded = match crate::scenario::Loaded::from_file(&a.scenario.scenario, &a.scenario.set) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("{e}");
+            return 2;
+        }
+    };
+    let prep = match loaded.prepare() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("{e}");
+            return 2;
+        }
+    };
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&prep.derived).unwrap_or_default()
+        );
+    } else {
+        print!("{}", check::report(&loaded, &prep));
+    }
+    0
+}

@@ -1,0 +1,117 @@
+//! Quantities derived from a scenario: contact duration and the time-step
+//! margin, particle inventory, and each drum's critical speed (eq. 28).
+
+use super::build::Setup;
+use crate::contact::NormalModel;
+use crate::state::Particles;
+use crate::walls::Shape;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// A rotating cylinder's regime numbers.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct DrumInfo {
+    pub wall: String,
+    /// Prescribed speed (rev/min).
+    pub rpm: f64,
+    /// Critical speed `N_c = sqrt(g/(R - r)) / (2 pi)` (eq. 28), in rev/min, with r the mean particle radius.
+    pub critical_rpm: f64,
+    /// Froude number `w^2 R / g`.
+    pub froude: f64,
+}
+
+/// What `scree check` prints.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Derived {
+    pub particles: usize,
+    /// Total particle mass (kg).
+    pub total_mass: f64,
+    pub radius_min: f64,
+    pub radius_max: f64,
+    pub radius_mean: f64,
+    /// Normal contact duration (s) of the two smallest particles:
+    /// Hooke `pi / (w0 sqrt(1 - beta^2))`, `w0 = sqrt(k_n / m*)`; Hertz
+    /// `2.868 (m*^2 / (R* E*^2 v))^(1/5)` at `run.reference_speed`.
+    pub contact_duration: f64,
+    /// Shortest spring half-period (s) that limits dt: the undamped normal
+    /// `pi sqrt(m*/k_n)` and, for Hooke, the tangential `pi sqrt((2/7) m*/k_s)`.
+    pub critical_time: f64,
+    /// `dt / critical_time`.
+    pub dt_fraction: f64,
+    /// Largest allowed `dt` (s): `run.max_dt_fraction * critical_time`.
+    pub dt_max: f64,
+    pub skin: f64,
+    pub drums: Vec<DrumInfo>,
+    /// Notes on the model combination.
+    pub notes: Vec<String>,
+}
+
+pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_speed: f64) -> Derived {
+    let n = p.len();
+    let mmin = p.mass.iter().cloned().fold(f64::INFINITY, f64::min);
+    let rmin = p.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+    let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
+    let rmean = if n > 0 {
+        p.radius.iter().sum::<f64>() / n as f64
+    } else {
+        0.0
+    };
+    let m_eff = 0.5 * mmin;
+    let (contact_duration, critical_time) = match setup.law.normal {
+        NormalModel::Hooke => {
+            let kn = setup.pp.kn.max(setup.wp.kn);
+            let ks = setup.pp.ks.max(setup.wp.ks);
+            let beta = setup.pp.beta.max(setup.wp.beta);
+            let t0 = PI * (m_eff / kn).sqrt();
+            let ts = if ks > 0.0 {
+                PI * (2.0 / 7.0 * m_eff / ks).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            (t0 / (1.0 - beta * beta).sqrt(), t0.min(ts))
+        }
+        NormalModel::Hertz => {
+            let es = setup.pp.e_star.max(setup.wp.e_star);
+            let t = 2.868 * (m_eff * m_eff / (0.5 * rmin * es * es * reference_speed)).powf(0.2);
+            (t, t)
+        }
+    };
+    let g = setup.params.gravity.length();
+    let mut drums = Vec::new();
+    for w in &setup.walls {
+        if let (Some(rot), Some(Shape::Cylinder(cyl))) = (w.rotation, w.shapes.first()) {
+            drums.push(DrumInfo {
+                wall: w.name.clone(),
+                rpm: rot.omega * 60.0 / (2.0 * PI),
+                critical_rpm: 60.0 * (g / (cyl.radius - rmean)).sqrt() / (2.0 * PI),
+                froude: rot.omega * rot.omega * cyl.radius / g,
+            });
+        }
+    }
+    let mut notes = Vec::new();
+    if setup.law.rolling == crate::contact::Rolling::Cdt {
+        notes.push(format!(
+            "contact.rolling = \"cdt\" acts on w_i - w_j (eq. 5): contact.bending = \"{:?}\" does not apply to it",
+            setup.law.bending
+        ));
+    }
+    if setup.law.rolling == crate::contact::Rolling::None
+        && (setup.pp.mu_r > 0.0 || setup.wp.mu_r > 0.0)
+    {
+        notes.push("contact.rolling = \"none\": mu_r is ignored".into());
+    }
+    Derived {
+        particles: n,
+        total_mass: p.mass.iter().sum(),
+        radius_min: rmin,
+        radius_max: rmax,
+        radius_mean: rmean,
+        contact_duration,
+        critical_time,
+        dt_fraction: setup.params.dt / critical_time,
+        dt_max: max_dt_fraction * critical_time,
+        skin: setup.params.skin,
+        drums,
+        notes,
+    }
+}

@@ -1,0 +1,320 @@
+//! Reading a scenario: TOML text, `--set` overrides, and errors that point
+//! at the key, its value and its line:column.
+
+use super::schema::Scenario;
+use std::fmt;
+use toml::Value;
+
+/// One step of a key path: a table key or an array index.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+/// Renders a key path as `walls[1].rotation.rpm`.
+pub fn path_string(path: &[Seg]) -> String {
+    let mut s = String::new();
+    for seg in path {
+        match seg {
+            Seg::Key(k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            Seg::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+/// Parses `walls[1].rotation.rpm` or `walls.1.rotation.rpm`.
+pub fn parse_path(s: &str) -> Vec<Seg> {
+    let mut out = Vec::new();
+    for part in s.split('.') {
+        let (name, rest) = part.split_once('[').map_or((part, ""), |(a, b)| (a, b));
+        if !name.is_empty() {
+            match name.parse::<usize>() {
+                Ok(i) => out.push(Seg::Index(i)),
+                Err(_) => out.push(Seg::Key(name.to_string())),
+            }
+        }
+        for idx in rest.split('[') {
+            if let Ok(i) = idx.trim_end_matches(']').parse::<usize>() {
+                out.push(Seg::Index(i));
+            }
+        }
+    }
+    out
+}
+
+/// An error in a scenario, with where it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioError {
+    /// `file.toml:12:5`, `--set KEY=VALUE`, or the file name alone.
+    pub location: String,
+    /// The key path, e.g. `contact.pp.restitution`.
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}: {}", self.location, self.message)
+        } else {
+            write!(f, "{}: `{}`: {}", self.location, self.key, self.message)
+        }
+    }
+}
+
+/// All errors found in a scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioErrors(pub Vec<ScenarioError>);
+
+impl fmt::Display for ScenarioErrors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, e) in self.0.iter().enumerate() {
+            if k > 0 {
+                writeln!(f)?;
+            }
+            write!(f, "error: {e}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ScenarioErrors {}
+
+/// A `--set KEY=VALUE` override.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Override {
+    pub raw: String,
+    pub path: Vec<Seg>,
+    pub value: Value,
+}
+
+impl Override {
+    /// Parses `KEY=VALUE`; VALUE is read as TOML (`0.5`, `true`, `[0, 0, -9.81]`,
+    /// `"text"`) and otherwise taken as a bare string (`rd`).
+    pub fn parse(raw: &str) -> Result<Self, ScenarioError> {
+        let err = |m: &str| ScenarioError {
+            location: format!("--set {raw}"),
+            key: String::new(),
+            message: m.to_string(),
+        };
+        let (k, v) = raw
+            .split_once('=')
+            .ok_or_else(|| err("expected KEY=VALUE, e.g. --set run.duration=0.5"))?;
+        let path = parse_path(k.trim());
+        if path.is_empty() {
+            return Err(err("empty key"));
+        }
+        let v = v.trim();
+        let value = match toml::from_str::<toml::Table>(&format!("v = {v}")) {
+            Ok(mut t) => t.remove("v").unwrap_or(Value::String(v.to_string())),
+            Err(_) => Value::String(v.to_string()),
+        };
+        Ok(Override {
+            raw: raw.to_string(),
+            path,
+            value,
+        })
+    }
+
+    fn apply(&self, root: &mut toml::Table) -> Result<(), ScenarioError> {
+        let mut tree = Value::Table(std::mem::take(root));
+        let result = set_path(&mut tree, &self.path, &self.value);
+        if let Value::Table(t) = tree {
+            *root = t;
+        }
+        result.map_err(|message| ScenarioError {
+            location: format!("--set {}", self.raw),
+            key: path_string(&self.path),
+            message,
+        })
+    }
+}
+
+/// Sets `value` at `path` below `cur`, creating tables on the way; a key
+/// segment on a list selects the element whose `name` is that key.
+fn set_path(cur: &mut Value, path: &[Seg], value: &Value) -> Result<(), String> {
+    let Some((seg, rest)) = path.split_first() else {
+        *cur = value.clone();
+        return Ok(());
+    };
+    match (seg, cur) {
+        (Seg::Key(key), Value::Table(t)) => {
+            let next = t
+                .entry(key.clone())
+                .or_insert_with(|| Value::Table(toml::Table::new()));
+            set_path(next, rest, value)
+        }
+        (Seg::Key(key), Value::Array(a)) => {
+            let e = a
+                .iter_mut()
+                .find(|e| e.get("name").and_then(Value::as_str) == Some(key.as_str()))
+                .ok_or_else(|| format!("no element named `{key}` in this list"))?;
+            set_path(e, rest, value)
+        }
+        (Seg::Index(i), Value::Array(a)) => {
+            let len = a.len();
+            let e = a.get_mut(*i).ok_or_else(|| {
+                format!("index {i} is out of range: the list has {len} element(s)")
+            })?;
+            set_path(e, rest, value)
+        }
+        _ => Err("this key does not lead to a table or list".into()),
+    }
+}
+
+/// Converts a byte offset into 1-based line and column.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rfind('\n').map_or(offset, |p| offset - p - 1) + 1;
+    (line, col)
+}
+
+/// Byte span of the value at `path` in a TOML text (or of the nearest
+/// enclosing table that exists).
+pub fn find_span(text: &str, path: &[Seg]) -> Option<std::ops::Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut span = None;
+    let mut table = Some(doc.get_ref());
+    let mut array: Option<&toml::de::DeArray> = None;
+    for seg in path {
+        let next = match (seg, table, array) {
+            (Seg::Key(k), Some(t), _) => {
+                t.iter().find(|(key, _)| key.get_ref() == k).map(|(_, v)| v)
+            }
+            (Seg::Index(i), _, Some(a)) => a.get(*i),
+            _ => None,
+        };
+        let Some(v) = next else { break };
+        span = Some(v.span());
+        table = None;
+        array = None;
+        match v.get_ref() {
+            DeValue::Table(t) => table = Some(t),
+            DeValue::Array(a) => array = Some(a),
+            _ => {}
+        }
+    }
+    span
+}
+
+/// Where a key is: `file:line:col` in the file, or the `--set` that set it.
+pub fn locate(name: &str, text: &str, overrides: &[Override], path: &[Seg]) -> String {
+    if let Some(o) = overrides
+        .iter()
+        .rev()
+        .find(|o| path.starts_with(&o.path) || o.path.starts_with(path))
+    {
+        return format!("--set {}", o.raw);
+    }
+    match find_span(text, path) {
+        Some(sp) => {
+            let (l, c) = line_col(text, sp.start);
+            format!("{name}:{l}:{c}")
+        }
+        None => name.to_string(),
+    }
+}
+
+/// Edit distance, for "did you mean" suggestions.
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The closest of `options` to `word`, if reasonably close.
+pub fn suggest<'a>(word: &str, options: &[&'a str]) -> Option<&'a str> {
+    options
+        .iter()
+        .map(|o| (levenshtein(word, o), *o))
+        .filter(|(d, o)| *d <= 2.max(o.len() / 3))
+        .min()
+        .map(|(_, o)| o)
+}
+
+/// Parses text plus overrides into a [`Scenario`] (no range checks yet).
+pub fn parse(
+    name: &str,
+    text: &str,
+    overrides: &[Override],
+) -> Result<(Scenario, toml::Table), ScenarioErrors> {
+    let one = |e: ScenarioError| ScenarioErrors(vec![e]);
+    let mut table: toml::Table = toml::from_str(text).map_err(|e| {
+        let location = match e.span() {
+            Some(sp) => {
+                let (l, c) = line_col(text, sp.start);
+                format!("{name}:{l}:{c}")
+            }
+            None => name.to_string(),
+        };
+        one(ScenarioError {
+            location,
+            key: String::new(),
+            message: format!("invalid TOML: {}", e.message()),
+        })
+    })?;
+    for o in overrides {
+        o.apply(&mut table).map_err(one)?;
+    }
+    let resolved = table.clone();
+    let scenario: Scenario =
+        serde_path_to_error::deserialize(Value::Table(table)).map_err(|e| {
+            let mut path: Vec<Seg> = e
+                .path()
+                .iter()
+                .filter_map(|s| match s {
+                    serde_path_to_error::Segment::Seq { index } => Some(Seg::Index(*index)),
+                    serde_path_to_error::Segment::Map { key } => Some(Seg::Key(key.clone())),
+                    _ => None,
+                })
+                .collect();
+            let inner = e.into_inner();
+            let original = inner.message().to_string();
+            let mut message = original.clone();
+            if let Some(rest) = original.strip_prefix("unknown field `")
+                && let Some((field, expected)) = rest.split_once('`')
+            {
+                let options: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+                if path.last() != Some(&Seg::Key(field.to_string())) {
+                    path.push(Seg::Key(field.to_string()));
+                }
+                message = format!("unknown key; allowed keys here: {}", options.join(", "));
+                if let Some(s) = suggest(field, &options) {
+                    message.push_str(&format!(" (did you mean `{s}`?)"));
+                }
+            }
+            message = message
+                .replace("expected f64", "expected a number")
+                .replace("expected u64", "expected a whole number");
+            if message.starts_with("missing field `") {
+                message = format!("{message} (this table needs it)");
+            }
+            one(ScenarioError {
+                location: locate(name, text, overrides, &path),
+                key: path_string(&path),
+                message,
+            })
+        })?;
+    Ok((scenario, resolved))
+}

@@ -1,0 +1,143 @@
+//! Scenario input: the TOML schema, `--set` overrides, validation with
+//! line:column errors, and building a [`Simulation`] from it.
+
+pub mod build;
+pub mod derived;
+pub mod load;
+pub mod schema;
+
+pub use build::Setup;
+pub use derived::Derived;
+pub use load::{Override, ScenarioError, ScenarioErrors};
+pub use schema::Scenario;
+
+use crate::insert::{self, GroupReport};
+use crate::sim::Simulation;
+use crate::walls::WallSet;
+use load::{Seg, locate, path_string};
+
+/// A scenario read from a file, with its overrides applied and checked.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// Display name of the source (the file path).
+    pub name: String,
+    pub text: String,
+    pub overrides: Vec<Override>,
+    pub scenario: Scenario,
+    /// The scenario after overrides, as TOML (for summaries and checkpoints).
+    pub resolved: toml::Table,
+    pub setup: Setup,
+}
+
+impl Loaded {
+    /// Parses and checks `text` (named `name` in messages) with `--set` overrides.
+    pub fn from_text(name: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioErrors> {
+        let overrides = sets
+            .iter()
+            .map(|s| Override::parse(s))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| ScenarioErrors(vec![e]))?;
+        let (scenario, resolved) = load::parse(name, text, &overrides)?;
+        let setup = build::build(&scenario).map_err(|issues| {
+            ScenarioErrors(
+                issues
+                    .into_iter()
+                    .map(|(path, message)| ScenarioError {
+                        location: locate(name, text, &overrides, &path),
+                        key: path_string(&path),
+                        message,
+                    })
+                    .collect(),
+            )
+        })?;
+        Ok(Loaded {
+            name: name.to_string(),
+            text: text.to_string(),
+            overrides,
+            scenario,
+            resolved,
+            setup,
+        })
+    }
+
+    /// Reads a scenario file.
+    pub fn from_file(path: &std::path::Path, sets: &[String]) -> Result<Self, ScenarioErrors> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ScenarioErrors(vec![ScenarioError {
+                location: name.clone(),
+                key: String::new(),
+                message: format!("cannot read the scenario file: {e}"),
+            }])
+        })?;
+        Self::from_text(&name, &text, sets)
+    }
+
+    fn error_at(&self, path: &[Seg], message: String) -> ScenarioErrors {
+        ScenarioErrors(vec![ScenarioError {
+            location: locate(&self.name, &self.text, &self.overrides, path),
+            key: path_string(path),
+            message,
+        }])
+    }
+
+    /// Places the particles and derives the checked quantities; refuses a
+    /// `dt` above `run.max_dt_fraction` of the critical time unless
+    /// `run.allow_large_dt`.
+    pub fn prepare(&self) -> Result<Prepared, ScenarioErrors> {
+        let walls = WallSet::new(self.setup.walls.clone());
+        let (particles, reports) = insert::insert(&self.setup.groups, &walls, self.setup.seed)
+            .map_err(|e| {
+                let path = [Seg::Key("particles".into()), Seg::Index(e.group)];
+                self.error_at(&path, e.message)
+            })?;
+        let run = &self.scenario.run;
+        let derived = derived::derive(
+            &self.setup,
+            &particles,
+            run.max_dt_fraction,
+            run.reference_speed,
+        );
+        let dt_error = (derived.dt_fraction > run.max_dt_fraction).then(|| {
+            format!(
+                "value {} s is {:.3} of the critical time {:.4e} s (shortest spring half-period of the smallest particles); \
+                 allowed: at most run.max_dt_fraction = {} of it. Fix: set run.dt <= {:.4e} s, or run.allow_large_dt = true to run anyway",
+                self.setup.params.dt, derived.dt_fraction, derived.critical_time, run.max_dt_fraction, derived.dt_max
+            )
+        });
+        if let Some(msg) = &dt_error
+            && !run.allow_large_dt
+        {
+            return Err(self.error_at(
+                &[Seg::Key("run".into()), Seg::Key("dt".into())],
+                msg.clone(),
+            ));
+        }
+        let mut sim_setup = self.setup.clone();
+        sim_setup.params.skin = derived.skin;
+        let sim = Simulation::new(
+            sim_setup.params,
+            sim_setup.law,
+            sim_setup.pp,
+            sim_setup.wp,
+            particles,
+            walls,
+        );
+        Ok(Prepared {
+            sim,
+            reports,
+            derived,
+            dt_warning: dt_error,
+        })
+    }
+}
+
+/// A simulation ready to run, with what insertion placed.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    pub sim: Simulation,
+    pub reports: Vec<GroupReport>,
+    pub derived: Derived,
+    /// Set when dt is too large but `run.allow_large_dt` let it through.
+    pub dt_warning: Option<String>,
+}

@@ -1,0 +1,319 @@
+//! The scenario file's schema: every key, its unit and its default.
+//!
+//! Sections map one-to-one onto TOML tables; docs/scenario.md documents each
+//! key. Shapes and distributions are flat tables with a `kind` (or
+//! `distribution`) string, so every error can name the exact key.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub run: Run,
+    #[serde(default)]
+    pub neighbor: Neighbor,
+    pub contact: Contact,
+    #[serde(default)]
+    pub output: Output,
+    #[serde(default)]
+    pub particles: Vec<Insert>,
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+}
+
+/// `[run]`: time stepping.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Run {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Time step (s).
+    pub dt: f64,
+    /// Seed of the insertion random number generator.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Gravitational acceleration (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 3],
+    /// Largest allowed `dt / t_c` (t_c: shortest contact duration).
+    #[serde(default = "default_max_dt_fraction")]
+    pub max_dt_fraction: f64,
+    /// Run even if `dt` exceeds `max_dt_fraction * t_c`.
+    #[serde(default)]
+    pub allow_large_dt: bool,
+    /// Impact speed (m/s) used to estimate the Hertzian contact duration.
+    #[serde(default = "default_reference_speed")]
+    pub reference_speed: f64,
+}
+
+/// `[neighbor]`: neighbour search.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Neighbor {
+    /// Verlet skin (m); default: half the smallest particle radius.
+    pub skin: Option<f64>,
+    /// Re-order particles in cell order every this many steps (0: never).
+    #[serde(default = "default_reorder")]
+    pub reorder_interval: u64,
+}
+
+impl Default for Neighbor {
+    fn default() -> Self {
+        Neighbor {
+            skin: None,
+            reorder_interval: default_reorder(),
+        }
+    }
+}
+
+/// `[contact]`: the contact law and its coefficients.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Contact {
+    /// `hooke` or `hertz`.
+    #[serde(default = "default_normal")]
+    pub normal: String,
+    /// `rd` or `nrd`.
+    #[serde(default = "default_damping")]
+    pub damping: String,
+    /// `epsd`, `cdt`, `viscous` or `none`.
+    #[serde(default = "default_rolling")]
+    pub rolling: String,
+    /// `rsr`, `ssr` or `objective`.
+    #[serde(default = "default_bending")]
+    pub bending: String,
+    /// Elastic-plastic twisting friction on or off.
+    #[serde(default = "default_true")]
+    pub twisting: bool,
+    /// Normal stiffness k_n (N/m), Hooke.
+    pub kn: Option<f64>,
+    /// Tangential stiffness k_s (N/m), Hooke.
+    pub ks: Option<f64>,
+    /// Rolling stiffness k_r (N/m); default: the tangential stiffness.
+    pub kr: Option<f64>,
+    /// Twisting stiffness k_t (N m/rad); default: tangential stiffness times R_r^2.
+    pub kt: Option<f64>,
+    /// Rolling and twisting damping ratio eta_r (dimensionless).
+    #[serde(default)]
+    pub eta_r: f64,
+    /// CDT switches off below this relative angular speed (rad/s).
+    #[serde(default = "default_cdt_threshold")]
+    pub cdt_threshold: f64,
+    /// Particle Young's modulus (Pa), Hertz.
+    pub youngs_modulus: Option<f64>,
+    /// Particle Poisson ratio, Hertz.
+    pub poisson_ratio: Option<f64>,
+    /// Wall Young's modulus (Pa), Hertz; default: the particles'.
+    pub wall_youngs_modulus: Option<f64>,
+    /// Wall Poisson ratio, Hertz; default: the particles'.
+    pub wall_poisson_ratio: Option<f64>,
+    /// Particle-particle coefficients.
+    pub pp: PairKind,
+    /// Wall-particle coefficients.
+    pub wp: PairKind,
+}
+
+/// `[contact.pp]` / `[contact.wp]`: coefficients of one pair kind.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PairKind {
+    /// Coefficient of restitution e, in (0, 1].
+    pub restitution: f64,
+    /// Sliding friction mu_s.
+    #[serde(default)]
+    pub mu_s: f64,
+    /// Rolling friction mu_r.
+    #[serde(default)]
+    pub mu_r: f64,
+    /// Twisting friction mu_t.
+    #[serde(default)]
+    pub mu_t: f64,
+    /// Viscous rolling coefficient mu_v (s/m).
+    #[serde(default)]
+    pub mu_v: f64,
+}
+
+/// `[output]`: what is written and how often.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Interval between `series.csv` rows (s).
+    #[serde(default = "default_series_interval")]
+    pub series_interval: f64,
+    /// Interval between ParaView frames (s); 0 writes only the first and last.
+    #[serde(default = "default_frame_interval")]
+    pub frame_interval: f64,
+    /// Half size (m) of the square drawn for an infinite plane.
+    #[serde(default = "default_plane_display")]
+    pub plane_display_half: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            series_interval: default_series_interval(),
+            frame_interval: default_frame_interval(),
+            plane_display_half: default_plane_display(),
+        }
+    }
+}
+
+/// `[[particles]]`: one insertion group.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Insert {
+    /// Number of particles (give this or `mass`).
+    pub count: Option<u64>,
+    /// Target total mass (kg): particles are added until it is reached.
+    pub mass: Option<f64>,
+    /// Density (kg/m^3).
+    pub density: f64,
+    /// Initial velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 3],
+    pub radius: RadiusSpec,
+    pub region: RegionSpec,
+    /// Placement tries per particle before giving up.
+    #[serde(default = "default_attempts")]
+    pub max_attempts: u64,
+}
+
+/// `[particles.radius]`: a radius distribution (m).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RadiusSpec {
+    /// `fixed`, `uniform`, `normal` or `lognormal`.
+    pub distribution: String,
+    /// Radius of `fixed` (m).
+    pub value: Option<f64>,
+    /// Lower bound (m): `uniform`, truncation of `normal`/`lognormal`.
+    pub min: Option<f64>,
+    /// Upper bound (m): `uniform`, truncation of `normal`/`lognormal`.
+    pub max: Option<f64>,
+    /// Mean radius of `normal` (m).
+    pub mean: Option<f64>,
+    /// Standard deviation of `normal` (m).
+    pub std: Option<f64>,
+    /// Median radius of `lognormal` (m).
+    pub median: Option<f64>,
+    /// Standard deviation of ln(radius) of `lognormal`.
+    pub sigma: Option<f64>,
+}
+
+/// `[particles.region]`: where particles are placed.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// `box` or `cylinder`.
+    pub kind: String,
+    /// Box corner with the smallest coordinates (m).
+    pub min: Option<[f64; 3]>,
+    /// Box corner with the largest coordinates (m).
+    pub max: Option<[f64; 3]>,
+    /// Cylinder centre (m).
+    pub center: Option<[f64; 3]>,
+    /// Cylinder axis (any length).
+    pub axis: Option<[f64; 3]>,
+    /// Cylinder radius (m).
+    pub radius: Option<f64>,
+    /// Cylinder length (m).
+    pub length: Option<f64>,
+}
+
+/// `[[walls]]`: one rigid wall.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Name used in output columns (letters, digits, `_`, `-`).
+    pub name: String,
+    /// `plane`, `plate` or `cylinder`.
+    pub kind: String,
+    /// Plane: a point on it (m).
+    pub point: Option<[f64; 3]>,
+    /// Plane: normal into the domain; plate: face normal.
+    pub normal: Option<[f64; 3]>,
+    /// Plate, cylinder: centre (m).
+    pub center: Option<[f64; 3]>,
+    /// Plate: in-plane direction of the first side.
+    pub u: Option<[f64; 3]>,
+    /// Plate: side lengths along `u` and `normal x u` (m).
+    pub size: Option<[f64; 2]>,
+    /// Cylinder: axis direction.
+    pub axis: Option<[f64; 3]>,
+    /// Cylinder: inner radius (m).
+    pub radius: Option<f64>,
+    /// Cylinder: axial length (m).
+    pub length: Option<f64>,
+    /// Cylinder: flat end caps moving with the shell.
+    #[serde(default)]
+    pub caps: bool,
+    /// Prescribed rotation.
+    pub rotation: Option<RotationSpec>,
+    /// Time (s) from which the wall is removed.
+    pub remove_at: Option<f64>,
+}
+
+/// `[walls.rotation]`: rotation about a fixed axis.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RotationSpec {
+    /// Rotation speed (rev/min); positive is anticlockwise looking against `axis`.
+    pub rpm: f64,
+    /// Axis direction; default: the cylinder's axis.
+    pub axis: Option<[f64; 3]>,
+    /// A point on the axis (m); default: the wall's centre.
+    pub point: Option<[f64; 3]>,
+    /// Time the rotation starts (s).
+    #[serde(default)]
+    pub start: f64,
+    /// Duration of the linear ramp up to `rpm` (s).
+    #[serde(default)]
+    pub ramp: f64,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+fn default_max_dt_fraction() -> f64 {
+    0.05
+}
+fn default_reference_speed() -> f64 {
+    1.0
+}
+fn default_reorder() -> u64 {
+    1000
+}
+fn default_normal() -> String {
+    "hooke".into()
+}
+fn default_damping() -> String {
+    "nrd".into()
+}
+fn default_rolling() -> String {
+    "epsd".into()
+}
+fn default_bending() -> String {
+    "ssr".into()
+}
+fn default_true() -> bool {
+    true
+}
+fn default_cdt_threshold() -> f64 {
+    crate::contact::DEFAULT_CDT_THRESHOLD
+}
+fn default_series_interval() -> f64 {
+    0.01
+}
+fn default_frame_interval() -> f64 {
+    0.1
+}
+fn default_plane_display() -> f64 {
+    0.25
+}
+fn default_attempts() -> u64 {
+    2000
+}
