@@ -1,0 +1,307 @@
+//! Run output: particle and wall frames for ParaView, a time series of
+//! global quantities, and a run summary, all in one directory:
+//!
+//! ```text
+//! DIR/particles.pvd      index of the particle frames, with times
+//! DIR/walls.pvd          index of the wall frames
+//! DIR/frames/particles_NNNNNN.vtu, DIR/frames/walls_NNNNNN.vtu
+//! DIR/series.csv         one row per write_series_row
+//! DIR/summary.json       written at the end
+//! ```
+//!
+//! Everything but `series.csv` (append-only, whole lines) is replaced
+//! atomically, so a viewer or script may read the directory during a run.
+
+pub mod atomic;
+pub mod pvd;
+pub mod series;
+pub mod summary;
+pub mod vtu;
+
+pub use pvd::Pvd;
+pub use series::Series;
+pub use summary::Summary;
+
+use crate::sim::Simulation;
+use std::fs;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Names scree writes at the top of an output directory; `--force` removes
+/// only these (and their `.tmp` leftovers).
+pub const OWN_FILES: [&str; 5] = [
+    "frames",
+    "particles.pvd",
+    "walls.pvd",
+    "series.csv",
+    "summary.json",
+];
+
+/// Why the output could not be written; every message names the path.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("output directory {} already exists and is not empty (force overwriting to replace scree's files in it)", path.display())]
+    NotEmpty { path: PathBuf },
+    #[error("output path {} exists and is not a directory", path.display())]
+    NotADirectory { path: PathBuf },
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        action: &'static str,
+        path: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+}
+
+/// Attaches the action and path to an I/O error.
+fn ctx<T>(r: io::Result<T>, action: &'static str, path: &Path) -> Result<T, OutputError> {
+    r.map_err(|source| OutputError::Io {
+        action,
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// An output directory being filled by a run.
+pub struct OutputDir {
+    dir: PathBuf,
+    plane_half: f64,
+    frames: usize,
+    particles_pvd: Pvd,
+    walls_pvd: Pvd,
+    series: Option<Series>,
+}
+
+impl OutputDir {
+    /// Prepares `dir` (created if missing). An existing non-empty directory
+    /// is refused unless `force`, which removes only [`OWN_FILES`] and
+    /// keeps anything else. `plane_half` (m) is the half side of the square
+    /// drawn for each infinite plane.
+    pub fn create(dir: &Path, force: bool, plane_half: f64) -> Result<Self, OutputError> {
+        match fs::metadata(dir) {
+            Ok(m) if !m.is_dir() => {
+                return Err(OutputError::NotADirectory {
+                    path: dir.to_path_buf(),
+                });
+            }
+            Ok(_) => {
+                let mut entries = ctx(fs::read_dir(dir), "read directory", dir)?;
+                if entries.next().is_some() {
+                    if !force {
+                        return Err(OutputError::NotEmpty {
+                            path: dir.to_path_buf(),
+                        });
+                    }
+                    for name in OWN_FILES {
+                        let path = dir.join(name);
+                        remove(&path)?;
+                        remove(&atomic::tmp_path(&path))?;
+                    }
+                }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return ctx(Err(e), "inspect", dir),
+        }
+        let frames = dir.join("frames");
+        ctx(fs::create_dir_all(&frames), "create directory", &frames)?;
+        Ok(OutputDir {
+            particles_pvd: Pvd::new(&dir.join("particles.pvd")),
+            walls_pvd: Pvd::new(&dir.join("walls.pvd")),
+            dir: dir.to_path_buf(),
+            plane_half,
+            frames: 0,
+            series: None,
+        })
+    }
+
+    /// The directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Frames written so far.
+    pub fn frames_written(&self) -> usize {
+        self.frames
+    }
+
+    /// Writes the particles and walls of the current state as the next
+    /// frame and lists both in their `.pvd` at `sim.time()` (s).
+    pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), OutputError> {
+        let t = sim.time();
+        let p_rel = format!("frames/particles_{:06}.vtu", self.frames);
+        let w_rel = format!("frames/walls_{:06}.vtu", self.frames);
+        let p_path = self.dir.join(&p_rel);
+        let w_path = self.dir.join(&w_rel);
+        ctx(
+            vtu::write_particles(&p_path, &sim.particles),
+            "write",
+            &p_path,
+        )?;
+        let meshes = sim.walls.meshes(self.plane_half);
+        ctx(vtu::write_walls(&w_path, &meshes), "write", &w_path)?;
+        self.frames += 1;
+        ctx(
+            self.particles_pvd.add(t, &p_rel),
+            "write",
+            self.particles_pvd.path(),
+        )?;
+        ctx(
+            self.walls_pvd.add(t, &w_rel),
+            "write",
+            self.walls_pvd.path(),
+        )?;
+        Ok(())
+    }
+
+    /// Appends a row to `series.csv`, creating it with its header (from the
+    /// wall names) on the first call.
+    pub fn write_series_row(&mut self, sim: &Simulation) -> Result<(), OutputError> {
+        let path = self.dir.join("series.csv");
+        if self.series.is_none() {
+            let names: Vec<&str> = sim.walls.walls.iter().map(|w| w.name.as_str()).collect();
+            self.series = Some(ctx(Series::create(&path, &names), "create", &path)?);
+        }
+        let series = self.series.as_mut().expect("opened above");
+        ctx(series.write_row(sim), "write", &path)
+    }
+
+    /// Writes `summary.json`.
+    pub fn write_summary(&self, summary: &Summary) -> Result<(), OutputError> {
+        let path = self.dir.join("summary.json");
+        ctx(summary.write(&path), "write", &path)
+    }
+}
+
+/// Removes a file or directory tree if it exists.
+fn remove(path: &Path) -> Result<(), OutputError> {
+    let r = match fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => fs::remove_dir_all(path),
+        Ok(_) => fs::remove_file(path),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => Err(e),
+    };
+    ctx(r, "remove", path)
+}
+
+/// A fresh, empty directory for one unit test.
+#[cfg(test)]
+pub(crate) fn test_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("scree-test-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{ContactLaw, PairCoeffs};
+    use crate::sim::SimParams;
+    use crate::state::Particles;
+    use crate::walls::{Plane, Shape, Wall, WallSet};
+    use glam::DVec3;
+
+    fn sim() -> Simulation {
+        let mut p = Particles::default();
+        for k in 0..4 {
+            let x = DVec3::new(0.003 * k as f64, 0.0, 0.002);
+            p.push_sphere(k, x, DVec3::ZERO, DVec3::ZERO, 0.001, 2500.0);
+        }
+        let floor = Wall {
+            name: "floor".into(),
+            shapes: vec![Shape::Plane(Plane {
+                point: DVec3::ZERO,
+                normal: DVec3::Z,
+            })],
+            rotation: None,
+            remove_at: None,
+        };
+        let c = PairCoeffs::hooke(1e4, 3e3, 0.5);
+        Simulation::new(
+            SimParams::default(),
+            ContactLaw::default(),
+            c,
+            c,
+            p,
+            WallSet::new(vec![floor]),
+        )
+    }
+
+    #[test]
+    fn writes_frames_indices_series_and_summary() {
+        let dir = test_dir("outdir").join("run");
+        let mut out = OutputDir::create(&dir, false, 0.05).unwrap();
+        let mut s = sim();
+        for _ in 0..3 {
+            out.write_frame(&s).unwrap();
+            out.write_series_row(&s).unwrap();
+            for _ in 0..10 {
+                s.step();
+            }
+        }
+        out.write_summary(&Summary::new(
+            4,
+            30,
+            s.time(),
+            1.0,
+            1,
+            serde_json::Value::Null,
+        ))
+        .unwrap();
+        assert_eq!(out.frames_written(), 3);
+        for f in ["particles_000002.vtu", "walls_000002.vtu"] {
+            assert!(dir.join("frames").join(f).is_file(), "{f}");
+        }
+        let pvd = fs::read_to_string(dir.join("walls.pvd")).unwrap();
+        assert_eq!(pvd.matches("<DataSet").count(), 3);
+        assert!(pvd.contains("file=\"frames/walls_000001.vtu\""));
+        let csv = fs::read_to_string(dir.join("series.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 4);
+        assert!(csv.starts_with(
+            "time,ke_translational,ke_rotational,ke_total,contacts,max_overlap_ratio,floor_fx,"
+        ));
+        assert!(dir.join("summary.json").is_file());
+        let leftovers: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .chain(fs::read_dir(dir.join("frames")).unwrap())
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    #[test]
+    fn refuses_non_empty_unless_forced_and_keeps_foreign_files() {
+        let dir = test_dir("outdir_force");
+        fs::write(dir.join("notes.txt"), "mine").unwrap();
+        let err = OutputDir::create(&dir, false, 0.05).err().unwrap();
+        assert!(matches!(err, OutputError::NotEmpty { .. }));
+        assert!(err.to_string().contains(&dir.display().to_string()));
+
+        let mut out = OutputDir::create(&dir, true, 0.05).unwrap();
+        let s = sim();
+        out.write_frame(&s).unwrap();
+        out.write_frame(&s).unwrap();
+        out.write_series_row(&s).unwrap();
+        fs::write(dir.join("frames").join("stray.vtu"), "x").unwrap();
+
+        let mut out = OutputDir::create(&dir, true, 0.05).unwrap();
+        assert!(dir.join("notes.txt").is_file());
+        assert!(!dir.join("series.csv").exists());
+        assert!(!dir.join("particles.pvd").exists());
+        assert_eq!(fs::read_dir(dir.join("frames")).unwrap().count(), 0);
+        out.write_frame(&s).unwrap();
+        let pvd = fs::read_to_string(dir.join("particles.pvd")).unwrap();
+        assert_eq!(pvd.matches("<DataSet").count(), 1);
+    }
+
+    #[test]
+    fn empty_existing_directory_and_file_path() {
+        let dir = test_dir("outdir_empty");
+        OutputDir::create(&dir, false, 1.0).unwrap();
+        let file = dir.join("a_file");
+        fs::write(&file, "").unwrap();
+        let err = OutputDir::create(&file, true, 1.0).err().unwrap();
+        assert!(matches!(err, OutputError::NotADirectory { .. }), "{err}");
+    }
+}

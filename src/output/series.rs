@@ -1,0 +1,252 @@
+//! `series.csv`: one row of global quantities per output time.
+//!
+//! Each row goes to the file as one complete line and is flushed at once,
+//! so a run that is killed leaves only whole rows, and a reader polling the
+//! file sees the run's progress. Floats use Rust's shortest round-trip
+//! formatting, so values parse back bit-exactly.
+
+use crate::sim::Simulation;
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+/// Columns before the per-wall ones.
+pub const GLOBAL_COLUMNS: [&str; 6] = [
+    "time",
+    "ke_translational",
+    "ke_rotational",
+    "ke_total",
+    "contacts",
+    "max_overlap_ratio",
+];
+
+/// Per-wall column suffixes: force (N), torque about the wall's reference
+/// point (N m), torque about the rotation axis (N m), drive power (W).
+pub const WALL_COLUMNS: [&str; 8] = ["fx", "fy", "fz", "tx", "ty", "tz", "torque_axis", "power"];
+
+/// An open `series.csv`.
+pub struct Series {
+    out: BufWriter<File>,
+    walls: usize,
+    rows: u64,
+}
+
+impl Series {
+    /// Creates (truncating) `path` and writes the header for these walls.
+    pub fn create(path: &Path, wall_names: &[&str]) -> io::Result<Self> {
+        let mut s = Series {
+            out: BufWriter::new(File::create(path)?),
+            walls: wall_names.len(),
+            rows: 0,
+        };
+        s.write_line(&header(wall_names))?;
+        Ok(s)
+    }
+
+    /// Number of data rows written.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// Appends the row for the simulation's current state.
+    pub fn write_row(&mut self, sim: &Simulation) -> io::Result<()> {
+        if sim.walls.walls.len() != self.walls {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!(
+                    "series.csv has columns for {} walls, the simulation has {}",
+                    self.walls,
+                    sim.walls.walls.len()
+                ),
+            ));
+        }
+        self.write_line(&row(sim))?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn write_line(&mut self, line: &str) -> io::Result<()> {
+        self.out.write_all(line.as_bytes())?;
+        self.out.flush()
+    }
+}
+
+/// The header line (with newline).
+pub fn header(wall_names: &[&str]) -> String {
+    let mut cols: Vec<String> = GLOBAL_COLUMNS.iter().map(|c| c.to_string()).collect();
+    for name in wall_names {
+        cols.extend(
+            WALL_COLUMNS
+                .iter()
+                .map(|c| csv_field(&format!("{name}_{c}"))),
+        );
+    }
+    cols.join(",") + "\n"
+}
+
+/// The data line (with newline) for the simulation's current state.
+pub fn row(sim: &Simulation) -> String {
+    let t = sim.time();
+    let ke_t = sim.particles.kinetic_translational();
+    let ke_r = sim.particles.kinetic_rotational();
+    let mut cols = vec![
+        num(t),
+        num(ke_t),
+        num(ke_r),
+        num(ke_t + ke_r),
+        sim.contacts.to_string(),
+        num(sim.max_overlap_ratio),
+    ];
+    for (k, wall) in sim.walls.walls.iter().enumerate() {
+        let f = sim.wall_force[k];
+        let tq = sim.wall_torque[k];
+        // torque the particles exert about the axis; the drive supplies its
+        // negative, so the drive's power is -torque_axis * speed
+        let (torque_axis, speed) = wall
+            .rotation
+            .map_or((0.0, 0.0), |r| (tq.dot(r.axis), r.speed(t)));
+        let power = if speed == 0.0 {
+            0.0
+        } else {
+            -torque_axis * speed
+        };
+        cols.extend([f.x, f.y, f.z, tq.x, tq.y, tq.z, torque_axis, power].map(num));
+    }
+    cols.join(",") + "\n"
+}
+
+/// Shortest round-trip text of `x`: plain notation for ordinary magnitudes,
+/// exponent notation where plain would be long (Rust's `{}` never uses one).
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || (1e-5..1e16).contains(&a) || !x.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Quotes a CSV field that holds a comma, quote or line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{ContactLaw, PairCoeffs};
+    use crate::output::test_dir;
+    use crate::sim::SimParams;
+    use crate::state::Particles;
+    use crate::walls::{Plane, Rotation, Shape, Wall, WallSet};
+    use glam::DVec3;
+
+    fn sim() -> Simulation {
+        let mut p = Particles::default();
+        p.push_sphere(
+            0,
+            DVec3::new(0.0, 0.0, 0.0009),
+            DVec3::X,
+            DVec3::Z,
+            0.001,
+            2500.0,
+        );
+        let floor = Wall {
+            name: "floor".into(),
+            shapes: vec![Shape::Plane(Plane {
+                point: DVec3::ZERO,
+                normal: DVec3::Z,
+            })],
+            rotation: Some(Rotation {
+                point: DVec3::ZERO,
+                axis: DVec3::Z,
+                omega: 2.0,
+                start: 0.0,
+                ramp: 0.0,
+            }),
+            remove_at: None,
+        };
+        let side = Wall {
+            name: "side,a".into(),
+            shapes: vec![Shape::Plane(Plane {
+                point: DVec3::new(-1.0, 0.0, 0.0),
+                normal: DVec3::X,
+            })],
+            rotation: None,
+            remove_at: None,
+        };
+        let c = PairCoeffs::hooke(1e4, 3e3, 0.5);
+        Simulation::new(
+            SimParams::default(),
+            ContactLaw::default(),
+            c,
+            c,
+            p,
+            WallSet::new(vec![floor, side]),
+        )
+    }
+
+    #[test]
+    fn header_names_every_wall_column() {
+        let h = header(&["drum", "a,b"]);
+        let cols: Vec<&str> = h.trim_end().split(',').collect();
+        assert_eq!(cols.len(), 6 + 8 + 2 * 8); // each quoted "a,b_..." splits in two
+        assert_eq!(cols[6], "drum_fx");
+        assert_eq!(cols[13], "drum_power");
+        assert!(h.contains("\"a,b_fx\""));
+        assert!(h.ends_with("drum_power,\"a,b_fx\",\"a,b_fy\",\"a,b_fz\",\"a,b_tx\",\"a,b_ty\",\"a,b_tz\",\"a,b_torque_axis\",\"a,b_power\"\n"));
+    }
+
+    #[test]
+    fn rows_match_the_simulation_and_round_trip() {
+        let mut s = sim();
+        let path = test_dir("series").join("series.csv");
+        let names: Vec<&str> = s.walls.walls.iter().map(|w| w.name.as_str()).collect();
+        let mut out = Series::create(&path, &names).unwrap();
+        for _ in 0..3 {
+            s.step();
+            out.write_row(&s).unwrap();
+        }
+        assert_eq!(out.rows(), 3);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 4);
+        let last: Vec<f64> = lines[3].split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(last.len(), 6 + 16);
+        assert_eq!(last[0], s.time());
+        assert_eq!(last[1], s.particles.kinetic_translational());
+        assert_eq!(last[4], s.contacts as f64);
+        assert!(s.contacts >= 1, "the sphere rests on the floor");
+        let tq = s.wall_torque[0];
+        assert_eq!(last[6 + 5], tq.z);
+        assert_eq!(last[6 + 6], tq.z);
+        assert_eq!(last[6 + 7], -tq.z * 2.0);
+        // static wall: no axis torque, no power
+        assert_eq!(last[14 + 6], 0.0);
+        assert_eq!(last[14 + 7], 0.0);
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            1e-5,
+            1.5e-7,
+            123456.789,
+            1e300,
+            -2.5e-310,
+            0.1 + 0.2,
+        ] {
+            let s = num(x);
+            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
+        }
+        assert_eq!(num(1e-7), "1e-7");
+        assert_eq!(num(0.25), "0.25");
+    }
+}
