@@ -266,9 +266,11 @@ mod tests {
     use super::*;
     use crate::output::test_dir;
 
-    /// `(name, type, components, offset)` of every DataArray, and the
-    /// appended bytes after the `_` marker.
-    fn parse(bytes: &[u8]) -> (Vec<(String, String, usize, usize)>, &[u8]) {
+    /// `(name, type, components, offset)` of one DataArray.
+    type Header = (String, String, usize, usize);
+
+    /// Every DataArray's header, and the appended bytes after the `_` marker.
+    fn parse(bytes: &[u8]) -> (Vec<Header>, &[u8]) {
         let marker = b"<AppendedData encoding=\"raw\">\n   _";
         let pos = bytes
             .windows(marker.len())
@@ -295,7 +297,7 @@ mod tests {
         (arrays, &bytes[pos + marker.len()..])
     }
 
-    fn block<'b>(data: &'b [u8], offset: usize) -> &'b [u8] {
+    fn block(data: &[u8], offset: usize) -> &[u8] {
         let n = u64::from_le_bytes(data[offset..offset + 8].try_into().unwrap()) as usize;
         &data[offset + 8..offset + 8 + n]
     }

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Runs the test suite with a Python that has VTK (for tests/vtk_python.rs).
+# Creates .venv and installs vtk there on first use (~140 MB download).
+# Extra arguments go to `cargo test --release`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! .venv/bin/python -c "import vtk" >/dev/null 2>&1; then
+    python3 -m venv .venv
+    .venv/bin/pip install --quiet "vtk>=9,<10"
+    .venv/bin/python -c "import vtk; print('installed vtk', vtk.vtkVersion.GetVTKVersion())"
+fi
+export SCREE_PYTHON="$PWD/.venv/bin/python"
+exec cargo test --release "$@"
