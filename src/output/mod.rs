@@ -40,7 +40,7 @@ pub const OWN_FILES: [&str; 5] = [
 /// Why the output could not be written; every message names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
-    #[error("output directory {} already exists and is not empty (force overwriting to replace scree's files in it)", path.display())]
+    #[error("output directory {} already exists and is not empty ; pass --force to replace scree's own files in it (other files are kept)", path.display())]
     NotEmpty { path: PathBuf },
     #[error("output path {} exists and is not a directory", path.display())]
     NotADirectory { path: PathBuf },

@@ -180,22 +180,27 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// Byte span of the value at `path` in a TOML text (or of the nearest
 /// enclosing table that exists).
-pub fn find_span(text: &str, path: &[Seg]) -> Option<std::ops::Range<usize>> {
+/// With `key`, the span of the last key itself rather than its value.
+pub fn find_span(text: &str, path: &[Seg], key: bool) -> Option<std::ops::Range<usize>> {
     use toml::de::{DeTable, DeValue};
     let doc = DeTable::parse(text).ok()?;
     let mut span = None;
     let mut table = Some(doc.get_ref());
     let mut array: Option<&toml::de::DeArray> = None;
-    for seg in path {
+    for (depth, seg) in path.iter().enumerate() {
         let next = match (seg, table, array) {
-            (Seg::Key(k), Some(t), _) => {
-                t.iter().find(|(key, _)| key.get_ref() == k).map(|(_, v)| v)
-            }
-            (Seg::Index(i), _, Some(a)) => a.get(*i),
+            (Seg::Key(k), Some(t), _) => t
+                .iter()
+                .find(|(name, _)| name.get_ref() == k)
+                .map(|(name, v)| (Some(name.span()), v)),
+            (Seg::Index(i), _, Some(a)) => a.get(*i).map(|v| (None, v)),
             _ => None,
         };
-        let Some(v) = next else { break };
-        span = Some(v.span());
+        let Some((name_span, v)) = next else { break };
+        span = match name_span {
+            Some(ns) if key && depth + 1 == path.len() => Some(ns),
+            _ => Some(v.span()),
+        };
         table = None;
         array = None;
         match v.get_ref() {
@@ -207,8 +212,12 @@ pub fn find_span(text: &str, path: &[Seg]) -> Option<std::ops::Range<usize>> {
     span
 }
 
-/// Where a key is: `file:line:col` in the file, or the `--set` that set it.
+/// Where a key's value is: `file:line:col` in the file, or the `--set` that set it.
 pub fn locate(name: &str, text: &str, overrides: &[Override], path: &[Seg]) -> String {
+    locate_at(name, text, overrides, path, false)
+}
+
+fn locate_at(name: &str, text: &str, overrides: &[Override], path: &[Seg], key: bool) -> String {
     if let Some(o) = overrides
         .iter()
         .rev()
@@ -216,7 +225,7 @@ pub fn locate(name: &str, text: &str, overrides: &[Override], path: &[Seg]) -> S
     {
         return format!("--set {}", o.raw);
     }
-    match find_span(text, path) {
+    match find_span(text, path, key) {
         Some(sp) => {
             let (l, c) = line_col(text, sp.start);
             format!("{name}:{l}:{c}")
@@ -292,6 +301,7 @@ pub fn parse(
             let inner = e.into_inner();
             let original = inner.message().to_string();
             let mut message = original.clone();
+            let mut at_key = false;
             if let Some(rest) = original.strip_prefix("unknown field `")
                 && let Some((field, expected)) = rest.split_once('`')
             {
@@ -299,6 +309,7 @@ pub fn parse(
                 if path.last() != Some(&Seg::Key(field.to_string())) {
                     path.push(Seg::Key(field.to_string()));
                 }
+                at_key = true;
                 message = format!("unknown key; allowed keys here: {}", options.join(", "));
                 if let Some(s) = suggest(field, &options) {
                     message.push_str(&format!(" (did you mean `{s}`?)"));
@@ -311,7 +322,7 @@ pub fn parse(
                 message = format!("{message} (this table needs it)");
             }
             one(ScenarioError {
-                location: locate(name, text, overrides, &path),
+                location: locate_at(name, text, overrides, &path, at_key),
                 key: path_string(&path),
                 message,
             })

@@ -1,0 +1,300 @@
+//! The command line: scenario errors, overrides, refusing to overwrite, and
+//! the files a run leaves.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_scree");
+
+fn scree(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("scree starts")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn tmpdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("scree-cli-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A small box of 40 spheres falling onto a floor.
+const BOX: &str = r#"[run]
+duration = 0.02
+dt = 2e-5
+
+[contact]
+kn = 1.0e4
+ks = 3.0e3
+eta_r = 1.0
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+mu_r = 0.1
+mu_t = 0.1
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[output]
+series_interval = 0.005
+frame_interval = 0.01
+
+[[particles]]
+count = 40
+density = 2500.0
+radius = { distribution = "uniform", min = 0.004, max = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn check_prints_drum_quantities() {
+    let o = scree(&["check", "scenarios/drum-60.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("placed 1606 particles"), "{s}");
+    // eq. 28 with R = 0.1485 m and the mean radius ~7 mm: ~79.5 rpm; Fr = w^2 R / g = 0.598
+    let w = 2.0 * std::f64::consts::PI;
+    let fr = w * w * 0.1485 / 9.81;
+    assert!(s.contains(&format!("Froude number {fr:.3}")), "{s}");
+    let nc = 60.0 * (9.81f64 / (0.1485 - 0.007)).sqrt() / (2.0 * std::f64::consts::PI);
+    let line = s.lines().find(|l| l.contains("critical speed")).unwrap();
+    let got: f64 = line
+        .split("(eq. 28) ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((got - nc).abs() < 0.1, "critical speed {got} vs {nc}");
+}
+
+#[test]
+fn check_json_has_contact_duration() {
+    let o = scree(&["check", "scenarios/drum-60.toml", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // t_c = pi / (w0 sqrt(1 - beta^2)) for the smallest pair; beta(0.02) = 0.7795
+    let m = 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * v["radius_min"].as_f64().unwrap().powi(3);
+    let beta = scree::contact::damping::beta_from_restitution(0.02);
+    let tc = std::f64::consts::PI / ((16000.0 / (0.5 * m)).sqrt() * (1.0 - beta * beta).sqrt());
+    let got = v["contact_duration"].as_f64().unwrap();
+    assert!((got / tc - 1.0).abs() < 1e-9, "{got} vs {tc}");
+    assert_eq!(v["particles"].as_u64(), Some(1606));
+}
+
+#[test]
+fn misspelt_key_is_named_with_suggestion_and_location() {
+    let d = tmpdir("typo");
+    let f = write(
+        &d,
+        "s.toml",
+        &BOX.replace(
+            "restitution = 0.5\nmu_s = 0.5\nmu_r",
+            "restitution = 0.5\nmu_ss = 0.5\nmu_r",
+        ),
+    );
+    let o = scree(&["check", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("s.toml:12:1:"), "{e}");
+    assert!(
+        e.contains("`contact.pp.mu_ss`") && e.contains("did you mean `mu_s`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn out_of_range_value_names_key_value_range_and_line() {
+    let d = tmpdir("range");
+    let f = write(
+        &d,
+        "s.toml",
+        &BOX.replace(
+            "restitution = 0.5\nmu_s = 0.5\nmu_r",
+            "restitution = 1.5\nmu_s = 0.5\nmu_r",
+        ),
+    );
+    let o = scree(&["check", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("s.toml:11:15")
+            && e.contains("`contact.pp.restitution`")
+            && e.contains("1.5")
+            && e.contains("(0, 1]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn set_overrides_are_checked_like_the_file() {
+    let o = scree(&[
+        "check",
+        "scenarios/drum-60.toml",
+        "--set",
+        "contact.damping=xx",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--set contact.damping=xx") && e.contains("\"rd\", \"nrd\""),
+        "{e}"
+    );
+    let o = scree(&[
+        "check",
+        "scenarios/drum-60.toml",
+        "--set",
+        "walls.drum.rotation.rpm=100",
+        "--set",
+        "contact.damping=rd",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("100.00 rpm") && s.contains("damping Rd"), "{s}");
+}
+
+#[test]
+fn too_large_dt_is_refused_with_the_fix() {
+    let o = scree(&["check", "scenarios/drum-60.toml", "--set", "run.dt=1e-3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("`run.dt`") && e.contains("set run.dt <=") && e.contains("allow_large_dt"),
+        "{e}"
+    );
+    let o = scree(&[
+        "check",
+        "scenarios/drum-60.toml",
+        "--set",
+        "run.dt=1e-3",
+        "--set",
+        "run.allow_large_dt=true",
+    ]);
+    assert!(o.status.success());
+}
+
+#[test]
+fn region_too_small_fails_clearly() {
+    let o = scree(&[
+        "check",
+        "scenarios/drum-60.toml",
+        "--set",
+        "particles.0.count=100000",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("could hold only") && e.contains("of the 100000 particles asked"),
+        "{e}"
+    );
+}
+
+#[test]
+fn run_writes_outputs_and_refuses_to_overwrite() {
+    let d = tmpdir("run");
+    let f = write(&d, "s.toml", BOX);
+    let out = d.join("out");
+    let o = scree(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let mut lines = series.lines();
+    assert!(lines.next().unwrap().starts_with(
+        "time,ke_translational,ke_rotational,ke_total,contacts,max_overlap_ratio,floor_fx"
+    ));
+    // rows at t = 0, 0.005, ..., 0.02
+    assert_eq!(lines.count(), 5);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["particles"].as_u64(), Some(40));
+    assert_eq!(summary["steps"].as_u64(), Some(1000));
+    assert_eq!(summary["threads"].as_u64(), Some(1));
+    assert!(out.join("particles.pvd").exists() && out.join("walls.pvd").exists());
+
+    // a second run into the same directory is refused and leaves it untouched
+    let o = scree(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--set",
+        "run.duration=0.01",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"));
+    assert_eq!(
+        std::fs::read_to_string(out.join("series.csv")).unwrap(),
+        series
+    );
+
+    // --force replaces scree's files, keeps the user's
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = scree(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--force",
+        "--set",
+        "run.duration=0.01",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["steps"].as_u64(), Some(500));
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+}
+
+#[test]
+fn same_seed_same_bits_any_thread_count() {
+    let d = tmpdir("det");
+    let f = write(&d, "s.toml", BOX);
+    let mut series = Vec::new();
+    for t in ["1", "2"] {
+        let out = d.join(format!("out{t}"));
+        let o = scree(&[
+            "run",
+            f.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--threads",
+            t,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        series.push(std::fs::read_to_string(out.join("series.csv")).unwrap());
+    }
+    assert_eq!(series[0], series[1]);
+}
