@@ -65,3 +65,45 @@ pub fn lever(mode: Bending, radius_i: f64, r_roll: f64) -> f64 {
         _ => radius_i,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const R: f64 = 0.01;
+
+    /// Gear-like pair (n = x, w_i = w0 z, w_j = -w0 z): RSR 0, SSR `2 R w0 y`,
+    /// objective `R_r 2 w0 y = R w0 y` (R_r = R/2). Exact to round-off.
+    #[test]
+    fn gear_like_velocities() {
+        let (n, w) = (DVec3::X, 3.0 * DVec3::Z);
+        let v = |m| bending_velocity(m, w, R * n, -w, -R * n, n, 0.5 * R);
+        assert_eq!(v(Bending::Rsr), DVec3::ZERO);
+        assert!((v(Bending::Ssr) - 2.0 * R * 3.0 * DVec3::Y).length() < 1e-15);
+        assert!((v(Bending::Objective) - R * 3.0 * DVec3::Y).length() < 1e-15);
+    }
+
+    /// Partner rule for equal radii (r_j = -r_i): RSR `T_j = r_j x (-F_b) = +T_i`
+    /// (eq. 15: the pair's torques add up, no angular-momentum balance);
+    /// SSR `T_j = r_j x F_b = -T_i` (eq. 24); objective `T_j = -T_i` with lever R_r.
+    #[test]
+    fn partner_rule() {
+        let n = DVec3::new(0.0, 0.6, 0.8);
+        let fb = DVec3::new(1.0, 0.8, -0.6); // in the tangent plane
+        assert!(fb.dot(n).abs() < 1e-15);
+        let (ti, tj) = bending_torques(Bending::Rsr, fb, R * n, -R * n, n, 0.5 * R);
+        assert_eq!(ti, tj);
+        assert_eq!(ti, (R * n).cross(fb));
+        let (ti, tj) = bending_torques(Bending::Ssr, fb, R * n, -R * n, n, 0.5 * R);
+        assert_eq!(ti, -tj);
+        let (ti, tj) = bending_torques(Bending::Objective, fb, R * n, -R * n, n, 0.5 * R);
+        assert_eq!(ti, -tj);
+        assert!(
+            (ti.length() - 0.5 * R * fb.length()).abs() < 1e-15,
+            "lever R_r"
+        );
+        assert_eq!(lever(Bending::Objective, R, 0.5 * R), 0.5 * R);
+        assert_eq!(lever(Bending::Ssr, R, 0.5 * R), R);
+        assert_eq!(lever(Bending::Rsr, R, 0.5 * R), R);
+    }
+}

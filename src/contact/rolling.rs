@@ -81,3 +81,84 @@ pub fn rolling_torques(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn geom(w_i: DVec3, w_j: DVec3) -> Geometry {
+        let (r, m) = (0.01, 0.01);
+        Geometry::particles(
+            DVec3::X,
+            1e-5,
+            (r, m, 0.4 * m * r * r, DVec3::ZERO, w_i),
+            (r, m, 0.4 * m * r * r, DVec3::ZERO, w_j),
+        )
+    }
+
+    fn params() -> RollingParams {
+        RollingParams {
+            mu_r: 0.1,
+            mu_v: 2.0,
+            k_r: 1e4,
+            nu_r: 1.0,
+            cdt_threshold: 1e-3,
+        }
+    }
+
+    /// CDT (eqs. 4-6): `T_i = -mu_r R_r |F_n| w_rel/|w_rel|`, w_rel the tangential
+    /// part of `w_i - w_j` (the normal part is twist, ignored), `T_j = -T_i`; zero
+    /// below the threshold. Independent of the bending switch. Round-off tolerance.
+    #[test]
+    fn cdt_torque() {
+        let g = geom(DVec3::new(5.0, 2.0, -1.0), DVec3::new(-3.0, 1.0, 1.0));
+        let fnel = 2.0;
+        let limit = 0.1 * 0.005 * fnel;
+        let w_rel = DVec3::new(0.0, 1.0, -2.0);
+        for b in [Bending::Rsr, Bending::Ssr, Bending::Objective] {
+            let (ti, tj) = rolling_torques(
+                Rolling::Cdt,
+                b,
+                &g,
+                &params(),
+                fnel,
+                &mut History::default(),
+                1e-5,
+            );
+            assert!((ti + limit * w_rel.normalize()).length() < 1e-15);
+            assert_eq!(tj, -ti);
+        }
+        let g = geom(DVec3::new(5.0, 4e-4, 0.0), DVec3::new(5.0, 0.0, 4e-4));
+        let (ti, _) = rolling_torques(
+            Rolling::Cdt,
+            Bending::Ssr,
+            &g,
+            &params(),
+            fnel,
+            &mut History::default(),
+            1e-5,
+        );
+        assert_eq!(ti, DVec3::ZERO, "|w_rel| = 5.7e-4 < 1e-3: off");
+    }
+
+    /// Viscous (eq. 7): `F_b = -mu_v R_r |F_n| V_b`, torques by the partner rule.
+    /// SSR on a gear-like pair (`V_b = 2 R w0 y`): `T_i = R x x F_b`.
+    #[test]
+    fn viscous_torque() {
+        let w0 = 4.0;
+        let g = geom(w0 * DVec3::Z, -w0 * DVec3::Z);
+        let (ti, tj) = rolling_torques(
+            Rolling::Viscous,
+            Bending::Ssr,
+            &g,
+            &params(),
+            2.0,
+            &mut History::default(),
+            1e-5,
+        );
+        let fb = -2.0 * 0.005 * 2.0 * (2.0 * 0.01 * w0) * DVec3::Y;
+        let want = (0.01 * DVec3::X).cross(fb);
+        assert!((ti - want).length() < 1e-15 && (tj + want).length() < 1e-15);
+        assert!(ti.z < 0.0, "opposes w_i");
+    }
+}

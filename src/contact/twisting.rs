@@ -46,3 +46,52 @@ pub fn twisting_torque(
     }
     t * g.n
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Slider (eqs. 20-21) on a pair of equal spheres (R_r = R/2): constant
+    /// twist rate w_t; elastic `T = -(k_t w_t k dt + nu_t w_t)` until the limit
+    /// `mu_t R_r |F_n|`, then `|T|` stays there with `theta = -T/k_t`; the torque
+    /// opposes the twist, along n. Round-off tolerance (1e-12 relative).
+    #[test]
+    fn slider_limit_and_reset() {
+        let (r, m, dt) = (0.01, 0.01, 1e-5);
+        let n = DVec3::new(0.0, 0.0, 1.0);
+        let g = Geometry::particles(
+            n,
+            1e-5,
+            (r, m, 0.4 * m * r * r, DVec3::ZERO, 2.0 * n),
+            (r, m, 0.4 * m * r * r, DVec3::ZERO, -1.0 * n),
+        );
+        let p = TwistingParams {
+            mu_t: 0.1,
+            k_t: 0.5,
+            nu_t: 1e-4,
+        };
+        let fnel = 1.0;
+        let limit = 0.1 * 0.005 * fnel;
+        let mut h = History::default();
+        let mut k = 0;
+        loop {
+            k += 1;
+            let t = twisting_torque(&g, &p, fnel, &mut h, dt);
+            h.started = true;
+            assert!(t.dot(n) < 0.0 && t.cross(n).length() == 0.0);
+            let mag = t.length();
+            if (mag - limit).abs() < 1e-12 * limit {
+                assert!((h.twist + t.dot(n) / p.k_t).abs() < 1e-12 * h.twist.abs());
+                break;
+            }
+            let want = p.k_t * 3.0 * k as f64 * dt + p.nu_t * 3.0;
+            assert!((mag - want).abs() < 1e-12 * want, "step {k}");
+            assert!(k < 10_000);
+        }
+        assert!(k > 10);
+        for _ in 0..10 {
+            let t = twisting_torque(&g, &p, fnel, &mut h, dt);
+            assert!((t.length() - limit).abs() < 1e-12 * limit);
+        }
+    }
+}
