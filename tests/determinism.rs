@@ -1,0 +1,62 @@
+//! Thread-count independence: every pair is evaluated into its own slot and
+//! every particle gathers its contributions in a fixed order, so the state
+//! after N steps must be bit-identical whatever the rayon pool size.
+
+mod common;
+
+use common::*;
+use glam::DVec3;
+use scree::contact::{ContactLaw, PairCoeffs};
+use scree::sim::{SimParams, Simulation};
+
+/// 600 spheres (several gather chunks of 256 particles, thousands of pairs)
+/// falling into a box with the full frictional law, cell re-ordering on.
+fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.1, 0.1, 0.15));
+        let mut p = lattice_pack(600, lo, hi, 0.0121, 0.004, 0.006, 0.3, 5);
+        for v in &mut p.v {
+            v.z -= 0.5;
+        }
+        let mut c = PairCoeffs::hooke(1.0e4, 4.0e3, 0.3);
+        c.mu_s = 0.5;
+        c.mu_r = 0.1;
+        c.mu_t = 0.1;
+        c.eta_r = 0.5;
+        let params = SimParams {
+            dt: 1e-5,
+            gravity: DVec3::new(0.0, 0.0, -G),
+            skin: 5e-4,
+            reorder_interval: 50,
+        };
+        let mut sim = Simulation::new(
+            params,
+            ContactLaw::default(),
+            c,
+            c,
+            p,
+            box_walls(lo, hi, false),
+        );
+        for _ in 0..5000 {
+            sim.step();
+        }
+        (state_bits(&sim), sim.contacts, sim.nl.builds)
+    })
+}
+
+/// 1 thread vs 2 threads: identical bits. Tolerance: zero.
+#[test]
+fn one_and_two_threads_agree_bit_for_bit() {
+    let (s1, c1, b1) = run(1);
+    let (s2, c2, b2) = run(2);
+    println!("threads: contacts {c1}, builds {b1}");
+    assert!(c1 > 300, "too few contacts ({c1})");
+    assert_eq!((c1, b1), (c2, b2));
+    if let Some(msg) = first_mismatch(&s1, &s2) {
+        panic!("1 vs 2 threads: {msg}");
+    }
+}

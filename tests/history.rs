@@ -1,0 +1,96 @@
+//! Contact histories are keyed by global ids and gathered in partner-id
+//! order, so neither neighbour-list rebuilds nor storage re-ordering may
+//! change a trajectory by a single bit.
+
+mod common;
+
+use common::*;
+use glam::DVec3;
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use scree::contact::{ContactLaw, PairCoeffs};
+use scree::sim::{SimParams, Simulation};
+
+const STEPS: u64 = 6000;
+const CHECK_EVERY: u64 = 250;
+
+/// 150 polydisperse spheres thrown about in a closed box under gravity, with
+/// the paper's full law (`ContactLaw::default()`: NRD, EPSD rolling, SSR,
+/// twisting) and all friction coefficients nonzero, so that every history
+/// field (s, b, vb_prev, ab_prev, twist, ...) matters.
+fn frictional_run(skin: f64, reorder_interval: u64) -> Simulation {
+    let (lo, hi) = (DVec3::ZERO, DVec3::new(0.05, 0.05, 0.15));
+    let mut p = lattice_pack(150, lo, hi, 0.0121, 0.004, 0.006, 0.3, 3);
+    for v in &mut p.v {
+        v.z -= 0.5; // thrown down: a dense, long-lived contact network forms early
+    }
+    let mut pp = PairCoeffs::hooke(1.0e4, 4.0e3, 0.3);
+    pp.mu_s = 0.5;
+    pp.mu_r = 0.1;
+    pp.mu_t = 0.1;
+    pp.eta_r = 0.5;
+    let mut wp = pp;
+    wp.mu_s = 0.4;
+    wp.mu_r = 0.05;
+    wp.mu_t = 0.05;
+    let params = SimParams {
+        dt: 1e-5,
+        gravity: DVec3::new(0.0, 0.0, -G),
+        skin,
+        reorder_interval,
+    };
+    Simulation::new(
+        params,
+        ContactLaw::default(),
+        pp,
+        wp,
+        p,
+        box_walls(lo, hi, true),
+    )
+}
+
+/// (a) skin 2e-5 m (lists rebuilt every few steps), cell-order re-ordering
+/// every 7 steps (`reorder_interval`) and an explicit random permutation
+/// every 13 steps (`apply_order`), against (b) a 1 m skin with a single
+/// build and no re-ordering. Positions, velocities and angular velocities
+/// must agree bit-for-bit, by particle id, at every check. Tolerance: zero.
+#[test]
+fn rebuilds_and_reordering_do_not_change_trajectory() {
+    let mut a = frictional_run(2e-5, 7);
+    let mut b = frictional_run(1.0, 0);
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut contact_steps = 0u64;
+    for step in 1..=STEPS {
+        a.step();
+        b.step();
+        if step % 13 == 0 {
+            let mut order: Vec<usize> = (0..a.particles.len()).collect();
+            order.shuffle(&mut rng);
+            a.apply_order(&order);
+        }
+        if b.contacts > 0 {
+            contact_steps += 1;
+        }
+        if step % CHECK_EVERY == 0 || step == STEPS {
+            assert_eq!(
+                a.contacts, b.contacts,
+                "contact counts differ at step {step}"
+            );
+            if let Some(msg) = first_mismatch(&state_bits(&a), &state_bits(&b)) {
+                panic!("trajectories diverge by step {step}: {msg}");
+            }
+        }
+    }
+    println!(
+        "history: builds (a) {} vs (b) {}, final contacts {}, steps with contacts {contact_steps}",
+        a.nl.builds, b.nl.builds, b.contacts
+    );
+    assert_eq!(b.nl.builds, 1, "the large skin must never rebuild");
+    assert!(a.nl.builds > 1000, "only {} rebuilds in (a)", a.nl.builds);
+    assert!(
+        b.contacts > 100,
+        "too few contacts ({}) to test histories",
+        b.contacts
+    );
+}
