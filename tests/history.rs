@@ -13,7 +13,7 @@ use scree::contact::{ContactLaw, PairCoeffs};
 use scree::sim::{SimParams, Simulation};
 
 const STEPS: u64 = 6000;
-const CHECK_EVERY: u64 = 250;
+const CHECK_EVERY: u64 = 50;
 
 /// 150 polydisperse spheres thrown about in a closed box under gravity, with
 /// the paper's full law (`ContactLaw::default()`: NRD, EPSD rolling, SSR,
