@@ -1,6 +1,27 @@
+//! scree: a soft-sphere discrete element method (DEM) simulator.
+//!
+//! The crate follows the stages of a time step; each module touches only
+//! its own stage:
+//!
+//! - [`state`]: particles as a structure of arrays, addressed by global id;
+//! - [`insert`]: placing particles in regions from size distributions;
+//! - [`neighbor`]: cell grid, Verlet lists and the id-keyed contact histories;
+//! - [`contact`]: the contact law (normal, damping, sliding, rolling, twisting)
+//!   as pure functions over plain data;
+//! - [`walls`]: rigid walls with prescribed rotation and removal;
+//! - [`integrate`]: velocity Verlet;
+//! - [`sim`]: the step loop tying them together;
+//! - [`scenario`]: TOML input, overrides and validation;
+//! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
+//! - [`cli`]: the `scree` command line.
+
+pub mod cli;
 pub mod contact;
+pub mod insert;
 pub mod integrate;
 pub mod neighbor;
+pub mod output;
+pub mod scenario;
 pub mod sim;
 pub mod state;
 pub mod walls;
