@@ -470,7 +470,6 @@ fn energy_gain(deg: f64, e: f64) -> f64 {
 /// `integral of 1/2 |s|^2 dk_t`, positive while the spring is loaded and
 /// the contact stiffens. Not a contact-law file this suite owns: see report.
 #[test]
-#[ignore = "Hertz-Mindlin total-displacement tangential spring gains energy (5e-4 at 15 deg, e = 1); sliding.rs, see report"]
 fn oblique_wall_impacts_never_gain_energy() {
     let mut worst = f64::NEG_INFINITY;
     for deg in [

@@ -25,6 +25,9 @@ pub struct History {
     pub wt_prev: f64,
     /// Twisting angular acceleration of the previous step (rad/s^2).
     pub at_prev: f64,
+    /// Tangential stiffness of the previous step (N/m); the Hertz-Mindlin
+    /// spring rescales `s` when it stiffens so that it cannot create energy.
+    pub k_tan_prev: f64,
     /// False until the contact's first evaluation (then the "previous" rates are unset).
     pub started: bool,
 }

@@ -250,6 +250,14 @@ pub fn evaluate(
     let v_c = (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j));
     let v_t = v_c - v_c.dot(n) * n;
     let nu_s = normal::dashpot(law.normal, c.beta, k_tan, g.m_eff);
+    if law.normal == NormalModel::Hertz {
+        // Mindlin: new contact area carries no stress, so a stiffening spring
+        // keeps its force (s scaled by k_old/k_new); a softening one keeps s.
+        if h.started && k_tan > h.k_tan_prev && k_tan > 0.0 {
+            h.s *= h.k_tan_prev / k_tan;
+        }
+        h.k_tan_prev = k_tan;
+    }
     let f_t = sliding::tangential(&mut h.s, n, v_t, k_tan, nu_s, c.mu_s, fn_el, dt);
     force_i += f_t;
     let mut torque_i = g.r_i.cross(f_t);
