@@ -90,16 +90,32 @@ fn check_prints_drum_quantities() {
 
 #[test]
 fn check_json_has_contact_duration() {
-    let o = scree(&["check", "scenarios/drum-60.toml", "--json"]);
-    assert!(o.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    // t_c = pi / (w0 sqrt(1 - beta^2)) for the smallest pair; beta(0.02) = 0.7795
-    let m = 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * v["radius_min"].as_f64().unwrap().powi(3);
+    // smallest pair of the drum: w0 = sqrt(k_n / m*), beta(0.02) = 0.7795, s = sqrt(1 - beta^2)
     let beta = scree::contact::damping::beta_from_restitution(0.02);
-    let tc = std::f64::consts::PI / ((16000.0 / (0.5 * m)).sqrt() * (1.0 - beta * beta).sqrt());
-    let got = v["contact_duration"].as_f64().unwrap();
-    assert!((got / tc - 1.0).abs() < 1e-9, "{got} vs {tc}");
-    assert_eq!(v["particles"].as_u64(), Some(1606));
+    let s = (1.0 - beta * beta).sqrt();
+    for (damping, form) in [("rd", 0), ("nrd", 1)] {
+        let o = scree(&[
+            "check",
+            "scenarios/drum-60.toml",
+            "--json",
+            "--set",
+            &format!("contact.damping={damping}"),
+        ]);
+        assert!(o.status.success());
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["particles"].as_u64(), Some(1606));
+        let m =
+            4500.0 * 4.0 / 3.0 * std::f64::consts::PI * v["radius_min"].as_f64().unwrap().powi(3);
+        let w0 = (16000.0 / (0.5 * m)).sqrt();
+        // RD: pi / (w0 s); NRD: damped approach atan(s/beta)/(w0 s), free return pi/(2 w0)
+        let tc = if form == 0 {
+            std::f64::consts::PI / (w0 * s)
+        } else {
+            (s / beta).atan() / (w0 * s) + std::f64::consts::PI / (2.0 * w0)
+        };
+        let got = v["contact_duration"].as_f64().unwrap();
+        assert!((got / tc - 1.0).abs() < 1e-9, "{damping}: {got} vs {tc}");
+    }
 }
 
 #[test]

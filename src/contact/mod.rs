@@ -241,13 +241,15 @@ pub fn evaluate(
     let n = g.n;
     // normal: elastic (eq. 2) + damping (eqs. 26-27)
     let (fn_el, k_n, k_tan) = normal::elastic(law.normal, c, g.overlap, g.r_eff);
-    let v_n = (g.v_i - g.v_j).dot(n);
+    // contact-point relative velocity: its normal part is the approach speed
+    // (for a pair, (v_i - v_j) . n; a wall's rotation can add to it)
+    let v_c = (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j));
+    let v_n = v_c.dot(n);
     let nu_n = normal::dashpot(law.normal, c.beta, k_n, g.m_eff);
     let f_norm = fn_el + damping::normal_damping(law.damping, nu_n, v_n);
     let mut force_i = -f_norm * n;
 
-    // sliding (eq. 1): contact-point relative velocity, tangential part
-    let v_c = (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j));
+    // sliding (eq. 1): tangential part of the contact-point velocity
     let v_t = v_c - v_c.dot(n) * n;
     let nu_s = normal::dashpot(law.normal, c.beta, k_tan, g.m_eff);
     if law.normal == NormalModel::Hertz {

@@ -47,10 +47,13 @@ pub fn rolling_torques(
             let t = -limit / mag * w_rel;
             (t, -t)
         }
-        // eq. 7: F_b = -mu_v R_r |F_n| V_b
+        // eq. 7 is a torque: |T_i| = mu_v R_r |F_n| |V_b| (mu_v in s/m), applied
+        // through the pseudo-force F_b = -mu_v (R_r / lever) |F_n| V_b so that the
+        // partner rule still gives j its torque
         Rolling::Viscous => {
             let vb = bending_velocity(bend, g.w_i, g.r_i, g.w_j, g.r_j, n, g.r_roll);
-            let f_b = -p.mu_v * g.r_roll * fn_el * vb;
+            let arm = lever(bend, g.radius_i, g.r_roll);
+            let f_b = -p.mu_v * (g.r_roll / arm) * fn_el * vb;
             bending_torques(bend, f_b, g.r_i, g.r_j, n, g.r_roll)
         }
         // eqs. 9-16
@@ -141,7 +144,8 @@ mod tests {
         assert_eq!(ti, DVec3::ZERO, "|w_rel| = 5.7e-4 < 1e-3: off");
     }
 
-    /// Viscous (eq. 7): `F_b = -mu_v R_r |F_n| V_b`, torques by the partner rule.
+    /// Viscous (eq. 7, a torque): `|T_i| = mu_v R_r |F_n| |V_b|`, via
+    /// `F_b = -mu_v (R_r/R_i) |F_n| V_b` and the partner rule.
     /// SSR on a gear-like pair (`V_b = 2 R w0 y`): `T_i = R x x F_b`.
     #[test]
     fn viscous_torque() {
@@ -156,8 +160,10 @@ mod tests {
             &mut History::default(),
             1e-5,
         );
-        let fb = -2.0 * 0.005 * 2.0 * (2.0 * 0.01 * w0) * DVec3::Y;
+        let fb = -2.0 * (0.005 / 0.01) * 2.0 * (2.0 * 0.01 * w0) * DVec3::Y;
         let want = (0.01 * DVec3::X).cross(fb);
+        // eq. 7 in N m: mu_v R_r |F_n| |V_b|
+        assert!((ti.length() - 2.0 * 0.005 * 2.0 * (2.0 * 0.01 * w0)).abs() < 1e-15);
         assert!((ti - want).length() < 1e-15 && (tj + want).length() < 1e-15);
         assert!(ti.z < 0.0, "opposes w_i");
     }

@@ -29,8 +29,9 @@ pub struct Derived {
     pub radius_min: f64,
     pub radius_max: f64,
     pub radius_mean: f64,
-    /// Normal contact duration (s) of the two smallest particles:
-    /// Hooke `pi / (w0 sqrt(1 - beta^2))`, `w0 = sqrt(k_n / m*)`; Hertz
+    /// Normal contact duration (s) of the two smallest particles, Hooke
+    /// `w0 = sqrt(k_n / m*)`, `s = sqrt(1 - beta^2)`: RD `pi / (w0 s)`; NRD
+    /// `atan(s/beta)/(w0 s) + pi/(2 w0)` (damped approach, free return); Hertz
     /// `2.868 (m*^2 / (R* E*^2 v))^(1/5)` at `run.reference_speed`.
     pub contact_duration: f64,
     /// Shortest spring half-period (s) that limits dt: the undamped normal
@@ -68,7 +69,15 @@ pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_spee
             } else {
                 f64::INFINITY
             };
-            (t0 / (1.0 - beta * beta).sqrt(), t0.min(ts))
+            let s = (1.0 - beta * beta).sqrt();
+            let w0 = PI / t0;
+            let duration = match setup.law.damping {
+                // damped half-period
+                crate::contact::Damping::Rd => PI / (w0 * s),
+                // damped loading to the turning point, undamped return
+                crate::contact::Damping::Nrd => (s / beta).atan() / (w0 * s) + PI / (2.0 * w0),
+            };
+            (duration, t0.min(ts))
         }
         NormalModel::Hertz => {
             let es = setup.pp.e_star.max(setup.wp.e_star);
