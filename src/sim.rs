@@ -6,7 +6,7 @@
 //! pair contributions in the order of its partners' global ids, then its wall
 //! contacts in surface order, then gravity.
 
-use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs};
+use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairTable};
 use crate::integrate;
 use crate::neighbor::{CellGrid, NeighborList, WallCandidate};
 use crate::state::Particles;
@@ -148,12 +148,92 @@ impl Simulation {
     }
 
     /// Evaluates all contact forces and torques at the current state.
+    ///
+    /// On one thread the pairs are evaluated and scattered in key order; on
+    /// several, evaluated in parallel into per-pair slots and gathered per
+    /// particle in partner-id order. Key order visits each particle's
+    /// partners in ascending id (all lower ids, as first body, come before
+    /// its own row), so both paths add the same numbers in the same order:
+    /// the result has the same bits on any thread count.
     pub fn compute_forces(&mut self) {
-        let dt = self.params.dt;
-        let law = self.law;
-        let pp = self.pp;
-        let wp = self.wp;
-        let gravity = self.params.gravity;
+        let tp = PairTable::new(&self.pp);
+        let tw = PairTable::new(&self.wp);
+        let (contacts, ratio) = if rayon::current_num_threads() == 1 {
+            self.forces_serial(&tp, &tw)
+        } else {
+            self.forces_parallel(&tp, &tw)
+        };
+        self.contacts = contacts;
+        self.max_overlap_ratio = ratio;
+        for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
+            *fw = DVec3::ZERO;
+            *tw = DVec3::ZERO;
+        }
+        for c in self.nl.walls.iter().filter(|c| c.touching) {
+            let wall = self.walls.surfaces[c.surface as usize].wall as usize;
+            self.wall_force[wall] += c.force;
+            self.wall_torque[wall] += c.torque;
+        }
+    }
+
+    fn forces_serial(&mut self, tp: &PairTable, tw: &PairTable) -> (usize, f64) {
+        let (law, dt, gravity) = (self.law, self.params.dt, self.params.gravity);
+        let p = &mut self.particles;
+        let nl = &mut self.nl;
+        p.f.fill(DVec3::ZERO);
+        p.t.fill(DVec3::ZERO);
+        p.coordination.fill(0);
+        let mut contacts = 0usize;
+        let mut ratio = 0.0f64;
+        for (pr, h) in nl.pairs.iter().zip(nl.hist.iter_mut()) {
+            let (a, b) = (pr[0] as usize, pr[1] as usize);
+            if let Some((o, r)) = pair_contact(
+                law, tp, &p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia, a, b, h, dt,
+            ) {
+                p.f[a] += o.force_i;
+                p.t[a] += o.torque_i;
+                p.f[b] -= o.force_i;
+                p.t[b] += o.torque_j;
+                p.coordination[a] += 1;
+                p.coordination[b] += 1;
+                contacts += 1;
+                ratio = ratio.max(r);
+            }
+        }
+        let mut cands = nl.walls.iter_mut().peekable();
+        for k in 0..p.len() {
+            let (mut fk, mut tk) = (p.f[k], p.t[k]);
+            let mut ck = p.coordination[k];
+            while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
+                if let Some(r) = wall_contact(
+                    law,
+                    tw,
+                    &self.walls,
+                    p.x[k],
+                    p.v[k],
+                    p.w[k],
+                    p.radius[k],
+                    p.mass[k],
+                    p.inertia[k],
+                    c,
+                    &mut fk,
+                    &mut tk,
+                    dt,
+                ) {
+                    ck += 1;
+                    contacts += 1;
+                    ratio = ratio.max(r);
+                }
+            }
+            p.f[k] = fk + gravity * p.mass[k];
+            p.t[k] = tk;
+            p.coordination[k] = ck;
+        }
+        (contacts, ratio)
+    }
+
+    fn forces_parallel(&mut self, tp: &PairTable, tw: &PairTable) -> (usize, f64) {
+        let (law, dt, gravity) = (self.law, self.params.dt, self.params.gravity);
         let p = &mut self.particles;
         let nl = &mut self.nl;
         let n = p.len();
@@ -169,30 +249,18 @@ impl Simulation {
                 .with_min_len(CHUNK)
                 .for_each(|((pr, h), out)| {
                     let (a, b) = (pr[0] as usize, pr[1] as usize);
-                    let d = x[b] - x[a];
-                    let reach = r[a] + r[b];
-                    let dist2 = d.length_squared();
-                    if dist2 >= reach * reach {
-                        *h = History::default();
-                        out.touching = false;
-                        return;
+                    match pair_contact(law, tp, x, v, w, r, m, inertia, a, b, h, dt) {
+                        Some((o, ratio)) => {
+                            *out = PairOut {
+                                f: o.force_i,
+                                ti: o.torque_i,
+                                tj: o.torque_j,
+                                ratio,
+                                touching: true,
+                            }
+                        }
+                        None => out.touching = false,
                     }
-                    let dist = dist2.sqrt();
-                    let overlap = reach - dist;
-                    let g = Geometry::particles(
-                        d / dist,
-                        overlap,
-                        (r[a], m[a], inertia[a], v[a], w[a]),
-                        (r[b], m[b], inertia[b], v[b], w[b]),
-                    );
-                    let o = contact::evaluate(law, &pp, &g, h, dt);
-                    *out = PairOut {
-                        f: o.force_i,
-                        ti: o.torque_i,
-                        tj: o.torque_j,
-                        ratio: overlap / r[a].min(r[b]),
-                        touching: true,
-                    };
                 });
         }
 
@@ -233,7 +301,7 @@ impl Simulation {
                 let base = chunk * CHUNK;
                 let mut contacts = 0usize;
                 let mut ratio = 0.0f64;
-                let mut wc_iter = wc.iter_mut().peekable();
+                let mut cands = wc.iter_mut().peekable();
                 for (off, ((fk, tk), ck)) in fs
                     .iter_mut()
                     .zip(ts.iter_mut())
@@ -260,47 +328,15 @@ impl Simulation {
                             tsum += o.tj;
                         }
                     }
-                    while let Some(c) = wc_iter.next_if(|c| c.particle as usize == k) {
-                        let surf = &walls.surfaces[c.surface as usize];
-                        let hit = if surf.active {
-                            surf.shape.hit(x[k], radius[k], 0.0)
-                        } else {
-                            None
-                        };
-                        let Some(hit) = hit else {
-                            c.hist = History::default();
-                            c.touching = false;
-                            continue;
-                        };
-                        let wall = &walls.walls[surf.wall as usize];
-                        let omega = walls.omega[surf.wall as usize];
-                        let r_j = hit.p - wall.lever_origin(hit.p);
-                        let g = Geometry::wall(
-                            hit.n,
-                            hit.overlap,
-                            radius[k],
-                            mass[k],
-                            inertia[k],
-                            v[k],
-                            w[k],
-                            r_j,
-                            omega,
-                        );
-                        let o = contact::evaluate(law, &wp, &g, &mut c.hist, dt);
-                        fsum += o.force_i;
-                        tsum += o.torque_i;
-                        coord += 1;
-                        contacts += 1;
-                        ratio = ratio.max(hit.overlap / radius[k]);
-                        // torque on the wall about its reference point: the contact force at p
-                        // plus the pseudo-torques (rolling, twisting) the law puts on body j
-                        let origin = wall
-                            .rotation
-                            .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
-                        let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
-                        c.touching = true;
-                        c.force = -o.force_i;
-                        c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+                    while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
+                        if let Some(r) = wall_contact(
+                            law, tw, walls, x[k], v[k], w[k], radius[k], mass[k], inertia[k], c,
+                            &mut fsum, &mut tsum, dt,
+                        ) {
+                            coord += 1;
+                            contacts += 1;
+                            ratio = ratio.max(r);
+                        }
                     }
                     *fk = fsum + gravity * mass[k];
                     *tk = tsum;
@@ -309,17 +345,10 @@ impl Simulation {
                 (contacts, ratio)
             })
             .collect();
-        self.contacts = stats.iter().map(|s| s.0).sum();
-        self.max_overlap_ratio = stats.iter().map(|s| s.1).fold(0.0, f64::max);
-        for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
-            *fw = DVec3::ZERO;
-            *tw = DVec3::ZERO;
-        }
-        for c in nl.walls.iter().filter(|c| c.touching) {
-            let wall = self.walls.surfaces[c.surface as usize].wall as usize;
-            self.wall_force[wall] += c.force;
-            self.wall_torque[wall] += c.torque;
-        }
+        (
+            stats.iter().map(|s| s.0).sum(),
+            stats.iter().map(|s| s.1).fold(0.0, f64::max),
+        )
     }
 
     /// Elastic energy stored in the normal and tangential springs (J), for
@@ -354,4 +383,123 @@ impl Simulation {
         }
         e
     }
+
+    /// Bytes held by the particle arrays, lists, histories and buffers.
+    pub fn state_bytes(&self) -> usize {
+        fn b<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        let p = &self.particles;
+        let nl = &self.nl;
+        b(&p.id)
+            + b(&p.x)
+            + b(&p.v)
+            + b(&p.w)
+            + b(&p.f)
+            + b(&p.t)
+            + b(&p.radius)
+            + b(&p.mass)
+            + b(&p.inertia)
+            + b(&p.coordination)
+            + b(&nl.pairs)
+            + b(&nl.keys)
+            + b(&nl.hist)
+            + b(&nl.inc_start)
+            + b(&nl.incident)
+            + b(&nl.walls)
+            + b(&nl.wall_start)
+            + b(&self.pair_out)
+            + 2 * p.len() * std::mem::size_of::<DVec3>()
+    }
+}
+
+/// Evaluates pair (`a`, `b`) if it is in contact: the law's output and
+/// overlap / smaller radius. A pair out of contact forgets its history.
+#[inline(always)]
+fn pair_contact(
+    law: ContactLaw,
+    tp: &PairTable,
+    x: &[DVec3],
+    v: &[DVec3],
+    w: &[DVec3],
+    r: &[f64],
+    m: &[f64],
+    inertia: &[f64],
+    a: usize,
+    b: usize,
+    h: &mut History,
+    dt: f64,
+) -> Option<(contact::ContactOut, f64)> {
+    let d = x[b] - x[a];
+    let reach = r[a] + r[b];
+    let dist2 = d.length_squared();
+    if dist2 >= reach * reach {
+        if h.started {
+            *h = History::default();
+        }
+        return None;
+    }
+    let dist = dist2.sqrt();
+    let overlap = reach - dist;
+    let g = Geometry::particles(
+        d / dist,
+        overlap,
+        (r[a], m[a], inertia[a], v[a], w[a]),
+        (r[b], m[b], inertia[b], v[b], w[b]),
+    );
+    Some((
+        contact::evaluate_with::<true>(law, tp, &g, h, dt),
+        overlap / r[a].min(r[b]),
+    ))
+}
+
+/// Evaluates one wall candidate of a particle, adding its force and torque
+/// to `fsum`, `tsum` and recording the wall's load; returns overlap / radius
+/// when in contact.
+#[inline(always)]
+fn wall_contact(
+    law: ContactLaw,
+    tw: &PairTable,
+    walls: &WallSet,
+    x: DVec3,
+    v: DVec3,
+    w: DVec3,
+    radius: f64,
+    mass: f64,
+    inertia: f64,
+    c: &mut WallCandidate,
+    fsum: &mut DVec3,
+    tsum: &mut DVec3,
+    dt: f64,
+) -> Option<f64> {
+    let surf = &walls.surfaces[c.surface as usize];
+    let hit = if surf.active {
+        surf.shape.hit(x, radius, 0.0)
+    } else {
+        None
+    };
+    let Some(hit) = hit else {
+        if c.hist.started {
+            c.hist = History::default();
+        }
+        c.touching = false;
+        return None;
+    };
+    let wall = &walls.walls[surf.wall as usize];
+    let omega = walls.omega[surf.wall as usize];
+    let r_j = hit.p - wall.lever_origin(hit.p);
+    let g = Geometry::wall(hit.n, hit.overlap, radius, mass, inertia, v, w, r_j, omega);
+    let o = contact::evaluate_with::<false>(law, tw, &g, &mut c.hist, dt);
+    *fsum += o.force_i;
+    *tsum += o.torque_i;
+    // torque on the wall about its reference point: the contact force at p
+    // plus the pseudo-torques (rolling, twisting) the law puts on body j
+    let origin = wall
+        .rotation
+        .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
+    let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
+    c.touching = true;
+    c.force = -o.force_i;
+    c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+    Some(hit.overlap / radius)
 }

@@ -1,5 +1,6 @@
 //! The `scree` command line: one file per subcommand.
 
+pub mod bench;
 pub mod check;
 pub mod run;
 
@@ -21,6 +22,24 @@ pub enum Command {
     Run(RunArgs),
     /// Validate a scenario and print derived quantities (particles, contact duration, dt margin, drum speeds).
     Check(CheckArgs),
+    /// Time fixed benchmark cases (bench/*.toml) for 1 and N threads: particle-steps/s and more.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Case to run (repeatable): drum, long-drum. Default: all.
+    #[arg(long)]
+    pub case: Vec<String>,
+    /// Thread counts to time, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub threads: Vec<usize>,
+    /// Timed steps per case (default: the case's own).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Print a JSON list of rows instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options shared by the commands that read a scenario.
@@ -66,6 +85,7 @@ pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Check(a) => check_cmd(&a),
+        Command::Bench(a) => bench::bench(&a),
     }
 }
 

@@ -152,6 +152,8 @@ pub struct Geometry {
     pub r_eff: f64,
     /// Radius of i (m).
     pub radius_i: f64,
+    /// Radius of j (m); 0 for a wall.
+    pub radius_j: f64,
 }
 
 impl Geometry {
@@ -179,6 +181,7 @@ impl Geometry {
             r_roll,
             r_eff: r_roll,
             radius_i: r_a,
+            radius_j: r_b,
         }
     }
 
@@ -211,6 +214,7 @@ impl Geometry {
             r_roll: radius,
             r_eff: radius,
             radius_i: radius,
+            radius_j: 0.0,
         }
     }
 }
@@ -228,6 +232,34 @@ pub struct ContactOut {
     pub fn_elastic: f64,
 }
 
+/// Constants of one pair kind that the kernel would otherwise recompute per
+/// contact: for the linear law every dashpot is `a sqrt(m)` with `a` fixed,
+/// so a contact costs two square roots (`m*`, `I_t*`) instead of four.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairTable {
+    pub c: PairCoeffs,
+    /// `2 beta sqrt(k_n)`, `2 beta sqrt(k_s)` (Hooke).
+    a_n: f64,
+    a_s: f64,
+    /// `2 eta_r sqrt(1.4 k_r)` (Hooke): `nu_r = a_r sqrt(m*)` since `m_r* = 1.4 m*`.
+    a_r: f64,
+    /// `2 eta_r sqrt(k_t)`, or `2 eta_r sqrt(k_s)` to be multiplied by `R_r` when `k_t` is the default.
+    a_t: f64,
+}
+
+impl PairTable {
+    pub fn new(c: &PairCoeffs) -> Self {
+        let kr = c.kr.unwrap_or(c.ks);
+        PairTable {
+            c: *c,
+            a_n: 2.0 * c.beta * c.kn.sqrt(),
+            a_s: 2.0 * c.beta * c.ks.sqrt(),
+            a_r: 2.0 * c.eta_r * (1.4 * kr).sqrt(),
+            a_t: 2.0 * c.eta_r * c.kt.unwrap_or(c.ks).sqrt(),
+        }
+    }
+}
+
 /// Evaluates the full contact law for one contact in overlap and advances
 /// its history by one step of `dt` (s).
 #[inline]
@@ -238,20 +270,71 @@ pub fn evaluate(
     h: &mut History,
     dt: f64,
 ) -> ContactOut {
+    evaluate_with::<false>(law, &PairTable::new(c), g, h, dt)
+}
+
+/// [`evaluate`] with the pair kind's constants derived once. `PAIR` selects
+/// the particle-pair specialisation, valid when `r_i = R_i n` and
+/// `r_j = -R_j n` (as [`Geometry::particles`] builds them): every `w x r`
+/// and `r x F` then collapses to one cross product with n. Walls use
+/// `PAIR = false`, the general form.
+#[inline(always)]
+pub fn evaluate_with<const PAIR: bool>(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &Geometry,
+    h: &mut History,
+    dt: f64,
+) -> ContactOut {
+    let c = &t.c;
     let n = g.n;
     // normal: elastic (eq. 2) + damping (eqs. 26-27)
     let (fn_el, k_n, k_tan) = normal::elastic(law.normal, c, g.overlap, g.r_eff);
+    // dashpots (eqs. 3, 12, 20)
+    let (nu_n, nu_s, nu_r, nu_t, k_r, k_t) = match law.normal {
+        NormalModel::Hooke => {
+            let sm = g.m_eff.sqrt();
+            let k_t = c.kt.unwrap_or(c.ks * g.r_roll * g.r_roll);
+            let nu_t = if c.kt.is_some() {
+                t.a_t
+            } else {
+                t.a_t * g.r_roll
+            } * g.i_twist.sqrt();
+            (
+                t.a_n * sm,
+                t.a_s * sm,
+                t.a_r * sm,
+                nu_t,
+                c.kr.unwrap_or(c.ks),
+                k_t,
+            )
+        }
+        NormalModel::Hertz => {
+            let k_r = c.kr.unwrap_or(k_tan);
+            let k_t = c.kt.unwrap_or(k_tan * g.r_roll * g.r_roll);
+            (
+                normal::dashpot(law.normal, c.beta, k_n, g.m_eff),
+                normal::dashpot(law.normal, c.beta, k_tan, g.m_eff),
+                2.0 * c.eta_r * (k_r * g.m_roll).sqrt(),
+                2.0 * c.eta_r * (k_t * g.i_twist).sqrt(),
+                k_r,
+                k_t,
+            )
+        }
+    };
     // contact-point relative velocity: its normal part is the approach speed
     // (for a pair, (v_i - v_j) . n; a wall's rotation can add to it)
-    let v_c = (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j));
+    let v_c = if PAIR {
+        g.v_i - g.v_j + (g.radius_i * g.w_i + g.radius_j * g.w_j).cross(n)
+    } else {
+        (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j))
+    };
     let v_n = v_c.dot(n);
-    let nu_n = normal::dashpot(law.normal, c.beta, k_n, g.m_eff);
     let f_norm = fn_el + damping::normal_damping(law.damping, nu_n, v_n);
     let mut force_i = -f_norm * n;
 
     // sliding (eq. 1): tangential part of the contact-point velocity
-    let v_t = v_c - v_c.dot(n) * n;
-    let nu_s = normal::dashpot(law.normal, c.beta, k_tan, g.m_eff);
+    let v_t = v_c - v_n * n;
     if law.normal == NormalModel::Hertz {
         // Mindlin: new contact area carries no stress, so a stiffening spring
         // keeps its force (s scaled by k_old/k_new); a softening one keeps s.
@@ -262,31 +345,34 @@ pub fn evaluate(
     }
     let f_t = sliding::tangential(&mut h.s, n, v_t, k_tan, nu_s, c.mu_s, fn_el, dt);
     force_i += f_t;
-    let mut torque_i = g.r_i.cross(f_t);
-    let mut torque_j = g.r_j.cross(-f_t);
+    let (mut torque_i, mut torque_j) = if PAIR {
+        let q = n.cross(f_t);
+        (g.radius_i * q, g.radius_j * q)
+    } else {
+        (g.r_i.cross(f_t), g.r_j.cross(-f_t))
+    };
 
     // rolling (eqs. 4-16, 24)
     if law.rolling != Rolling::None {
-        let k_r = c.kr.unwrap_or(k_tan);
         let p = rolling::RollingParams {
             mu_r: c.mu_r,
             mu_v: c.mu_v,
             k_r,
-            nu_r: 2.0 * c.eta_r * (k_r * g.m_roll).sqrt(),
+            nu_r,
             cdt_threshold: c.cdt_threshold,
         };
-        let (ti, tj) = rolling::rolling_torques(law.rolling, law.bending, g, &p, fn_el, h, dt);
+        let (ti, tj) =
+            rolling::rolling_torques_of::<PAIR>(law.rolling, law.bending, g, &p, fn_el, h, dt);
         torque_i += ti;
         torque_j += tj;
     }
 
     // twisting (eqs. 17-22)
     if law.twisting {
-        let k_t = c.kt.unwrap_or(k_tan * g.r_roll * g.r_roll);
         let p = twisting::TwistingParams {
             mu_t: c.mu_t,
             k_t,
-            nu_t: 2.0 * c.eta_r * (k_t * g.i_twist).sqrt(),
+            nu_t,
         };
         let t = twisting::twisting_torque(g, &p, fn_el, h, dt);
         torque_i += t;

@@ -1,7 +1,7 @@
 //! Rolling resistance models (eqs. 4-16, 24): direction-constant torque (CDT),
 //! viscous, and the elastic-plastic spring-dashpot (EPSD, the paper's model).
 
-use super::bending::{bending_torques, bending_velocity, lever};
+use super::bending::{lever, torques_of, velocity_of};
 use super::history::{History, rotate_into_plane, taylor_increment};
 use super::{Bending, Geometry, Rolling};
 use glam::DVec3;
@@ -21,9 +21,28 @@ pub struct RollingParams {
     pub cdt_threshold: f64,
 }
 
+#[inline(always)]
+fn project(v: DVec3, n: DVec3) -> DVec3 {
+    v - v.dot(n) * n
+}
+
 /// Rolling torques `(T_i, T_j)` (N m) for elastic normal force `fn_el` (N).
 #[inline]
 pub fn rolling_torques(
+    model: Rolling,
+    bend: Bending,
+    g: &Geometry,
+    p: &RollingParams,
+    fn_el: f64,
+    h: &mut History,
+    dt: f64,
+) -> (DVec3, DVec3) {
+    rolling_torques_of::<false>(model, bend, g, p, fn_el, h, dt)
+}
+
+/// [`rolling_torques`], specialised for particle pairs when `PAIR`.
+#[inline(always)]
+pub fn rolling_torques_of<const PAIR: bool>(
     model: Rolling,
     bend: Bending,
     g: &Geometry,
@@ -51,36 +70,33 @@ pub fn rolling_torques(
         // through the pseudo-force F_b = -mu_v (R_r / lever) |F_n| V_b so that the
         // partner rule still gives j its torque
         Rolling::Viscous => {
-            let vb = bending_velocity(bend, g.w_i, g.r_i, g.w_j, g.r_j, n, g.r_roll);
+            let vb = velocity_of::<PAIR>(bend, g);
             let arm = lever(bend, g.radius_i, g.r_roll);
             let f_b = -p.mu_v * (g.r_roll / arm) * fn_el * vb;
-            bending_torques(bend, f_b, g.r_i, g.r_j, n, g.r_roll)
+            torques_of::<PAIR>(bend, f_b, g)
         }
         // eqs. 9-16
         Rolling::Epsd => {
-            let vb = bending_velocity(bend, g.w_i, g.r_i, g.w_j, g.r_j, n, g.r_roll);
+            let vb = velocity_of::<PAIR>(bend, g);
             if !h.started {
                 h.vb_prev = vb;
                 h.ab_prev = DVec3::ZERO;
             }
-            let (inc, acc) = taylor_increment(
-                vb,
-                rotate_into_plane(h.vb_prev, n),
-                rotate_into_plane(h.ab_prev, n),
-                dt,
-            );
+            // the previous rates only enter differences: projecting them onto the
+            // tangent plane is enough (b itself is rotated, keeping its length)
+            let (inc, acc) = taylor_increment(vb, project(h.vb_prev, n), project(h.ab_prev, n), dt);
             h.b = rotate_into_plane(h.b, n) + inc; // eq. 11
             h.vb_prev = vb;
             h.ab_prev = acc;
             let mut f_b = -(p.k_r * h.b + p.nu_r * vb); // eqs. 9, 12
             // eqs. 13, 16: the limit is a torque, |r_i x F_b| <= mu_r R_r |F_n|
             let arm = lever(bend, g.radius_i, g.r_roll);
-            let mag = f_b.length();
-            if mag * arm > limit {
-                f_b *= limit / (arm * mag);
+            let mag2 = f_b.length_squared();
+            if mag2 * arm * arm > limit * limit {
+                f_b *= limit / (arm * mag2.sqrt());
                 h.b = -f_b / p.k_r;
             }
-            bending_torques(bend, f_b, g.r_i, g.r_j, n, g.r_roll)
+            torques_of::<PAIR>(bend, f_b, g)
         }
     }
 }

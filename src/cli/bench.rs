@@ -1,0 +1,281 @@
+//! `scree bench`: whole-run throughput on fixed cases, for 1 and N threads.
+//!
+//! Each case is a scenario file in `bench/`. The bench prepares the case's
+//! starting state once (fill, settle, start turning), then times a fixed
+//! number of steps from a clone of it under each thread count, so every
+//! thread count measures the same physics.
+
+use crate::scenario::Loaded;
+use crate::sim::Simulation;
+use glam::DVec3;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// One benchmark case.
+pub struct Case {
+    pub name: &'static str,
+    pub file: &'static str,
+    /// Simulated time (s) the preparation runs to before timing starts.
+    pub prepare_until: f64,
+    /// Copies of the prepared bed along the drum axis (the long drum).
+    pub copies: usize,
+    pub default_steps: u64,
+}
+
+pub const CASES: &[Case] = &[
+    Case {
+        name: "drum",
+        file: "bench/drum.toml",
+        prepare_until: 0.6,
+        copies: 1,
+        default_steps: 5000,
+    },
+    Case {
+        name: "long-drum",
+        file: "bench/drum.toml",
+        prepare_until: 0.6,
+        copies: 30,
+        default_steps: 500,
+    },
+];
+
+/// One measured row.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    pub case: String,
+    pub threads: usize,
+    pub particles: usize,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub particle_steps_per_second: f64,
+    /// CPU seconds of all threads in the timed window.
+    pub cpu_seconds: f64,
+    /// Particle-steps per CPU-second per thread: what a quiet machine would give.
+    pub particle_steps_per_cpu_second: f64,
+    /// Wall time per contact evaluated (pairs and walls in contact), ns.
+    pub ns_per_contact: f64,
+    pub contacts_mean: f64,
+    pub rebuilds_per_1000_steps: f64,
+    pub peak_rss_bytes: u64,
+    /// State bytes per particle (particle arrays + its share of lists and histories).
+    pub bytes_per_particle: f64,
+}
+
+/// CPU time (s) used so far by all threads of this process, from
+/// /proc/self/task/*/schedstat (ns resolution). On a loaded machine it
+/// measures the work better than wall time does.
+pub fn cpu_seconds() -> f64 {
+    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    dir.filter_map(|e| e.ok())
+        .filter_map(|e| std::fs::read_to_string(e.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .sum::<f64>()
+        * 1e-9
+}
+
+/// Peak resident set size of this process (bytes), from /proc.
+pub fn peak_rss_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}
+
+/// Copies the bed of a prepared drum `copies` times along its axis into a
+/// drum `copies` times as long (ids renumbered; histories start afresh).
+fn replicate(sim: &Simulation, copies: usize) -> Simulation {
+    if copies <= 1 {
+        return sim.clone();
+    }
+    let mut walls = sim.walls.walls.clone();
+    let (axis, len) = match walls[0].shapes[0] {
+        crate::walls::Shape::Cylinder(c) => (c.axis, 2.0 * c.half_length),
+        _ => (DVec3::Y, 0.0),
+    };
+    let total = len * copies as f64;
+    let shift0 = -0.5 * (copies as f64 - 1.0) * len;
+    for s in walls[0].shapes.iter_mut() {
+        match s {
+            crate::walls::Shape::Cylinder(c) => c.half_length = 0.5 * total,
+            crate::walls::Shape::Disk(d) => {
+                let side = d.normal.dot(axis).signum();
+                d.center = -side * 0.5 * total * axis;
+            }
+            _ => {}
+        }
+    }
+    let src = &sim.particles;
+    let mut p = crate::state::Particles::default();
+    for c in 0..copies {
+        let off = axis * (shift0 + c as f64 * len);
+        for k in 0..src.len() {
+            let id = p.len() as u32;
+            p.push(
+                id,
+                src.x[k] + off,
+                src.v[k],
+                src.w[k],
+                src.radius[k],
+                src.mass[k],
+                src.inertia[k],
+            );
+        }
+    }
+    let mut out = Simulation::new(
+        sim.params,
+        sim.law,
+        sim.pp,
+        sim.wp,
+        p,
+        crate::walls::WallSet::new(walls),
+    );
+    out.step = sim.step;
+    out.walls.update(out.time());
+    out
+}
+
+/// Prepares a case's starting state.
+pub fn prepare(case: &Case, root: &Path, threads: usize) -> Result<Simulation, String> {
+    let loaded = Loaded::from_file(&root.join(case.file), &[]).map_err(|e| e.to_string())?;
+    let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
+    let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    pool.install(|| {
+        while prep.sim.step < target {
+            prep.sim.step();
+        }
+    });
+    Ok(replicate(&prep.sim, case.copies))
+}
+
+/// Times `steps` steps of a clone of `start` on `threads` threads.
+pub fn measure(
+    case: &str,
+    start: &Simulation,
+    threads: usize,
+    steps: u64,
+) -> Result<BenchRow, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| e.to_string())?;
+    let mut sim = start.clone();
+    // one warm-up step outside the timed window (lists built, pages touched)
+    pool.install(|| sim.step());
+    let builds0 = sim.nl.builds;
+    let mut contacts = 0u64;
+    let t0 = Instant::now();
+    let c0 = cpu_seconds();
+    pool.install(|| {
+        for _ in 0..steps {
+            sim.step();
+            contacts += sim.contacts as u64;
+        }
+    });
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - c0;
+    let n = sim.particles.len();
+    Ok(BenchRow {
+        case: case.to_string(),
+        threads,
+        particles: n,
+        steps,
+        wall_seconds: wall,
+        particle_steps_per_second: n as f64 * steps as f64 / wall,
+        cpu_seconds: cpu,
+        particle_steps_per_cpu_second: n as f64 * steps as f64 / cpu.max(1e-9),
+        ns_per_contact: wall * 1e9 / contacts.max(1) as f64,
+        contacts_mean: contacts as f64 / steps as f64,
+        rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
+        peak_rss_bytes: peak_rss_bytes(),
+        bytes_per_particle: sim.state_bytes() as f64 / n as f64,
+    })
+}
+
+pub fn bench(a: &super::BenchArgs) -> i32 {
+    let names: Vec<&str> = if a.case.is_empty() {
+        CASES.iter().map(|c| c.name).collect()
+    } else {
+        a.case.iter().map(String::as_str).collect()
+    };
+    let mut rows = Vec::new();
+    let max_threads = a.threads.iter().copied().max().unwrap_or(1);
+    for name in names {
+        let Some(case) = CASES.iter().find(|c| c.name == name) else {
+            let all: Vec<&str> = CASES.iter().map(|c| c.name).collect();
+            eprintln!(
+                "error: --case {name}: unknown case; allowed: {}",
+                all.join(", ")
+            );
+            return 2;
+        };
+        if !a.json {
+            eprintln!(
+                "preparing `{}` (from {}, to t = {} s)...",
+                case.name, case.file, case.prepare_until
+            );
+        }
+        let start = match prepare(case, Path::new("."), max_threads) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 1;
+            }
+        };
+        for &t in &a.threads {
+            match measure(case.name, &start, t, a.steps.unwrap_or(case.default_steps)) {
+                Ok(r) => {
+                    if !a.json {
+                        eprintln!(
+                            "  {} threads: {:.3e} particle-steps/s",
+                            t, r.particle_steps_per_second
+                        );
+                    }
+                    rows.push(r)
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return 1;
+                }
+            }
+        }
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).unwrap_or_default()
+        );
+    } else {
+        println!(
+            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | rebuilds/1000 steps | peak RSS (MB) | bytes/particle |"
+        );
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        for r in &rows {
+            println!(
+                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.1} | {:.1} | {:.0} |",
+                r.case,
+                r.threads,
+                r.particles,
+                r.steps,
+                r.particle_steps_per_second,
+                r.particle_steps_per_cpu_second,
+                r.ns_per_contact,
+                r.contacts_mean,
+                r.rebuilds_per_1000_steps,
+                r.peak_rss_bytes as f64 / 1e6,
+                r.bytes_per_particle
+            );
+        }
+    }
+    0
+}
