@@ -66,6 +66,39 @@ pub fn lever(mode: Bending, radius_i: f64, r_roll: f64) -> f64 {
     }
 }
 
+/// [`bending_velocity`] from a contact's geometry. For a particle pair
+/// (`PAIR`) the branch vectors lie along n (`r_i = R_i n`, `r_j = -R_j n`), so
+/// each form is one cross product and already tangent.
+#[inline(always)]
+pub fn velocity_of<const PAIR: bool>(mode: Bending, g: &super::Geometry) -> DVec3 {
+    if !PAIR {
+        return bending_velocity(mode, g.w_i, g.r_i, g.w_j, g.r_j, g.n, g.r_roll);
+    }
+    match mode {
+        Bending::Rsr => (g.radius_i * g.w_i + g.radius_j * g.w_j).cross(g.n),
+        Bending::Ssr => (g.radius_i * g.w_i - g.radius_j * g.w_j).cross(g.n),
+        Bending::Objective => g.r_roll * (g.w_i - g.w_j).cross(g.n),
+    }
+}
+
+/// [`bending_torques`] from a contact's geometry (one cross product for a pair).
+#[inline(always)]
+pub fn torques_of<const PAIR: bool>(
+    mode: Bending,
+    f_b: DVec3,
+    g: &super::Geometry,
+) -> (DVec3, DVec3) {
+    if !PAIR {
+        return bending_torques(mode, f_b, g.r_i, g.r_j, g.n, g.r_roll);
+    }
+    let q = g.n.cross(f_b);
+    match mode {
+        Bending::Rsr => (g.radius_i * q, g.radius_j * q),
+        Bending::Ssr => (g.radius_i * q, -g.radius_j * q),
+        Bending::Objective => (g.r_roll * q, -g.r_roll * q),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,38 +138,5 @@ mod tests {
         assert_eq!(lever(Bending::Objective, R, 0.5 * R), 0.5 * R);
         assert_eq!(lever(Bending::Ssr, R, 0.5 * R), R);
         assert_eq!(lever(Bending::Rsr, R, 0.5 * R), R);
-    }
-}
-
-/// [`bending_velocity`] from a contact's geometry. For a particle pair
-/// (`PAIR`) the branch vectors lie along n (`r_i = R_i n`, `r_j = -R_j n`), so
-/// each form is one cross product and already tangent.
-#[inline(always)]
-pub fn velocity_of<const PAIR: bool>(mode: Bending, g: &super::Geometry) -> DVec3 {
-    if !PAIR {
-        return bending_velocity(mode, g.w_i, g.r_i, g.w_j, g.r_j, g.n, g.r_roll);
-    }
-    match mode {
-        Bending::Rsr => (g.radius_i * g.w_i + g.radius_j * g.w_j).cross(g.n),
-        Bending::Ssr => (g.radius_i * g.w_i - g.radius_j * g.w_j).cross(g.n),
-        Bending::Objective => g.r_roll * (g.w_i - g.w_j).cross(g.n),
-    }
-}
-
-/// [`bending_torques`] from a contact's geometry (one cross product for a pair).
-#[inline(always)]
-pub fn torques_of<const PAIR: bool>(
-    mode: Bending,
-    f_b: DVec3,
-    g: &super::Geometry,
-) -> (DVec3, DVec3) {
-    if !PAIR {
-        return bending_torques(mode, f_b, g.r_i, g.r_j, g.n, g.r_roll);
-    }
-    let q = g.n.cross(f_b);
-    match mode {
-        Bending::Rsr => (g.radius_i * q, g.radius_j * q),
-        Bending::Ssr => (g.radius_i * q, -g.radius_j * q),
-        Bending::Objective => (g.r_roll * q, -g.r_roll * q),
     }
 }
