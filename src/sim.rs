@@ -209,12 +209,7 @@ impl Simulation {
                     law,
                     tw,
                     &self.walls,
-                    p.x[k],
-                    p.v[k],
-                    p.w[k],
-                    p.radius[k],
-                    p.mass[k],
-                    p.inertia[k],
+                    (p.x[k], p.v[k], p.w[k], p.radius[k], p.mass[k], p.inertia[k]),
                     c,
                     &mut fk,
                     &mut tk,
@@ -330,8 +325,14 @@ impl Simulation {
                     }
                     while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
                         if let Some(r) = wall_contact(
-                            law, tw, walls, x[k], v[k], w[k], radius[k], mass[k], inertia[k], c,
-                            &mut fsum, &mut tsum, dt,
+                            law,
+                            tw,
+                            walls,
+                            (x[k], v[k], w[k], radius[k], mass[k], inertia[k]),
+                            c,
+                            &mut fsum,
+                            &mut tsum,
+                            dt,
                         ) {
                             coord += 1;
                             contacts += 1;
