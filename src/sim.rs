@@ -6,7 +6,7 @@
 //! pair contributions in the order of its partners' global ids, then its wall
 //! contacts in surface order, then gravity.
 
-use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairTable};
+use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairConst, PairTable};
 use crate::integrate;
 use crate::neighbor::{CellGrid, NeighborList, WallCandidate};
 use crate::state::Particles;
@@ -185,10 +185,10 @@ impl Simulation {
         p.coordination.fill(0);
         let mut contacts = 0usize;
         let mut ratio = 0.0f64;
-        for (pr, h) in nl.pairs.iter().zip(nl.hist.iter_mut()) {
+        for ((pr, pc), h) in nl.pairs.iter().zip(&nl.pconst).zip(nl.hist.iter_mut()) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             if let Some((o, r)) = pair_contact(
-                law, tp, &p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia, a, b, h, dt,
+                law, tp, &p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia, a, b, pc, h, dt,
             ) {
                 p.f[a] += o.force_i;
                 p.t[a] += o.torque_i;
@@ -239,12 +239,13 @@ impl Simulation {
             let (x, v, w, r, m, inertia) = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
             nl.pairs
                 .par_iter()
+                .zip(nl.pconst.par_iter())
                 .zip(nl.hist.par_iter_mut())
                 .zip(self.pair_out.par_iter_mut())
                 .with_min_len(CHUNK)
-                .for_each(|((pr, h), out)| {
+                .for_each(|(((pr, pc), h), out)| {
                     let (a, b) = (pr[0] as usize, pr[1] as usize);
-                    match pair_contact(law, tp, x, v, w, r, m, inertia, a, b, h, dt) {
+                    match pair_contact(law, tp, x, v, w, r, m, inertia, a, b, pc, h, dt) {
                         Some((o, ratio)) => {
                             *out = PairOut {
                                 f: o.force_i,
@@ -428,6 +429,7 @@ fn pair_contact(
     inertia: &[f64],
     a: usize,
     b: usize,
+    pc: &PairConst,
     h: &mut History,
     dt: f64,
 ) -> Option<(contact::ContactOut, f64)> {
@@ -442,11 +444,12 @@ fn pair_contact(
     }
     let dist = dist2.sqrt();
     let overlap = reach - dist;
-    let g = Geometry::particles(
-        d / dist,
+    let g = Geometry::particles_with(
+        d * (1.0 / dist),
         overlap,
         (r[a], m[a], inertia[a], v[a], w[a]),
         (r[b], m[b], inertia[b], v[b], w[b]),
+        pc,
     );
     Some((
         contact::evaluate_with::<true>(law, tp, &g, h, dt),

@@ -56,6 +56,8 @@ pub struct BenchRow {
     /// Wall time per contact evaluated (pairs and walls in contact), ns.
     pub ns_per_contact: f64,
     pub contacts_mean: f64,
+    /// Listed pairs (contacts plus skin candidates), mean over the window.
+    pub pairs_listed_mean: f64,
     pub rebuilds_per_1000_steps: f64,
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
@@ -142,8 +144,13 @@ fn replicate(sim: &Simulation, copies: usize) -> Simulation {
 }
 
 /// Prepares a case's starting state.
-pub fn prepare(case: &Case, root: &Path, threads: usize) -> Result<Simulation, String> {
-    let loaded = Loaded::from_file(&root.join(case.file), &[]).map_err(|e| e.to_string())?;
+pub fn prepare(
+    case: &Case,
+    root: &Path,
+    threads: usize,
+    sets: &[String],
+) -> Result<Simulation, String> {
+    let loaded = Loaded::from_file(&root.join(case.file), sets).map_err(|e| e.to_string())?;
     let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -174,12 +181,14 @@ pub fn measure(
     pool.install(|| sim.step());
     let builds0 = sim.nl.builds;
     let mut contacts = 0u64;
+    let mut listed = 0u64;
     let t0 = Instant::now();
     let c0 = cpu_seconds();
     pool.install(|| {
         for _ in 0..steps {
             sim.step();
             contacts += sim.contacts as u64;
+            listed += sim.nl.pairs.len() as u64;
         }
     });
     let wall = t0.elapsed().as_secs_f64();
@@ -196,6 +205,7 @@ pub fn measure(
         particle_steps_per_cpu_second: n as f64 * steps as f64 / cpu.max(1e-9),
         ns_per_contact: wall * 1e9 / contacts.max(1) as f64,
         contacts_mean: contacts as f64 / steps as f64,
+        pairs_listed_mean: listed as f64 / steps as f64,
         rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
@@ -225,7 +235,7 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 case.name, case.file, case.prepare_until
             );
         }
-        let start = match prepare(case, Path::new("."), max_threads) {
+        let start = match prepare(case, Path::new("."), max_threads, &a.set) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: {e}");

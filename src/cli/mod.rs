@@ -40,6 +40,9 @@ pub struct BenchArgs {
     /// Print a JSON list of rows instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Override a key of the case's scenario, e.g. `--set neighbor.skin=0.001`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Options shared by the commands that read a scenario.

@@ -154,6 +154,36 @@ pub struct Geometry {
     pub radius_i: f64,
     /// Radius of j (m); 0 for a wall.
     pub radius_j: f64,
+    /// `sqrt(m*)`, `sqrt(I_t*)`: every dashpot of the linear law is a constant times one of them.
+    pub sqrt_m_eff: f64,
+    pub sqrt_i_twist: f64,
+}
+
+/// The part of a pair's geometry that depends only on the two particles
+/// (cached per listed pair: it costs three divisions and two square roots).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairConst {
+    pub r_roll: f64,
+    pub m_eff: f64,
+    pub i_twist: f64,
+    pub sqrt_m_eff: f64,
+    pub sqrt_i_twist: f64,
+}
+
+impl PairConst {
+    /// From radius (m), mass (kg) and moment of inertia (kg m^2) of each sphere.
+    #[inline]
+    pub fn new((r_a, m_a, i_a): (f64, f64, f64), (r_b, m_b, i_b): (f64, f64, f64)) -> Self {
+        let m_eff = m_a * m_b / (m_a + m_b);
+        let i_twist = i_a * i_b / (i_a + i_b);
+        PairConst {
+            r_roll: r_a * r_b / (r_a + r_b),
+            m_eff,
+            i_twist,
+            sqrt_m_eff: m_eff.sqrt(),
+            sqrt_i_twist: i_twist.sqrt(),
+        }
+    }
 }
 
 impl Geometry {
@@ -162,10 +192,27 @@ impl Geometry {
     pub fn particles(
         n: DVec3,
         overlap: f64,
-        (r_a, m_a, i_a, v_a, w_a): (f64, f64, f64, DVec3, DVec3),
-        (r_b, m_b, i_b, v_b, w_b): (f64, f64, f64, DVec3, DVec3),
+        a: (f64, f64, f64, DVec3, DVec3),
+        b: (f64, f64, f64, DVec3, DVec3),
     ) -> Self {
-        let r_roll = r_a * r_b / (r_a + r_b);
+        Self::particles_with(
+            n,
+            overlap,
+            a,
+            b,
+            &PairConst::new((a.0, a.1, a.2), (b.0, b.1, b.2)),
+        )
+    }
+
+    /// [`Self::particles`] with the pair's constants given.
+    #[inline]
+    pub fn particles_with(
+        n: DVec3,
+        overlap: f64,
+        (r_a, _, _, v_a, w_a): (f64, f64, f64, DVec3, DVec3),
+        (r_b, _, _, v_b, w_b): (f64, f64, f64, DVec3, DVec3),
+        pc: &PairConst,
+    ) -> Self {
         Geometry {
             n,
             overlap,
@@ -175,13 +222,15 @@ impl Geometry {
             w_i: w_a,
             v_j: v_b,
             w_j: w_b,
-            m_eff: m_a * m_b / (m_a + m_b),
-            m_roll: 1.4 * m_a * m_b / (m_a + m_b),
-            i_twist: i_a * i_b / (i_a + i_b),
-            r_roll,
-            r_eff: r_roll,
+            m_eff: pc.m_eff,
+            m_roll: 1.4 * pc.m_eff,
+            i_twist: pc.i_twist,
+            r_roll: pc.r_roll,
+            r_eff: pc.r_roll,
             radius_i: r_a,
             radius_j: r_b,
+            sqrt_m_eff: pc.sqrt_m_eff,
+            sqrt_i_twist: pc.sqrt_i_twist,
         }
     }
 
@@ -215,6 +264,8 @@ impl Geometry {
             r_eff: radius,
             radius_i: radius,
             radius_j: 0.0,
+            sqrt_m_eff: mass.sqrt(),
+            sqrt_i_twist: inertia.sqrt(),
         }
     }
 }
@@ -293,13 +344,13 @@ pub fn evaluate_with<const PAIR: bool>(
     // dashpots (eqs. 3, 12, 20)
     let (nu_n, nu_s, nu_r, nu_t, k_r, k_t) = match law.normal {
         NormalModel::Hooke => {
-            let sm = g.m_eff.sqrt();
+            let sm = g.sqrt_m_eff;
             let k_t = c.kt.unwrap_or(c.ks * g.r_roll * g.r_roll);
             let nu_t = if c.kt.is_some() {
                 t.a_t
             } else {
                 t.a_t * g.r_roll
-            } * g.i_twist.sqrt();
+            } * g.sqrt_i_twist;
             (
                 t.a_n * sm,
                 t.a_s * sm,

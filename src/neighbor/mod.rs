@@ -5,8 +5,8 @@
 
 pub mod grid;
 
-use crate::contact::History;
 use crate::contact::history::{pair_key, wall_key};
+use crate::contact::{History, PairConst};
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
@@ -43,6 +43,8 @@ pub struct NeighborList {
     pub keys: Vec<u64>,
     /// History of each pair.
     pub hist: Vec<History>,
+    /// Constants of each pair (effective mass, rolling radius, ...).
+    pub pconst: Vec<PairConst>,
     /// For each particle, `inc_start[k]..inc_start[k + 1]` indexes `incident`.
     pub inc_start: Vec<u32>,
     /// Incident pairs of each particle, sorted by the partner's global id:
@@ -131,6 +133,17 @@ impl NeighborList {
             .keys
             .iter()
             .map(|k| old.get(k).copied().unwrap_or_default())
+            .collect();
+        self.pconst = self
+            .pairs
+            .iter()
+            .map(|&[a, b]| {
+                let (a, b) = (a as usize, b as usize);
+                PairConst::new(
+                    (p.radius[a], p.mass[a], p.inertia[a]),
+                    (p.radius[b], p.mass[b], p.inertia[b]),
+                )
+            })
             .collect();
 
         // incidence, sorted by partner id
