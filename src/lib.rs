@@ -13,8 +13,10 @@
 //! - [`sim`]: the step loop tying them together;
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
+//! - [`checkpoint`]: complete run state for `scree resume`;
 //! - [`cli`]: the `scree` command line.
 
+pub mod checkpoint;
 pub mod cli;
 pub mod contact;
 pub mod insert;

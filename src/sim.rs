@@ -355,3 +355,65 @@ impl Simulation {
         e
     }
 }
+
+/// Checkpoint support (kept apart from the step loop above).
+impl Simulation {
+    /// Rebuilds a simulation from saved state without evaluating forces
+    /// (a force evaluation advances the contact histories, so a resume
+    /// must not do one): walls are posed at `step * dt`, the lists are
+    /// built with the given histories (by key), and the last evaluation's
+    /// observables (`f`, `t`, `coordination` in `particles`, `wall_force`,
+    /// `wall_torque`, `contacts`, `max_overlap_ratio`) are taken as saved.
+    #[allow(clippy::too_many_arguments)]
+    pub fn restore(
+        params: SimParams,
+        law: ContactLaw,
+        pp: PairCoeffs,
+        wp: PairCoeffs,
+        particles: Particles,
+        walls: WallSet,
+        step: u64,
+        pair_hist: &std::collections::HashMap<u64, History>,
+        wall_hist: &std::collections::HashMap<u64, History>,
+        last: LastEvaluation,
+    ) -> Self {
+        let mut sim = Simulation {
+            nl: NeighborList::new(params.skin),
+            params,
+            law,
+            pp,
+            wp,
+            particles,
+            walls,
+            step,
+            contacts: last.contacts,
+            max_overlap_ratio: last.max_overlap_ratio,
+            wall_force: last.wall_force,
+            wall_torque: last.wall_torque,
+            pair_out: Vec::new(),
+        };
+        sim.walls.update(sim.time());
+        sim.nl
+            .build_with(&sim.particles, &sim.walls, pair_hist, wall_hist);
+        sim
+    }
+
+    /// The last force evaluation's global observables, for checkpoints.
+    pub fn last_evaluation(&self) -> LastEvaluation {
+        LastEvaluation {
+            contacts: self.contacts,
+            max_overlap_ratio: self.max_overlap_ratio,
+            wall_force: self.wall_force.clone(),
+            wall_torque: self.wall_torque.clone(),
+        }
+    }
+}
+
+/// Global results of the last force evaluation (see [`Simulation::restore`]).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LastEvaluation {
+    pub contacts: usize,
+    pub max_overlap_ratio: f64,
+    pub wall_force: Vec<DVec3>,
+    pub wall_torque: Vec<DVec3>,
+}

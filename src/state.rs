@@ -8,7 +8,7 @@
 use glam::DVec3;
 
 /// All particles of a simulation (solid spheres).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Global id, stable for the life of the particle.
     pub id: Vec<u32>,

@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 /// Everything one contact remembers. Plain `Copy` data (a GPU port mirrors it).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct History {
     /// Tangential spring displacement `s` (m), eq. 1.
     pub s: DVec3,

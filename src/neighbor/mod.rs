@@ -194,4 +194,55 @@ impl NeighborList {
     pub fn invalidate(&mut self) {
         self.x_build.clear();
     }
+
+    /// Builds both lists from scratch with the given histories (by key:
+    /// [`pair_key`] for pairs, [`wall_key`] for wall contacts), as when
+    /// resuming from a checkpoint. Histories whose pair or wall contact is
+    /// not a candidate are dropped, like in [`Self::build`].
+    pub fn build_with(
+        &mut self,
+        p: &Particles,
+        walls: &WallSet,
+        pair_hist: &HashMap<u64, History>,
+        wall_hist: &HashMap<u64, History>,
+    ) {
+        let mut pairs: Vec<(u64, History)> = pair_hist.iter().map(|(k, h)| (*k, *h)).collect();
+        pairs.sort_unstable_by_key(|e| e.0);
+        self.keys = pairs.iter().map(|e| e.0).collect();
+        self.hist = pairs.iter().map(|e| e.1).collect();
+        let mut wk: Vec<(u64, History)> = wall_hist.iter().map(|(k, h)| (*k, *h)).collect();
+        wk.sort_unstable_by_key(|e| e.0);
+        self.walls = wk
+            .iter()
+            .map(|(k, h)| WallCandidate {
+                particle: 0,
+                id: (k >> 32) as u32,
+                surface: *k as u32,
+                hist: *h,
+                touching: false,
+                force: DVec3::ZERO,
+                torque: DVec3::ZERO,
+            })
+            .collect();
+        self.build(p, walls);
+    }
+
+    /// The started histories by key: `(pairs, wall contacts)`, for checkpoints.
+    pub fn histories(&self) -> (Vec<(u64, History)>, Vec<(u64, History)>) {
+        let pairs = self
+            .keys
+            .iter()
+            .zip(&self.hist)
+            .filter(|(_, h)| h.started)
+            .map(|(k, h)| (*k, *h))
+            .collect();
+        let mut w: Vec<(u64, History)> = self
+            .walls
+            .iter()
+            .filter(|c| c.hist.started)
+            .map(|c| (wall_key(c.id, c.surface), c.hist))
+            .collect();
+        w.sort_unstable_by_key(|e| e.0);
+        (pairs, w)
+    }
 }

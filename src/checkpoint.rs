@@ -1,0 +1,507 @@
+//! Checkpoints: the complete state of a run, written atomically, verified
+//! on reading, and used by `scree resume` to continue bit-identically.
+//!
+//! File layout (little-endian), see docs/checkpoints.md:
+//!
+//! ```text
+//! 0   8  magic "SCREECKP"
+//! 8   4  format version (u32)
+//! 12  4  CRC32 of bytes 16.. (meta_len, body_len, meta, body)
+//! 16  4  meta_len (u32)
+//! 20  8  body_len (u64)
+//! 28     meta  (postcard: Meta)
+//!        body  (postcard: Body)
+//! ```
+//!
+//! The meta block is small and read first, so a checkpoint from another
+//! scree version or scenario is named as such even if its body layout
+//! differs. Every length and count is checked against the file size before
+//! anything is allocated from it, and the body is decoded only after its
+//! checksum matched.
+
+use crate::contact::History;
+use crate::sim::{LastEvaluation, Simulation};
+use crate::state::Particles;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The file's first bytes.
+pub const MAGIC: &[u8; 8] = b"SCREECKP";
+/// Version of the layout above and of [`Meta`] / [`Body`].
+pub const FORMAT_VERSION: u32 = 1;
+/// Bytes before the meta block.
+pub const PREFIX: usize = 28;
+/// Largest meta block accepted (bytes).
+const MAX_META: u32 = 1 << 16;
+/// Smallest encoding of one particle in the body (bytes): 5 vectors, 3 floats, 2 varints.
+const MIN_PARTICLE_BYTES: u64 = 5 * 24 + 3 * 8 + 2;
+/// Smallest encoding of one keyed history: 4 vectors, 4 floats, a bool, a varint key.
+const MIN_HISTORY_BYTES: u64 = 4 * 24 + 4 * 8 + 2;
+
+/// What identifies a checkpoint, readable without decoding the body.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Meta {
+    /// scree's version that wrote it.
+    pub scree_version: String,
+    /// FNV-1a 64 of the resolved scenario text ([`scenario_hash`]).
+    pub scenario_hash: u64,
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time (s).
+    pub time: f64,
+    pub particles: u64,
+    pub pair_histories: u64,
+    pub wall_histories: u64,
+}
+
+/// What the output files held when the checkpoint was taken.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct OutputState {
+    /// Data rows in `series.csv`.
+    pub series_rows: u64,
+    /// Time (s) of every frame written, in order (frame k is `frames/*_k.vtu`).
+    pub frame_times: Vec<f64>,
+}
+
+/// The complete state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    /// Particles in storage order, every field.
+    pub particles: Particles,
+    /// Started particle-pair histories by pair key, sorted by key.
+    pub pair_hist: Vec<(u64, History)>,
+    /// Started wall-contact histories by wall key, sorted by key.
+    pub wall_hist: Vec<(u64, History)>,
+    /// Observables of the last force evaluation.
+    pub last: LastEvaluation,
+    pub outputs: OutputState,
+    /// The resolved scenario (TOML) the run was started with.
+    pub scenario: String,
+}
+
+/// A decoded checkpoint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint {
+    pub meta: Meta,
+    pub body: Body,
+}
+
+/// Why a checkpoint cannot be used.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CheckpointError {
+    /// Not a checkpoint, truncated, or its checksum does not match.
+    Damaged(String),
+    /// Written by another format version.
+    Format {
+        found: u32,
+    },
+    /// Written by another scree version.
+    Version {
+        found: String,
+    },
+    /// Written for another scenario; the keys that differ.
+    Scenario {
+        differences: Vec<String>,
+    },
+    Io(String),
+}
+
+impl fmt::Display for CheckpointError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CheckpointError::Damaged(m) => write!(f, "damaged: {m}"),
+            CheckpointError::Format { found } => write!(
+                f,
+                "checkpoint format version {found}; this scree reads version {FORMAT_VERSION}"
+            ),
+            CheckpointError::Version { found } => write!(
+                f,
+                "written by scree {found}; this is scree {} (a resume must use the same version to be exact)",
+                env!("CARGO_PKG_VERSION")
+            ),
+            CheckpointError::Scenario { differences } => write!(
+                f,
+                "written for a different scenario; differing keys: {}",
+                differences.join("; ")
+            ),
+            CheckpointError::Io(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+/// FNV-1a 64-bit hash of a scenario text.
+pub fn scenario_hash(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.as_bytes() {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+impl Checkpoint {
+    /// Captures the simulation's state (no force evaluation, nothing changes).
+    pub fn capture(sim: &Simulation, outputs: OutputState, scenario: &str) -> Self {
+        let (pair_hist, wall_hist) = sim.nl.histories();
+        let meta = Meta {
+            scree_version: env!("CARGO_PKG_VERSION").to_string(),
+            scenario_hash: scenario_hash(scenario),
+            step: sim.step,
+            time: sim.time(),
+            particles: sim.particles.len() as u64,
+            pair_histories: pair_hist.len() as u64,
+            wall_histories: wall_hist.len() as u64,
+        };
+        Checkpoint {
+            meta,
+            body: Body {
+                particles: sim.particles.clone(),
+                pair_hist,
+                wall_hist,
+                last: sim.last_evaluation(),
+                outputs,
+                scenario: scenario.to_string(),
+            },
+        }
+    }
+
+    /// The file's bytes.
+    pub fn encode(&self) -> Vec<u8> {
+        let meta = postcard::to_allocvec(&self.meta).expect("plain data serializes");
+        let body = postcard::to_allocvec(&self.body).expect("plain data serializes");
+        let mut out = Vec::with_capacity(PREFIX + meta.len() + body.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&[0; 4]);
+        out.extend_from_slice(&(meta.len() as u32).to_le_bytes());
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(&meta);
+        out.extend_from_slice(&body);
+        let crc = crc32fast::hash(&out[16..]);
+        out[12..16].copy_from_slice(&crc.to_le_bytes());
+        out
+    }
+
+    /// Decodes and verifies a checkpoint: magic, format version, lengths,
+    /// checksum, counts against the payload size, then the decoded arrays'
+    /// consistency. Never panics; allocates at most about `bytes.len()`.
+    pub fn decode(bytes: &[u8]) -> Result<Self, CheckpointError> {
+        let damaged = |m: &str| Err(CheckpointError::Damaged(m.to_string()));
+        if bytes.len() < PREFIX {
+            return damaged(&format!(
+                "{} bytes, shorter than the {PREFIX}-byte header (truncated?)",
+                bytes.len()
+            ));
+        }
+        if &bytes[..8] != MAGIC {
+            return damaged("not a scree checkpoint (wrong magic bytes)");
+        }
+        let u32_at = |o: usize| u32::from_le_bytes(bytes[o..o + 4].try_into().expect("4 bytes"));
+        let format = u32_at(8);
+        if format != FORMAT_VERSION {
+            return Err(CheckpointError::Format { found: format });
+        }
+        let crc = u32_at(12);
+        let meta_len = u32_at(16);
+        let body_len = u64::from_le_bytes(bytes[20..28].try_into().expect("8 bytes"));
+        if meta_len > MAX_META {
+            return damaged(&format!("meta block of {meta_len} bytes is implausible"));
+        }
+        let expected = (PREFIX as u64)
+            .checked_add(meta_len as u64)
+            .and_then(|n| n.checked_add(body_len));
+        if expected != Some(bytes.len() as u64) {
+            return damaged(&format!(
+                "the header announces {} bytes, the file has {} (truncated or appended to)",
+                expected.map_or("too many".to_string(), |n| n.to_string()),
+                bytes.len()
+            ));
+        }
+        let actual = crc32fast::hash(&bytes[16..]);
+        if actual != crc {
+            return damaged(&format!(
+                "checksum mismatch (stored {crc:08x}, computed {actual:08x})"
+            ));
+        }
+        let meta_bytes = &bytes[PREFIX..PREFIX + meta_len as usize];
+        let body_bytes = &bytes[PREFIX + meta_len as usize..];
+        let meta: Meta = postcard::from_bytes(meta_bytes)
+            .map_err(|e| CheckpointError::Damaged(format!("meta block: {e}")))?;
+        if meta.scree_version != env!("CARGO_PKG_VERSION") {
+            return Err(CheckpointError::Version {
+                found: meta.scree_version,
+            });
+        }
+        let need = meta
+            .particles
+            .checked_mul(MIN_PARTICLE_BYTES)
+            .and_then(|a| {
+                meta.pair_histories
+                    .checked_add(meta.wall_histories)?
+                    .checked_mul(MIN_HISTORY_BYTES)?
+                    .checked_add(a)
+            });
+        if need.is_none_or(|n| n > body_len) {
+            return damaged(&format!(
+                "{} particles and {} histories cannot fit in {body_len} bytes",
+                meta.particles,
+                meta.pair_histories.saturating_add(meta.wall_histories)
+            ));
+        }
+        let body: Body = postcard::from_bytes(body_bytes)
+            .map_err(|e| CheckpointError::Damaged(format!("body: {e}")))?;
+        let p = &body.particles;
+        let n = p.id.len();
+        let lens = [
+            p.x.len(),
+            p.v.len(),
+            p.w.len(),
+            p.f.len(),
+            p.t.len(),
+            p.radius.len(),
+            p.mass.len(),
+            p.inertia.len(),
+            p.coordination.len(),
+        ];
+        if n as u64 != meta.particles || lens.iter().any(|&l| l != n) {
+            return damaged("particle arrays of different lengths");
+        }
+        if body.pair_hist.len() as u64 != meta.pair_histories
+            || body.wall_hist.len() as u64 != meta.wall_histories
+            || body.last.wall_force.len() != body.last.wall_torque.len()
+        {
+            return damaged("history or wall counts disagree with the header");
+        }
+        Ok(Checkpoint { meta, body })
+    }
+
+    /// Reads and verifies `path`.
+    pub fn read(path: &Path) -> Result<Self, CheckpointError> {
+        let bytes = std::fs::read(path)
+            .map_err(|e| CheckpointError::Io(format!("cannot read {}: {e}", path.display())))?;
+        Self::decode(&bytes)
+    }
+
+    /// Refuses a checkpoint taken for another scenario text, naming the keys that differ.
+    pub fn check_scenario(&self, scenario: &str) -> Result<(), CheckpointError> {
+        if self.meta.scenario_hash == scenario_hash(scenario) && self.body.scenario == scenario {
+            return Ok(());
+        }
+        let a: toml::Table = toml::from_str(&self.body.scenario).unwrap_or_default();
+        let b: toml::Table = toml::from_str(scenario).unwrap_or_default();
+        let mut differences = Vec::new();
+        diff(
+            "",
+            &toml::Value::Table(a),
+            &toml::Value::Table(b),
+            &mut differences,
+        );
+        if differences.is_empty() {
+            differences.push("(formatting only)".into());
+        }
+        Err(CheckpointError::Scenario { differences })
+    }
+
+    /// The histories as maps, for [`Simulation::restore`].
+    pub fn history_maps(
+        &self,
+    ) -> (
+        std::collections::HashMap<u64, History>,
+        std::collections::HashMap<u64, History>,
+    ) {
+        (
+            self.body.pair_hist.iter().copied().collect(),
+            self.body.wall_hist.iter().copied().collect(),
+        )
+    }
+}
+
+/// Key-level differences between two TOML values: `key: checkpoint A, now B`.
+fn diff(path: &str, a: &toml::Value, b: &toml::Value, out: &mut Vec<String>) {
+    use toml::Value;
+    let sub = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match (a, b) {
+        (Value::Table(ta), Value::Table(tb)) => {
+            for (k, va) in ta {
+                match tb.get(k) {
+                    Some(vb) => diff(&sub(k), va, vb, out),
+                    None => out.push(format!("{}: checkpoint {va}, now absent", sub(k))),
+                }
+            }
+            for (k, vb) in tb {
+                if !ta.contains_key(k) {
+                    out.push(format!("{}: checkpoint absent, now {vb}", sub(k)));
+                }
+            }
+        }
+        (Value::Array(xa), Value::Array(xb)) if xa.len() == xb.len() => {
+            for (i, (va, vb)) in xa.iter().zip(xb).enumerate() {
+                diff(&format!("{path}[{i}]"), va, vb, out);
+            }
+        }
+        _ if a != b => out.push(format!("{path}: checkpoint {a}, now {b}")),
+        _ => {}
+    }
+}
+
+/// `DIR/checkpoints`.
+pub fn dir_of(run_dir: &Path) -> PathBuf {
+    run_dir.join("checkpoints")
+}
+
+/// `checkpoint-<step, 12 digits>.bin`.
+pub fn file_name(step: u64) -> String {
+    format!("checkpoint-{step:012}.bin")
+}
+
+/// The regular checkpoints in `dir` (a `checkpoints` folder), newest first.
+pub fn list(dir: &Path) -> Vec<(u64, PathBuf)> {
+    let mut out: Vec<(u64, PathBuf)> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let step = name
+                .strip_prefix("checkpoint-")?
+                .strip_suffix(".bin")?
+                .parse()
+                .ok()?;
+            Some((step, e.path()))
+        })
+        .collect();
+    out.sort_by(|a, b| b.0.cmp(&a.0));
+    out
+}
+
+/// Writes `ckpt` as `dir/checkpoint-<step>.bin` atomically (temp file,
+/// fsync, rename), then deletes all but the newest `keep` regular
+/// checkpoints. On error nothing older is touched.
+pub fn write_rotating(dir: &Path, ckpt: &Checkpoint, keep: usize) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let path = dir.join(file_name(ckpt.meta.step));
+    crate::output::atomic::write_atomic(&path, &ckpt.encode())?;
+    for (_, old) in list(dir).into_iter().skip(keep.max(1)) {
+        let _ = std::fs::remove_file(old);
+    }
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{ContactLaw, PairCoeffs};
+    use crate::sim::SimParams;
+    use crate::walls::{Plane, Shape, Wall, WallSet};
+    use glam::DVec3;
+
+    pub(crate) fn small_sim() -> Simulation {
+        let mut p = Particles::default();
+        for k in 0..6 {
+            let x = DVec3::new(2e-5 * k as f64, 0.0, 0.001 + 0.002 * k as f64);
+            p.push_sphere(k, x, DVec3::X * 0.1, DVec3::ZERO, 0.001, 2500.0);
+        }
+        let floor = Wall {
+            name: "floor".into(),
+            shapes: vec![Shape::Plane(Plane {
+                point: DVec3::ZERO,
+                normal: DVec3::Z,
+            })],
+            rotation: None,
+            remove_at: None,
+        };
+        let mut c = PairCoeffs::hooke(1e4, 3e3, 0.5);
+        c.mu_s = 0.5;
+        c.mu_r = 0.1;
+        c.mu_t = 0.1;
+        Simulation::new(
+            SimParams::default(),
+            ContactLaw::default(),
+            c,
+            c,
+            p,
+            WallSet::new(vec![floor]),
+        )
+    }
+
+    #[test]
+    fn round_trips_and_resumes_bit_identically() {
+        let mut a = small_sim();
+        for _ in 0..200 {
+            a.step();
+        }
+        let ck = Checkpoint::capture(&a, OutputState::default(), "x = 1\n");
+        assert!(
+            ck.meta.pair_histories > 0 && ck.meta.wall_histories > 0,
+            "{:?} {}",
+            ck.meta,
+            a.contacts
+        );
+        let back = Checkpoint::decode(&ck.encode()).unwrap();
+        assert_eq!(back, ck);
+        let (ph, wh) = back.history_maps();
+        let mut b = Simulation::restore(
+            a.params,
+            a.law,
+            a.pp,
+            a.wp,
+            back.body.particles.clone(),
+            WallSet::new(a.walls.walls.clone()),
+            back.meta.step,
+            &ph,
+            &wh,
+            back.body.last.clone(),
+        );
+        assert_eq!(b.last_evaluation(), a.last_evaluation());
+        for _ in 0..300 {
+            a.step();
+            b.step();
+        }
+        assert_eq!(a.particles, b.particles);
+        assert_eq!(a.nl.histories(), b.nl.histories());
+        assert_eq!(a.last_evaluation(), b.last_evaluation());
+    }
+
+    #[test]
+    fn refuses_damage_version_and_scenario() {
+        let ck = Checkpoint::capture(&small_sim(), OutputState::default(), "a = 1\n");
+        let bytes = ck.encode();
+        for cut in [0, 10, PREFIX, bytes.len() - 1] {
+            let e = Checkpoint::decode(&bytes[..cut]).unwrap_err();
+            assert!(matches!(e, CheckpointError::Damaged(_)), "{cut}: {e}");
+        }
+        let mut flipped = bytes.clone();
+        let k = bytes.len() - 40;
+        flipped[k] ^= 0x10;
+        let e = Checkpoint::decode(&flipped).unwrap_err();
+        assert!(e.to_string().contains("checksum"), "{e}");
+
+        let mut other = ck.clone();
+        other.meta.scree_version = "0.0.1".into();
+        let e = Checkpoint::decode(&other.encode()).unwrap_err();
+        assert!(e.to_string().contains("scree 0.0.1"), "{e}");
+
+        let e = ck.check_scenario("a = 2\nb = 3\n").unwrap_err();
+        let s = e.to_string();
+        assert!(
+            s.contains("a: checkpoint 1, now 2") && s.contains("b: checkpoint absent, now 3"),
+            "{s}"
+        );
+        ck.check_scenario("a = 1\n").unwrap();
+    }
+
+    #[test]
+    fn implausible_counts_are_refused_before_decoding() {
+        let mut ck = Checkpoint::capture(&small_sim(), OutputState::default(), "");
+        ck.meta.particles = u64::MAX / 3;
+        let e = Checkpoint::decode(&ck.encode()).unwrap_err();
+        assert!(e.to_string().contains("cannot fit"), "{e}");
+    }
+}
