@@ -19,6 +19,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a scenario and write its results (series.csv, ParaView frames, summary.json) into DIR.
     Run(RunArgs),
+    /// Continue a run from its newest checkpoint (bit-identical to an uninterrupted run).
+    Resume(ResumeArgs),
     /// Validate a scenario and print derived quantities (particles, contact duration, dt margin, drum speeds).
     Check(CheckArgs),
 }
@@ -53,6 +55,24 @@ pub struct RunArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct ResumeArgs {
+    /// Run directory written by `scree run` (holds scenario.toml and checkpoints/).
+    pub dir: PathBuf,
+    /// Run to this simulated time (s) instead of the scenario's run.duration.
+    #[arg(long, value_name = "SECONDS")]
+    pub until: Option<f64>,
+    /// Resume from this checkpoint (a file name in DIR/checkpoints or a path) instead of the newest.
+    #[arg(long, value_name = "CHECKPOINT")]
+    pub from: Option<PathBuf>,
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress bar or report, only errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
 pub struct CheckArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
@@ -65,6 +85,7 @@ pub struct CheckArgs {
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         Command::Run(a) => run::run(&a),
+        Command::Resume(a) => run::resume(&a),
         Command::Check(a) => check_cmd(&a),
     }
 }

@@ -29,12 +29,14 @@ use std::path::{Path, PathBuf};
 
 /// Names scree writes at the top of an output directory; `--force` removes
 /// only these (and their `.tmp` leftovers).
-pub const OWN_FILES: [&str; 5] = [
+pub const OWN_FILES: [&str; 7] = [
     "frames",
     "particles.pvd",
     "walls.pvd",
     "series.csv",
     "summary.json",
+    "scenario.toml",
+    "checkpoints",
 ];
 
 /// Why the output could not be written; every message names the path.
@@ -127,17 +129,22 @@ impl OutputDir {
     /// Writes the particles and walls of the current state as the next
     /// frame and lists both in their `.pvd` at `sim.time()` (s).
     pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), OutputError> {
-        let t = sim.time();
+        self.write_frame_of(sim.time(), &sim.particles, &sim.walls)
+    }
+
+    /// Writes `particles` and `walls` (posed for time `t`, s) as the next frame.
+    pub fn write_frame_of(
+        &mut self,
+        t: f64,
+        particles: &crate::state::Particles,
+        walls: &crate::walls::WallSet,
+    ) -> Result<(), OutputError> {
         let p_rel = format!("frames/particles_{:06}.vtu", self.frames);
         let w_rel = format!("frames/walls_{:06}.vtu", self.frames);
         let p_path = self.dir.join(&p_rel);
         let w_path = self.dir.join(&w_rel);
-        ctx(
-            vtu::write_particles(&p_path, &sim.particles),
-            "write",
-            &p_path,
-        )?;
-        let meshes = sim.walls.meshes(self.plane_half);
+        ctx(vtu::write_particles(&p_path, particles), "write", &p_path)?;
+        let meshes = walls.meshes(self.plane_half);
         ctx(vtu::write_walls(&w_path, &meshes), "write", &w_path)?;
         self.frames += 1;
         ctx(
@@ -163,6 +170,69 @@ impl OutputDir {
         }
         let series = self.series.as_mut().expect("opened above");
         ctx(series.write_row(sim), "write", &path)
+    }
+
+    /// Reopens a run directory to continue it from a checkpoint: keeps the
+    /// header and the first `state.series_rows` rows of `series.csv`
+    /// (rows written after the checkpoint are cut off), lists exactly the
+    /// checkpoint's frames in the `.pvd` files and removes frame files
+    /// numbered beyond them.
+    pub fn resume(
+        dir: &Path,
+        plane_half: f64,
+        state: &crate::checkpoint::OutputState,
+        wall_names: &[&str],
+    ) -> Result<Self, OutputError> {
+        let mut particles_pvd = Pvd::new(&dir.join("particles.pvd"));
+        let mut walls_pvd = Pvd::new(&dir.join("walls.pvd"));
+        let n = state.frame_times.len();
+        for (k, &t) in state.frame_times.iter().enumerate() {
+            particles_pvd.push(t, &format!("frames/particles_{k:06}.vtu"));
+            walls_pvd.push(t, &format!("frames/walls_{k:06}.vtu"));
+        }
+        let frames = dir.join("frames");
+        ctx(fs::create_dir_all(&frames), "create directory", &frames)?;
+        for e in ctx(fs::read_dir(&frames), "read directory", &frames)?.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let number = name
+                .strip_prefix("particles_")
+                .or_else(|| name.strip_prefix("walls_"))
+                .and_then(|r| r.strip_suffix(".vtu"))
+                .and_then(|r| r.parse::<usize>().ok());
+            if number.is_some_and(|k| k >= n) {
+                remove(&e.path())?;
+            }
+        }
+        ctx(particles_pvd.write(), "write", particles_pvd.path())?;
+        ctx(walls_pvd.write(), "write", walls_pvd.path())?;
+        let path = dir.join("series.csv");
+        let series = ctx(
+            Series::resume(&path, wall_names, state.series_rows),
+            "resume",
+            &path,
+        )?;
+        Ok(OutputDir {
+            particles_pvd,
+            walls_pvd,
+            dir: dir.to_path_buf(),
+            plane_half,
+            frames: n,
+            series: Some(series),
+        })
+    }
+
+    /// What the files hold now, for a checkpoint.
+    pub fn state(&self) -> crate::checkpoint::OutputState {
+        crate::checkpoint::OutputState {
+            series_rows: self.series.as_ref().map_or(0, |s| s.rows()),
+            frame_times: self.particles_pvd.entries().iter().map(|e| e.0).collect(),
+        }
+    }
+
+    /// Writes `scenario.toml` (the resolved scenario, read by `scree resume`).
+    pub fn write_scenario(&self, text: &str) -> Result<(), OutputError> {
+        let path = self.dir.join("scenario.toml");
+        ctx(atomic::write_atomic(&path, text.as_bytes()), "write", &path)
     }
 
     /// Writes `summary.json`.

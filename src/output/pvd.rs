@@ -39,6 +39,11 @@ impl Pvd {
         self.write()
     }
 
+    /// Adds an entry without writing the file.
+    pub fn push(&mut self, time: f64, file: &str) {
+        self.entries.push((time, file.to_string()));
+    }
+
     /// Writes the index as it stands.
     pub fn write(&self) -> io::Result<()> {
         write_atomic(&self.path, self.render().as_bytes())

@@ -43,6 +43,42 @@ impl Series {
         Ok(s)
     }
 
+    /// Reopens `path` for appending after its header and first `rows` data
+    /// rows; anything after them (rows written after a checkpoint, a torn
+    /// last line) is cut off. The header must match these walls.
+    pub fn resume(path: &Path, wall_names: &[&str], rows: u64) -> io::Result<Self> {
+        let text = std::fs::read(path)?;
+        let head = header(wall_names);
+        if !text.starts_with(head.as_bytes()) {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                "its header does not match the scenario's walls",
+            ));
+        }
+        let mut end = head.len();
+        for k in 0..rows {
+            match text[end..].iter().position(|&b| b == b'\n') {
+                Some(p) => end += p + 1,
+                None => {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidData,
+                        format!("it has {k} complete rows, the checkpoint recorded {rows}"),
+                    ));
+                }
+            }
+        }
+        let file = std::fs::OpenOptions::new().write(true).open(path)?;
+        file.set_len(end as u64)?;
+        file.sync_all()?;
+        drop(file);
+        let file = std::fs::OpenOptions::new().append(true).open(path)?;
+        Ok(Series {
+            out: BufWriter::new(file),
+            walls: wall_names.len(),
+            rows,
+        })
+    }
+
     /// Number of data rows written.
     pub fn rows(&self) -> u64 {
         self.rows

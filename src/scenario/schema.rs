@@ -20,6 +20,77 @@ pub struct Scenario {
     pub particles: Vec<Insert>,
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    #[serde(default)]
+    pub checkpoint: CheckpointSpec,
+    #[serde(default)]
+    pub checks: Checks,
+}
+
+/// `[checkpoint]`: when a run saves its complete state (docs/checkpoints.md).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointSpec {
+    /// Simulated time between checkpoints (s); 0: none by simulated time.
+    #[serde(default)]
+    pub interval: f64,
+    /// Wall-clock time between checkpoints (s); 0: none by wall-clock time.
+    #[serde(default = "default_wall_interval")]
+    pub wall_interval: f64,
+    /// Regular checkpoints kept (the newest ones).
+    #[serde(default = "default_keep")]
+    pub keep: u64,
+}
+
+impl Default for CheckpointSpec {
+    fn default() -> Self {
+        CheckpointSpec {
+            interval: 0.0,
+            wall_interval: default_wall_interval(),
+            keep: default_keep(),
+        }
+    }
+}
+
+/// `[checks]`: blow-up detection in the run loop.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Checks {
+    /// Stop when an overlap exceeds this fraction of the smaller radius.
+    #[serde(default = "default_max_overlap")]
+    pub max_overlap_ratio: f64,
+    /// Undamped runs only: stop when the mechanical energy grows by more
+    /// than this fraction of the largest kinetic + spring energy seen.
+    #[serde(default = "default_energy_growth")]
+    pub energy_growth: f64,
+    /// Scan every position and velocity for non-finite values every this many steps.
+    #[serde(default = "default_scan_interval")]
+    pub scan_interval: u64,
+}
+
+impl Default for Checks {
+    fn default() -> Self {
+        Checks {
+            max_overlap_ratio: default_max_overlap(),
+            energy_growth: default_energy_growth(),
+            scan_interval: default_scan_interval(),
+        }
+    }
+}
+
+fn default_wall_interval() -> f64 {
+    600.0
+}
+fn default_keep() -> u64 {
+    2
+}
+fn default_max_overlap() -> f64 {
+    0.5
+}
+fn default_energy_growth() -> f64 {
+    0.05
+}
+fn default_scan_interval() -> u64 {
+    16
 }
 
 /// `[run]`: time stepping.
