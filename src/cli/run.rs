@@ -201,11 +201,11 @@ pub fn advance_with(
             return Ok(Outcome::Interrupted { signal });
         }
     }
-    if sim.step == plan.total_steps && ctl.checkpoint_dir.is_some() {
-        let dir = ctl.checkpoint_dir.as_ref().expect("checked");
-        if !dir.join(checkpoint::file_name(sim.step)).is_file() {
-            write_checkpoint(sim, out, ctl)?;
-        }
+    if let Some(dir) = &ctl.checkpoint_dir
+        && sim.step == plan.total_steps
+        && !dir.join(checkpoint::file_name(sim.step)).is_file()
+    {
+        write_checkpoint(sim, out, ctl)?;
     }
     Ok(Outcome::Finished)
 }
@@ -234,7 +234,7 @@ fn check(
     energy: bool,
 ) -> Result<(), String> {
     let r = sim.max_overlap_ratio;
-    if !(r <= ctl.max_overlap_ratio) {
+    if r.is_nan() || r > ctl.max_overlap_ratio {
         return Err(format!(
             "overlap of {r:.4} times the smaller radius (limit checks.max_overlap_ratio = {}): {}",
             ctl.max_overlap_ratio,

@@ -228,6 +228,7 @@ impl NeighborList {
     }
 
     /// The started histories by key: `(pairs, wall contacts)`, for checkpoints.
+    #[allow(clippy::type_complexity)]
     pub fn histories(&self) -> (Vec<(u64, History)>, Vec<(u64, History)>) {
         let pairs = self
             .keys
