@@ -199,12 +199,25 @@ fn region_too_small_fails_clearly() {
         "check",
         "scenarios/drum-60.toml",
         "--set",
+        "particles.0.count=9000",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("could hold only") && e.contains("of the 9000 particles asked"),
+        "{e}"
+    );
+    // beyond the densest packing: refused before any placement, with the largest count
+    let o = scree(&[
+        "check",
+        "scenarios/drum-60.toml",
+        "--set",
         "particles.0.count=100000",
     ]);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(
-        e.contains("could hold only") && e.contains("of the 100000 particles asked"),
+        e.contains("densest packing") && e.contains("allowed: at most 9877"),
         "{e}"
     );
 }
