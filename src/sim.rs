@@ -188,7 +188,14 @@ impl Simulation {
         for ((pr, pc), h) in nl.pairs.iter().zip(&nl.pconst).zip(nl.hist.iter_mut()) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             if let Some((o, r)) = pair_contact(
-                law, tp, &p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia, a, b, pc, h, dt,
+                law,
+                tp,
+                (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia),
+                a,
+                b,
+                pc,
+                h,
+                dt,
             ) {
                 p.f[a] += o.force_i;
                 p.t[a] += o.torque_i;
@@ -245,7 +252,7 @@ impl Simulation {
                 .with_min_len(CHUNK)
                 .for_each(|(((pr, pc), h), out)| {
                     let (a, b) = (pr[0] as usize, pr[1] as usize);
-                    match pair_contact(law, tp, x, v, w, r, m, inertia, a, b, pc, h, dt) {
+                    match pair_contact(law, tp, (x, v, w, r, m, inertia), a, b, pc, h, dt) {
                         Some((o, ratio)) => {
                             *out = PairOut {
                                 f: o.force_i,
@@ -415,18 +422,23 @@ impl Simulation {
     }
 }
 
+/// Position, velocity, angular velocity, radius, mass, inertia slices.
+type BodySlices<'a> = (
+    &'a [DVec3],
+    &'a [DVec3],
+    &'a [DVec3],
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+);
+
 /// Evaluates pair (`a`, `b`) if it is in contact: the law's output and
 /// overlap / smaller radius. A pair out of contact forgets its history.
 #[inline(always)]
 fn pair_contact(
     law: ContactLaw,
     tp: &PairTable,
-    x: &[DVec3],
-    v: &[DVec3],
-    w: &[DVec3],
-    r: &[f64],
-    m: &[f64],
-    inertia: &[f64],
+    (x, v, w, r, m, inertia): BodySlices,
     a: usize,
     b: usize,
     pc: &PairConst,
