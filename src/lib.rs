@@ -13,14 +13,18 @@
 //! - [`sim`]: the step loop tying them together;
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
+//! - [`analysis`]: metrics of finished runs (drum, ledge);
+//! - [`render`]: pictures of particle frames and plots;
 //! - [`cli`]: the `scree` command line.
 
+pub mod analysis;
 pub mod cli;
 pub mod contact;
 pub mod insert;
 pub mod integrate;
 pub mod neighbor;
 pub mod output;
+pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod state;

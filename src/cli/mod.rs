@@ -1,6 +1,8 @@
 //! The `scree` command line: one file per subcommand.
 
+pub mod analyze;
 pub mod check;
+pub mod reproduce;
 pub mod run;
 
 use clap::{Args, Parser, Subcommand};
@@ -21,6 +23,10 @@ pub enum Command {
     Run(RunArgs),
     /// Validate a scenario and print derived quantities (particles, contact duration, dt margin, drum speeds).
     Check(CheckArgs),
+    /// Print a finished run's metrics (drum: bed position, spin, kinetic energy, torque; ledge: angles of repose).
+    Analyze(AnalyzeArgs),
+    /// Run the paper's model matrix for one case (drum-60, drum-100, ledge) and write a report, plots and pictures.
+    Reproduce(ReproduceArgs),
 }
 
 /// Options shared by the commands that read a scenario.
@@ -61,11 +67,56 @@ pub struct CheckArgs {
     pub json: bool,
 }
 
+#[derive(Args, Debug)]
+pub struct AnalyzeArgs {
+    /// A run directory written by `scree run` (summary.json, series.csv, particles.pvd, frames/).
+    pub dir: PathBuf,
+    /// Print the metrics as one JSON object (with `case`).
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct ReproduceArgs {
+    /// The paper's case: drum-60, drum-100 or ledge.
+    #[arg(value_parser = ["drum-60", "drum-100", "ledge"])]
+    pub case: String,
+    /// Output directory: one run directory per combination, report.md, report.json, plots/, pictures/.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Total simulated time per combination (s); default: the scenario's (Table 1).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Combinations run at once, each on one thread (default 1). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Override a scenario key for every combination (as for `scree run`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Use this scenario file instead of the built-in scenarios/CASE.toml.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Also draw pictures at these times (s), comma separated (the nearest frames).
+    #[arg(long, value_name = "T,...", value_delimiter = ',')]
+    pub times: Vec<f64>,
+    /// Do not run: redo the report, plots and pictures from the run directories in DIR.
+    #[arg(long)]
+    pub report_only: bool,
+    /// Replace scree's own files in existing run directories.
+    #[arg(long)]
+    pub force: bool,
+    /// Only errors, no progress.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 /// Runs the parsed command line; returns the process exit code.
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Check(a) => check_cmd(&a),
+        Command::Analyze(a) => analyze::analyze(&a),
+        Command::Reproduce(a) => reproduce::reproduce(&a),
     }
 }
 

@@ -1,0 +1,181 @@
+//! Metrics of finished runs, for `scree analyze` and `scree reproduce`.
+//!
+//! A run directory is read back as written by `scree run`: `summary.json`
+//! (the resolved scenario: geometry, gravity, densities), `series.csv` and
+//! the particle frames listed in `particles.pvd`. The case is told from the
+//! walls: a rotating wall makes a drum, a fixed horizontal plate a ledge.
+//! Definitions: docs/reproduce.md.
+
+pub mod drum;
+pub mod frames;
+pub mod ledge;
+pub mod series;
+pub mod stats;
+
+pub use drum::{DrumGeometry, DrumMetrics};
+pub use frames::Frame;
+pub use ledge::{LedgeGeometry, LedgeMetrics};
+pub use series::Table;
+
+use crate::scenario::Loaded;
+use crate::walls::Shape;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Frames averaged for the drum metrics: the last this many seconds.
+pub const DRUM_FRAME_SPAN: f64 = 1.0;
+
+/// What kind of test a run is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Case {
+    /// A drum: its wall's name and geometry.
+    Drum {
+        wall: String,
+        geometry: DrumGeometry,
+    },
+    /// A ledge: the fixed section's geometry.
+    Ledge { geometry: LedgeGeometry },
+}
+
+/// The metrics of one run, tagged by case (`"case": "drum"` or `"ledge"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "case", rename_all = "lowercase")]
+pub enum Metrics {
+    Drum(DrumMetrics),
+    Ledge(LedgeMetrics),
+}
+
+/// A finished run directory.
+pub struct RunDir {
+    pub dir: PathBuf,
+    /// The scenario as it was run (from `summary.json`).
+    pub loaded: Loaded,
+    /// `(time, path)` of the particle frames.
+    pub frames: Vec<(f64, PathBuf)>,
+    pub series: Table,
+}
+
+impl RunDir {
+    /// Reads `summary.json`, `series.csv` and `particles.pvd` of `dir`.
+    pub fn open(dir: &Path) -> Result<Self, String> {
+        let sp = dir.join("summary.json");
+        let text = std::fs::read_to_string(&sp).map_err(|e| {
+            format!(
+                "cannot read {}: {e} (is {} a finished scree run directory?)",
+                sp.display(),
+                dir.display()
+            )
+        })?;
+        let summary: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", sp.display()))?;
+        let table: toml::Table = serde_json::from_value(summary["scenario"].clone())
+            .map_err(|e| format!("{}: `scenario`: {e}", sp.display()))?;
+        let toml_text = toml::to_string(&table).map_err(|e| format!("{}: {e}", sp.display()))?;
+        let loaded = Loaded::from_text(&format!("{} (scenario)", sp.display()), &toml_text, &[])
+            .map_err(|e| e.to_string())?;
+        Ok(RunDir {
+            frames: frames::frame_index(dir)?,
+            series: Table::read(&dir.join("series.csv"))?,
+            dir: dir.to_path_buf(),
+            loaded,
+        })
+    }
+
+    /// The case, from the walls.
+    pub fn case(&self) -> Result<Case, String> {
+        case_of(&self.loaded)
+    }
+
+    /// Mean particle density (kg/m^3) over the insertion groups.
+    pub fn density(&self) -> f64 {
+        let g = &self.loaded.setup.groups;
+        g.iter().map(|g| g.density).sum::<f64>() / g.len().max(1) as f64
+    }
+
+    /// Reads the frame with index `k`.
+    pub fn frame(&self, k: usize) -> Result<Frame, String> {
+        let (t, p) = &self.frames[k];
+        frames::read_frame(*t, p)
+    }
+
+    /// The index of the frame nearest to time `t` (s).
+    pub fn frame_near(&self, t: f64) -> Option<usize> {
+        (0..self.frames.len()).min_by(|&a, &b| {
+            (self.frames[a].0 - t)
+                .abs()
+                .total_cmp(&(self.frames[b].0 - t).abs())
+        })
+    }
+
+    /// The case's metrics.
+    pub fn metrics(&self) -> Result<Metrics, String> {
+        if self.frames.is_empty() {
+            return Err(format!("{}: no particle frames", self.dir.display()));
+        }
+        match self.case()? {
+            Case::Drum { wall, geometry } => {
+                let ks = drum::window(&self.frames, DRUM_FRAME_SPAN, geometry.start);
+                let fs = ks
+                    .into_iter()
+                    .map(|k| self.frame(k))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Ok(Metrics::Drum(drum::metrics(
+                    &geometry,
+                    &fs,
+                    &self.series,
+                    &wall,
+                )))
+            }
+            Case::Ledge { geometry } => {
+                let f = self.frame(self.frames.len() - 1)?;
+                Ok(Metrics::Ledge(ledge::metrics(
+                    &geometry,
+                    &f,
+                    self.density(),
+                )))
+            }
+        }
+    }
+}
+
+/// Tells the case from a scenario's walls: the first rotating wall makes a
+/// drum; otherwise the first horizontal plate that is never removed is a ledge.
+pub fn case_of(loaded: &Loaded) -> Result<Case, String> {
+    let g = loaded.setup.params.gravity;
+    let down = g.normalize_or_zero();
+    if down == glam::DVec3::ZERO {
+        return Err("the scenario has no gravity: cannot tell up from down".into());
+    }
+    let walls = &loaded.setup.walls;
+    if let Some(w) = walls.iter().find(|w| w.rotation.is_some()) {
+        let r = w.rotation.expect("checked");
+        let spin = if r.omega < 0.0 { -r.axis } else { r.axis };
+        return Ok(Case::Drum {
+            wall: w.name.clone(),
+            geometry: DrumGeometry {
+                center: r.point,
+                spin,
+                down,
+                start: r.start,
+            },
+        });
+    }
+    for w in walls.iter().filter(|w| w.remove_at.is_none()) {
+        for s in &w.shapes {
+            if let Shape::Plate(p) = s
+                && p.normal.cross(down).length() < 1e-9
+            {
+                return Ok(Case::Ledge {
+                    geometry: LedgeGeometry {
+                        center: p.center,
+                        u: p.u,
+                        v: p.v(),
+                        up: -down,
+                        half: p.half,
+                    },
+                });
+            }
+        }
+    }
+    Err("not a drum (no rotating wall) nor a ledge (no fixed horizontal plate)".into())
+}

@@ -1,0 +1,53 @@
+//! `scree analyze`: the case's metrics of a finished run directory.
+
+use super::AnalyzeArgs;
+use crate::analysis::{Metrics, RunDir};
+
+/// Human-readable lines of the metrics.
+pub fn text(m: &Metrics) -> String {
+    let v = serde_json::to_value(m).unwrap_or_default();
+    let mut out = String::new();
+    if let Some(obj) = v.as_object() {
+        let width = obj.keys().map(|k| k.len()).max().unwrap_or(0);
+        for (k, v) in obj {
+            let s = match v {
+                serde_json::Value::Number(n) => {
+                    let x = n.as_f64().unwrap_or(f64::NAN);
+                    if n.is_f64() {
+                        format!("{x:.6}")
+                    } else {
+                        n.to_string()
+                    }
+                }
+                serde_json::Value::Null => "n/a".into(),
+                serde_json::Value::String(s) => s.clone(),
+                other => other.to_string(),
+            };
+            out.push_str(&format!("{k:width$}  {s}\n"));
+        }
+    }
+    out
+}
+
+pub fn analyze(a: &AnalyzeArgs) -> i32 {
+    let run = match RunDir::open(&a.dir) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    let m = match run.metrics() {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 1;
+        }
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default());
+    } else {
+        print!("{}", text(&m));
+    }
+    0
+}
