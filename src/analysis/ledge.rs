@@ -8,7 +8,8 @@
 //! highest particle top `h + r` in it. The crest is the highest bin. On each
 //! side, the slope region is the bins between the ledge edge and the crest
 //! whose surface height lies between 10 % and 90 % of the way from that
-//! side's lowest bin to the crest; a least-squares line through them gives
+//! side's lowest bin to the crest, taken from the edge inwards up to the
+//! first bin above that band (so a flat top's bumps are not fitted); a least-squares line through them gives
 //! the slope `b`, the angle `atan(|b|)` and its standard error
 //! `se(b) / (1 + b^2)` (from the fit's residuals). Fewer than 3 bins in a
 //! slope region give no angle.
@@ -120,10 +121,16 @@ pub fn fit_sides(p: &Profile) -> (Option<SlopeFit>, Option<SlopeFit>) {
         let ks: Vec<usize> = ks.into_iter().filter(|&k| p.h[k].is_finite()).collect();
         let low = ks.iter().map(|&k| p.h[k]).fold(f64::INFINITY, f64::min);
         let (lo, hi) = (low + 0.1 * (top - low), low + 0.9 * (top - low));
-        let sel: Vec<usize> = ks
-            .into_iter()
-            .filter(|&k| p.h[k] >= lo && p.h[k] <= hi)
-            .collect();
+        // contiguous from the edge: stop at the first bin above the band
+        let mut sel = Vec::new();
+        for k in ks {
+            if p.h[k] > hi {
+                break;
+            }
+            if p.h[k] >= lo {
+                sel.push(k);
+            }
+        }
         let xs: Vec<f64> = sel.iter().map(|&k| p.s[k]).collect();
         let ys: Vec<f64> = sel.iter().map(|&k| p.h[k]).collect();
         let fit = fit_line(&xs, &ys)?;
@@ -136,7 +143,7 @@ pub fn fit_sides(p: &Profile) -> (Option<SlopeFit>, Option<SlopeFit>) {
     };
     (
         side((0..=crest).collect()),
-        side((crest..p.h.len()).collect()),
+        side((crest..p.h.len()).rev().collect()),
     )
 }
 
