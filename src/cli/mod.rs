@@ -1,6 +1,7 @@
 //! The `scree` command line: one file per subcommand.
 
 pub mod analyze;
+pub mod bench;
 pub mod check;
 pub mod reproduce;
 pub mod run;
@@ -27,6 +28,24 @@ pub enum Command {
     Analyze(AnalyzeArgs),
     /// Run the paper's model matrix for one case (drum-60, drum-100, ledge) and write a report, plots and pictures.
     Reproduce(ReproduceArgs),
+    /// Time fixed benchmark cases (bench/*.toml) for 1 and N threads: particle-steps/s and more.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Case to run (repeatable): drum, long-drum. Default: all.
+    #[arg(long)]
+    pub case: Vec<String>,
+    /// Thread counts to time, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2")]
+    pub threads: Vec<usize>,
+    /// Timed steps per case (default: the case's own).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Print a JSON list of rows instead of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options shared by the commands that read a scenario.
@@ -117,6 +136,7 @@ pub fn main_with(cli: Cli) -> i32 {
         Command::Check(a) => check_cmd(&a),
         Command::Analyze(a) => analyze::analyze(&a),
         Command::Reproduce(a) => reproduce::reproduce(&a),
+        Command::Bench(a) => bench::bench(&a),
     }
 }
 
