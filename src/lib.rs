@@ -14,8 +14,11 @@
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
 //! - [`checkpoint`]: complete run state for `scree resume`;
+//! - [`analysis`]: metrics of finished runs (drum, ledge);
+//! - [`render`]: pictures of particle frames and plots;
 //! - [`cli`]: the `scree` command line.
 
+pub mod analysis;
 pub mod checkpoint;
 pub mod cli;
 pub mod contact;
@@ -23,6 +26,7 @@ pub mod insert;
 pub mod integrate;
 pub mod neighbor;
 pub mod output;
+pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod state;
