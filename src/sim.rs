@@ -86,7 +86,28 @@ impl Simulation {
         walls: WallSet,
     ) -> Self {
         let nwalls = walls.walls.len();
-        let mut sim = Simulation {
+        let last = LastEvaluation {
+            wall_force: vec![DVec3::ZERO; nwalls],
+            wall_torque: vec![DVec3::ZERO; nwalls],
+            ..Default::default()
+        };
+        let mut sim = Self::assemble(params, law, pp, wp, particles, walls, 0, last);
+        sim.nl.build(&sim.particles, &sim.walls);
+        sim.compute_forces();
+        sim
+    }
+
+    fn assemble(
+        params: SimParams,
+        law: ContactLaw,
+        pp: PairCoeffs,
+        wp: PairCoeffs,
+        particles: Particles,
+        walls: WallSet,
+        step: u64,
+        last: LastEvaluation,
+    ) -> Self {
+        Simulation {
             nl: NeighborList::new(params.skin),
             params,
             law,
@@ -94,21 +115,27 @@ impl Simulation {
             wp,
             particles,
             walls,
-            step: 0,
-            contacts: 0,
-            max_overlap_ratio: 0.0,
-            wall_force: vec![DVec3::ZERO; nwalls],
-            wall_torque: vec![DVec3::ZERO; nwalls],
+            step,
+            contacts: last.contacts,
+            max_overlap_ratio: last.max_overlap_ratio,
+            wall_force: last.wall_force,
+            wall_torque: last.wall_torque,
             pair_out: Vec::new(),
-        };
-        sim.nl.build(&sim.particles, &sim.walls);
-        sim.compute_forces();
-        sim
+        }
     }
 
     /// Simulated time (s).
+    ///
+    /// `step * dt` rounded to 13 significant digits, so that 600000 steps
+    /// of 1e-5 s are 6 s and not 6.000000000000001 s in every output (the
+    /// rounding is far below dt for any run shorter than 1e6 s at dt = 1e-6).
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.params.dt
+        let t = self.step as f64 * self.params.dt;
+        if t == 0.0 || !t.is_finite() {
+            return t;
+        }
+        let scale = 10f64.powi(12 - t.abs().log10().floor() as i32);
+        (t * scale).round() / scale
     }
 
     /// Advances one time step.
@@ -523,7 +550,6 @@ impl Simulation {
     /// built with the given histories (by key), and the last evaluation's
     /// observables (`f`, `t`, `coordination` in `particles`, `wall_force`,
     /// `wall_torque`, `contacts`, `max_overlap_ratio`) are taken as saved.
-    #[allow(clippy::too_many_arguments)]
     pub fn restore(
         params: SimParams,
         law: ContactLaw,
@@ -536,21 +562,7 @@ impl Simulation {
         wall_hist: &std::collections::HashMap<u64, History>,
         last: LastEvaluation,
     ) -> Self {
-        let mut sim = Simulation {
-            nl: NeighborList::new(params.skin),
-            params,
-            law,
-            pp,
-            wp,
-            particles,
-            walls,
-            step,
-            contacts: last.contacts,
-            max_overlap_ratio: last.max_overlap_ratio,
-            wall_force: last.wall_force,
-            wall_torque: last.wall_torque,
-            pair_out: Vec::new(),
-        };
+        let mut sim = Self::assemble(params, law, pp, wp, particles, walls, step, last);
         sim.walls.update(sim.time());
         sim.nl
             .build_with(&sim.particles, &sim.walls, pair_hist, wall_hist);

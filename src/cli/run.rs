@@ -283,8 +283,12 @@ fn check(
             ));
         }
     }
-    mon.good.clone_from(&sim.particles);
-    mon.good_step = sim.step;
+    // the inspection snapshot is kept at series rows only: a copy of every
+    // particle each scan would cost O(N) memory traffic every few steps
+    if energy {
+        mon.good.clone_from(&sim.particles);
+        mon.good_step = sim.step;
+    }
     Ok(())
 }
 
@@ -438,9 +442,10 @@ impl Job<'_> {
         let s = &self.loaded.scenario;
         let dt = self.loaded.setup.params.dt;
         let c = &s.contact;
+        // a turning wall does work on the particles: energy is then not conserved
         let undamped = [&c.pp, &c.wp].iter().all(|k| {
             k.restitution == 1.0 && k.mu_s == 0.0 && k.mu_r == 0.0 && k.mu_t == 0.0 && k.mu_v == 0.0
-        });
+        }) && s.walls.iter().all(|w| w.rotation.is_none());
         Control {
             checkpoint_dir: Some(checkpoint::dir_of(self.dir)),
             checkpoint_every: if s.checkpoint.interval > 0.0 {
@@ -777,4 +782,66 @@ pub fn resume(a: &ResumeArgs) -> i32 {
         scenario_text: text,
     };
     job.go(&mut sim, &mut out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An undamped, frictionless box: the energy check accepts the run as it
+    /// is and stops it once its mechanical energy grows by more than the limit.
+    #[test]
+    fn energy_growth_in_an_undamped_run_is_a_blow_up() {
+        let text = r#"[run]
+duration = 0.1
+dt = 1e-5
+[contact]
+kn = 1e4
+ks = 3e3
+[contact.pp]
+restitution = 1.0
+[contact.wp]
+restitution = 1.0
+[[particles]]
+count = 30
+density = 2500.0
+radius = { distribution = "fixed", value = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.06, 0.06, 0.06] }
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+        let loaded = Loaded::from_text("s.toml", text, &[]).unwrap();
+        let mut sim = loaded.prepare().unwrap().sim;
+        let ctl = Control {
+            energy_growth: Some(0.05),
+            ..Control::default()
+        };
+        let mut mon = Monitor {
+            e0: None,
+            scale: 0.0,
+            good: sim.particles.clone(),
+            good_step: 0,
+            last_frame_step: None,
+        };
+        for _ in 0..2000 {
+            sim.step();
+        }
+        check(&sim, &ctl, &mut mon, true, true).expect("baseline");
+        for _ in 0..2000 {
+            sim.step();
+        }
+        // free fall and elastic bounces conserve kinetic + spring + potential energy
+        check(&sim, &ctl, &mut mon, true, true).expect("conserved within 5 %");
+        assert_eq!(mon.good_step, 4000, "snapshot taken at the passing check");
+        // 20 % more speed: the kinetic energy grows by 44 %
+        for v in sim.particles.v.iter_mut() {
+            *v *= 1.2;
+        }
+        let e = check(&sim, &ctl, &mut mon, true, true).unwrap_err();
+        assert!(e.contains("energy of this undamped run grew"), "{e}");
+        assert_eq!(mon.good_step, 4000, "the last good state is kept");
+    }
 }
