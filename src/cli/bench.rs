@@ -5,6 +5,7 @@
 //! number of steps from a clone of it under each thread count, so every
 //! thread count measures the same physics.
 
+use crate::checkpoint::{self, Checkpoint};
 use crate::scenario::Loaded;
 use crate::sim::Simulation;
 use glam::DVec3;
@@ -38,7 +39,26 @@ pub const CASES: &[Case] = &[
         copies: 30,
         default_steps: 500,
     },
+    Case {
+        name: "ledge",
+        file: "scenarios/ledge.toml",
+        // the outer sections go at 0.5 s: the window has the pile on the
+        // ledge and the material over the removed sections falling
+        prepare_until: 0.55,
+        copies: 1,
+        default_steps: 20000,
+    },
+    Case {
+        name: "box-2m",
+        file: "bench/box-2m.toml",
+        prepare_until: 0.002,
+        copies: 1,
+        default_steps: 20,
+    },
 ];
+
+/// Cases run when no `--case` is given (box-2m needs minutes and ~2 GB).
+pub const DEFAULT_CASES: &[&str] = &["drum", "long-drum", "ledge"];
 
 /// One measured row.
 #[derive(Clone, Debug, Serialize)]
@@ -143,7 +163,9 @@ fn replicate(sim: &Simulation, copies: usize) -> Simulation {
     out
 }
 
-/// Prepares a case's starting state.
+/// Prepares a case's starting state, or reads it from the cache
+/// (`target/bench-cache/`, a scree checkpoint keyed by the scenario text,
+/// the overrides, the preparation time and the scree version).
 pub fn prepare(
     case: &Case,
     root: &Path,
@@ -151,7 +173,36 @@ pub fn prepare(
     sets: &[String],
 ) -> Result<Simulation, String> {
     let loaded = Loaded::from_file(&root.join(case.file), sets).map_err(|e| e.to_string())?;
+    let key = format!(
+        "{}|{}|{}|{}",
+        loaded.text,
+        sets.join("|"),
+        case.prepare_until,
+        env!("CARGO_PKG_VERSION")
+    );
+    let cache = root.join("target/bench-cache").join(format!(
+        "{}-{:016x}.bin",
+        case.file.replace(['/', '.'], "_"),
+        checkpoint::scenario_hash(&key)
+    ));
     let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
+    if let Ok(ck) = Checkpoint::read(&cache) {
+        let (ph, wh) = ck.history_maps();
+        let s = &prep.sim;
+        let sim = Simulation::restore(
+            s.params,
+            s.law,
+            s.pp,
+            s.wp,
+            ck.body.particles.clone(),
+            crate::walls::WallSet::new(loaded.setup.walls.clone()),
+            ck.meta.step,
+            &ph,
+            &wh,
+            ck.body.last.clone(),
+        );
+        return Ok(replicate(&sim, case.copies));
+    }
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -162,6 +213,12 @@ pub fn prepare(
             prep.sim.step();
         }
     });
+    let ck = Checkpoint::capture(&prep.sim, checkpoint::OutputState::default(), &key);
+    if let Some(dir) = cache.parent() {
+        // a failed cache write only costs the next run its preparation
+        let _ = std::fs::create_dir_all(dir)
+            .and_then(|_| crate::output::atomic::write_atomic(&cache, &ck.encode()));
+    }
     Ok(replicate(&prep.sim, case.copies))
 }
 
