@@ -141,8 +141,7 @@ impl Simulation {
     /// Advances one time step.
     pub fn step(&mut self) {
         let dt = self.params.dt;
-        integrate::kick(&mut self.particles, 0.5 * dt);
-        integrate::drift(&mut self.particles, dt);
+        integrate::kick_drift(&mut self.particles, 0.5 * dt, dt);
         self.step += 1;
         self.walls.update(self.time());
         let ri = self.params.reorder_interval;
