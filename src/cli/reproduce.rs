@@ -7,7 +7,7 @@
 //! pool, so the results do not depend on `--jobs`.
 
 use super::ReproduceArgs;
-use super::run::{Plan, advance};
+use super::run::{Failure, Outcome as RunOutcome, Plan, advance_with, control_for, scenario_text};
 use crate::analysis::{Case, Metrics, RunDir, stats};
 use crate::output::{OutputDir, Summary};
 use crate::render::{self, Bounds, Curve, Hist, PictureOptions, View};
@@ -115,6 +115,11 @@ fn run_job(job: &Job, force: bool, quiet: bool) -> Result<f64, String> {
         job.loaded.scenario.output.plane_display_half,
     )
     .map_err(|e| e.to_string())?;
+    // the same machinery as `scree run`: scenario.toml, checkpoints, blow-up
+    // checks, so that every combination can be inspected and resumed
+    let text = scenario_text(&job.loaded);
+    out.write_scenario(&text).map_err(|e| e.to_string())?;
+    let ctl = control_for(&job.loaded, &job.dir, &text, &prep.sim);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -124,8 +129,8 @@ fn run_job(job: &Job, force: bool, quiet: bool) -> Result<f64, String> {
     let mut last = Instant::now();
     let name = &job.combo.name;
     let duration = job.loaded.setup.duration;
-    pool.install(|| {
-        advance(&mut prep.sim, plan, &mut out, |sim| {
+    let outcome = pool.install(|| {
+        advance_with(&mut prep.sim, plan, &mut out, &ctl, |sim| {
             if !quiet && last.elapsed().as_secs_f64() > 30.0 {
                 last = Instant::now();
                 eprintln!(
@@ -135,7 +140,17 @@ fn run_job(job: &Job, force: bool, quiet: bool) -> Result<f64, String> {
                 );
             }
         })
-    })?;
+    });
+    match outcome {
+        Ok(RunOutcome::Finished) => {}
+        Ok(RunOutcome::Interrupted { .. }) => {
+            return Err(format!(
+                "interrupted; continue this combination with: scree resume {}",
+                job.dir.display()
+            ));
+        }
+        Err(Failure::BlowUp(m) | Failure::Output(m)) => return Err(m),
+    }
     let wall = t0.elapsed().as_secs_f64();
     let scenario = serde_json::to_value(&job.loaded.resolved).unwrap_or(Value::Null);
     let summary = Summary::new(
