@@ -4,7 +4,7 @@
 //! Method (docs/reproduce.md): the particles on the ledge are those whose
 //! centre lies above the ledge plane and within its outline (widened by the
 //! particle's radius). They are binned by their coordinate across the ledge
-//! (bins about one mean diameter wide); the surface height of a bin is the
+//! (bins about one mean radius wide); the surface height of a bin is the
 //! highest particle top `h + r` in it. The crest is the highest bin. On each
 //! side, the slope region is the bins between the ledge edge and the crest
 //! whose surface height lies between 10 % and 90 % of the way from that
@@ -155,7 +155,9 @@ pub fn metrics(g: &LedgeGeometry, f: &Frame, density: f64) -> LedgeMetrics {
     } else {
         on.iter().map(|&k| f.radius[k]).sum::<f64>() / on.len() as f64
     };
-    let p = g.profile(f, &on, 2.0 * mean_r.max(1e-6));
+    // one radius per bin: a pile on the paper's 0.1 m ledge is only some ten
+    // diameters wide, and diameter-wide bins leave a steep side two bins
+    let p = g.profile(f, &on, mean_r.max(1e-6));
     let (l, r) = fit_sides(&p);
     let mass = on
         .iter()
