@@ -44,8 +44,10 @@ struct PairOut {
     ti: DVec3,
     tj: DVec3,
     ratio: f64,
-    touching: bool,
 }
+
+/// Default of [`Simulation::parallel_min_pairs`].
+pub const DEFAULT_PARALLEL_MIN_PAIRS: usize = 50_000_000;
 
 /// Particles per task of the gather pass.
 const CHUNK: usize = 256;
@@ -72,7 +74,17 @@ pub struct Simulation {
     pub wall_force: Vec<DVec3>,
     /// Torque on each wall about its reference point (N m).
     pub wall_torque: Vec<DVec3>,
+    /// Listed pairs from which the force evaluation runs in parallel on more
+    /// than one thread; below it the serial pass runs (the same bits either
+    /// way). On the 2-core machine this was measured on, the parallel pass
+    /// did not beat the serial one at any size up to 2M particles
+    /// (docs/performance.md), hence the high default.
+    pub parallel_min_pairs: usize,
     pair_out: Vec<PairOut>,
+    /// One byte per listed pair: in contact at the last evaluation. Kept
+    /// apart from `pair_out` so that a pair out of contact costs one byte
+    /// of memory traffic, not a cache line.
+    pair_touch: Vec<u8>,
 }
 
 impl Simulation {
@@ -120,7 +132,9 @@ impl Simulation {
             max_overlap_ratio: last.max_overlap_ratio,
             wall_force: last.wall_force,
             wall_torque: last.wall_torque,
+            parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             pair_out: Vec::new(),
+            pair_touch: Vec::new(),
         }
     }
 
@@ -184,11 +198,12 @@ impl Simulation {
     pub fn compute_forces(&mut self) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
-        let (contacts, ratio) = if rayon::current_num_threads() == 1 {
-            self.forces_serial(&tp, &tw)
-        } else {
-            self.forces_parallel(&tp, &tw)
-        };
+        let (contacts, ratio) =
+            if rayon::current_num_threads() == 1 || self.nl.pairs.len() < self.parallel_min_pairs {
+                self.forces_serial(&tp, &tw)
+            } else {
+                self.forces_parallel(&tp, &tw)
+            };
         self.contacts = contacts;
         self.max_overlap_ratio = ratio;
         for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
@@ -268,15 +283,20 @@ impl Simulation {
 
         // pass 1: pairs
         self.pair_out.resize(nl.pairs.len(), PairOut::default());
+        self.pair_touch.resize(nl.pairs.len(), 0);
         {
             let (x, v, w, r, m, inertia) = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
             nl.pairs
                 .par_iter()
                 .zip(nl.pconst.par_iter())
                 .zip(nl.hist.par_iter_mut())
-                .zip(self.pair_out.par_iter_mut())
+                .zip(
+                    self.pair_out
+                        .par_iter_mut()
+                        .zip(self.pair_touch.par_iter_mut()),
+                )
                 .with_min_len(CHUNK)
-                .for_each(|(((pr, pc), h), out)| {
+                .for_each(|(((pr, pc), h), (out, touch))| {
                     let (a, b) = (pr[0] as usize, pr[1] as usize);
                     match pair_contact(law, tp, (x, v, w, r, m, inertia), a, b, pc, h, dt) {
                         Some((o, ratio)) => {
@@ -285,10 +305,10 @@ impl Simulation {
                                 ti: o.torque_i,
                                 tj: o.torque_j,
                                 ratio,
-                                touching: true,
-                            }
+                            };
+                            *touch = 1;
                         }
-                        None => out.touching = false,
+                        None => *touch = 0,
                     }
                 });
         }
@@ -306,6 +326,7 @@ impl Simulation {
             }
         }
         let pair_out = &self.pair_out;
+        let pair_touch = &self.pair_touch;
         let (inc_start, incident) = (&nl.inc_start, &nl.incident);
         let walls = &self.walls;
         let Particles {
@@ -342,10 +363,10 @@ impl Simulation {
                     let mut tsum = DVec3::ZERO;
                     let mut coord = 0u32;
                     for &e in &incident[inc_start[k] as usize..inc_start[k + 1] as usize] {
-                        let o = &pair_out[(e >> 1) as usize];
-                        if !o.touching {
+                        if pair_touch[(e >> 1) as usize] == 0 {
                             continue;
                         }
+                        let o = &pair_out[(e >> 1) as usize];
                         coord += 1;
                         if e & 1 == 0 {
                             fsum += o.f;
@@ -444,6 +465,7 @@ impl Simulation {
             + b(&nl.walls)
             + b(&nl.wall_start)
             + b(&self.pair_out)
+            + b(&self.pair_touch)
             + 2 * p.len() * std::mem::size_of::<DVec3>()
     }
 }

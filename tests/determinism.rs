@@ -41,6 +41,8 @@ fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
             p,
             box_walls(lo, hi, false),
         );
+        // the two-pass parallel force evaluation whenever there is more than one thread
+        sim.parallel_min_pairs = 0;
         for _ in 0..5000 {
             sim.step();
         }

@@ -271,7 +271,7 @@ pub fn measure(
 
 pub fn bench(a: &super::BenchArgs) -> i32 {
     let names: Vec<&str> = if a.case.is_empty() {
-        CASES.iter().map(|c| c.name).collect()
+        DEFAULT_CASES.to_vec()
     } else {
         a.case.iter().map(String::as_str).collect()
     };
