@@ -2,7 +2,7 @@
 //! parallel jobs, then a report (table, findings), plots and pictures.
 //!
 //! Each combination is a full run directory `DIR/<name>/` made with the
-//! machinery of `scree run` ([`Loaded`], [`OutputDir`], [`advance`]); every
+//! machinery of `scree run` ([`Loaded`], [`OutputDir`], [`super::run::advance_with`]); every
 //! job steps its own [`crate::sim::Simulation`] in its own one-thread rayon
 //! pool, so the results do not depend on `--jobs`.
 

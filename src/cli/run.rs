@@ -115,19 +115,6 @@ impl std::fmt::Display for Failure {
     }
 }
 
-/// Steps `sim` to `plan.total_steps`, writing outputs on the plan's cadence
-/// (and at the start when `sim.step == 0`), without checkpoints or signals.
-pub fn advance(
-    sim: &mut Simulation,
-    plan: Plan,
-    out: &mut OutputDir,
-    progress: impl FnMut(&Simulation),
-) -> Result<(), String> {
-    advance_with(sim, plan, out, &Control::default(), progress)
-        .map(|_| ())
-        .map_err(|e| e.to_string())
-}
-
 /// The state kept for blow-up detection: energy baseline and the last
 /// scanned-good particles.
 struct Monitor {
