@@ -1,24 +1,13 @@
 //! The command line: scenario errors, overrides, refusing to overwrite, and
 //! the files a run leaves.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod binary;
 
-const BIN: &str = env!("CARGO_BIN_EXE_scree");
-
-fn scree(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("scree starts")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use binary::{scree, stderr, write};
+use std::path::PathBuf;
 
 fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("scree-cli-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    binary::tmpdir("cli", tag)
 }
 
 /// A small box of 40 spheres falling onto a floor.
@@ -57,12 +46,6 @@ kind = "plane"
 point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
 "#;
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
 
 #[test]
 fn check_prints_drum_quantities() {

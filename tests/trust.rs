@@ -2,26 +2,16 @@
 //! surviving SIGKILL at any moment with only complete files, blow-up
 //! detection, unwritable outputs, and nothing written outside the run dir.
 
+mod binary;
+
+use binary::{BIN, scree, stderr, write};
 use scree::checkpoint::{self, Checkpoint};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_scree");
-
-fn scree(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("scree starts")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("scree-trust-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    binary::tmpdir("trust", tag)
 }
 
 /// Spheres falling into a corner between a floor and a slanted side wall,
@@ -74,12 +64,6 @@ point = [-0.01, 0.0, 0.0]
 normal = [1.0, 0.3, 0.2]
 "#
     )
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 fn s(p: &Path) -> &str {
