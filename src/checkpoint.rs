@@ -24,6 +24,7 @@ use crate::sim::{LastEvaluation, Simulation};
 use crate::state::Particles;
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 /// The file's first bytes.
@@ -78,6 +79,169 @@ pub struct Body {
     pub outputs: OutputState,
     /// The resolved scenario (TOML) the run was started with.
     pub scenario: String,
+}
+
+/// [`Body`] by reference: the same encoding, without copying the particles.
+#[derive(Serialize)]
+struct BodyRef<'a> {
+    particles: &'a Particles,
+    pair_hist: &'a [(u64, History)],
+    wall_hist: &'a [(u64, History)],
+    last: &'a LastEvaluation,
+    outputs: &'a OutputState,
+    scenario: &'a str,
+}
+
+impl<'a> BodyRef<'a> {
+    fn of(b: &'a Body) -> Self {
+        BodyRef {
+            particles: &b.particles,
+            pair_hist: &b.pair_hist,
+            wall_hist: &b.wall_hist,
+            last: &b.last,
+            outputs: &b.outputs,
+            scenario: &b.scenario,
+        }
+    }
+}
+
+/// A simulation's state ready to be written, borrowing the particle arrays
+/// (a 2M-particle run must not hold a second copy of them to checkpoint).
+pub struct Snapshot<'a> {
+    pub meta: Meta,
+    particles: &'a Particles,
+    pair_hist: Vec<(u64, History)>,
+    wall_hist: Vec<(u64, History)>,
+    last: LastEvaluation,
+    outputs: OutputState,
+    scenario: &'a str,
+}
+
+impl<'a> Snapshot<'a> {
+    /// Captures the simulation's state (no force evaluation, nothing changes).
+    pub fn of(sim: &'a Simulation, outputs: OutputState, scenario: &'a str) -> Self {
+        let (pair_hist, wall_hist) = sim.nl.histories();
+        Snapshot {
+            meta: Meta {
+                scree_version: env!("CARGO_PKG_VERSION").to_string(),
+                scenario_hash: scenario_hash(scenario),
+                step: sim.step,
+                time: sim.time(),
+                particles: sim.particles.len() as u64,
+                pair_histories: pair_hist.len() as u64,
+                wall_histories: wall_hist.len() as u64,
+            },
+            particles: &sim.particles,
+            pair_hist,
+            wall_hist,
+            last: sim.last_evaluation(),
+            outputs,
+            scenario,
+        }
+    }
+
+    fn body(&self) -> BodyRef<'_> {
+        BodyRef {
+            particles: self.particles,
+            pair_hist: &self.pair_hist,
+            wall_hist: &self.wall_hist,
+            last: &self.last,
+            outputs: &self.outputs,
+            scenario: self.scenario,
+        }
+    }
+
+    /// Writes the file's bytes to `w`.
+    pub fn write_to<W: Write>(&self, w: W) -> io::Result<W> {
+        encode_to(&self.meta, &self.body(), w)
+    }
+
+    /// Writes the checkpoint to `path` atomically (temp file, fsync, rename).
+    pub fn save(&self, path: &Path) -> io::Result<()> {
+        let f = crate::output::atomic::AtomicFile::create(path)?;
+        self.write_to(f)?.commit()
+    }
+}
+
+/// A writer that keeps the first I/O error (postcard reports only that the
+/// write failed) and, when it only counts, the CRC and length of the bytes.
+struct Sink<W> {
+    inner: Option<W>,
+    crc: crc32fast::Hasher,
+    len: u64,
+    err: Option<io::Error>,
+}
+
+impl<W: Write> Write for Sink<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.write_all(buf)?;
+        Ok(buf.len())
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        match &mut self.inner {
+            Some(w) => w.write_all(buf).map_err(|e| {
+                let copy = io::Error::new(e.kind(), e.to_string());
+                self.err.get_or_insert(e);
+                copy
+            }),
+            None => {
+                self.crc.update(buf);
+                self.len += buf.len() as u64;
+                Ok(())
+            }
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        let Some(w) = &mut self.inner else {
+            return Ok(());
+        };
+        w.flush().map_err(|e| {
+            let copy = io::Error::new(e.kind(), e.to_string());
+            self.err.get_or_insert(e);
+            copy
+        })
+    }
+}
+
+/// Streams the layout of the module docs: the body is serialised twice,
+/// once to learn its checksum and length, once into `w`, so nothing the
+/// size of the state is buffered.
+fn encode_to<W: Write>(meta: &Meta, body: &BodyRef<'_>, mut w: W) -> io::Result<W> {
+    let postcard_err = |e: postcard::Error| io::Error::other(format!("encoding: {e}"));
+    let meta_bytes = postcard::to_allocvec(meta).map_err(postcard_err)?;
+    let counting = Sink::<io::Sink> {
+        inner: None,
+        crc: crc32fast::Hasher::new(),
+        len: 0,
+        err: None,
+    };
+    let counted = postcard::to_io(body, io::BufWriter::with_capacity(1 << 16, counting))
+        .map_err(postcard_err)?
+        .into_inner()
+        .map_err(|e| e.into_error())?;
+    let mut crc = crc32fast::Hasher::new();
+    crc.update(&(meta_bytes.len() as u32).to_le_bytes());
+    crc.update(&counted.len.to_le_bytes());
+    crc.update(&meta_bytes);
+    crc.combine(&counted.crc);
+    w.write_all(MAGIC)?;
+    w.write_all(&FORMAT_VERSION.to_le_bytes())?;
+    w.write_all(&crc.finalize().to_le_bytes())?;
+    w.write_all(&(meta_bytes.len() as u32).to_le_bytes())?;
+    w.write_all(&counted.len.to_le_bytes())?;
+    w.write_all(&meta_bytes)?;
+    let mut sink = Sink {
+        inner: Some(w),
+        crc: crc32fast::Hasher::new(),
+        len: 0,
+        err: None,
+    };
+    match postcard::to_io(body, &mut sink) {
+        Ok(_) => Ok(sink.inner.expect("a writer")),
+        Err(e) => Err(sink.err.unwrap_or_else(|| postcard_err(e))),
+    }
 }
 
 /// A decoded checkpoint.
@@ -141,26 +305,18 @@ pub fn scenario_hash(text: &str) -> u64 {
 }
 
 impl Checkpoint {
-    /// Captures the simulation's state (no force evaluation, nothing changes).
+    /// Captures the simulation's state as an owned copy (see [`Snapshot`]
+    /// for writing without one).
     pub fn capture(sim: &Simulation, outputs: OutputState, scenario: &str) -> Self {
-        let (pair_hist, wall_hist) = sim.nl.histories();
-        let meta = Meta {
-            scree_version: env!("CARGO_PKG_VERSION").to_string(),
-            scenario_hash: scenario_hash(scenario),
-            step: sim.step,
-            time: sim.time(),
-            particles: sim.particles.len() as u64,
-            pair_histories: pair_hist.len() as u64,
-            wall_histories: wall_hist.len() as u64,
-        };
+        let snap = Snapshot::of(sim, outputs, scenario);
         Checkpoint {
-            meta,
+            meta: snap.meta,
             body: Body {
-                particles: sim.particles.clone(),
-                pair_hist,
-                wall_hist,
-                last: sim.last_evaluation(),
-                outputs,
+                particles: snap.particles.clone(),
+                pair_hist: snap.pair_hist,
+                wall_hist: snap.wall_hist,
+                last: snap.last,
+                outputs: snap.outputs,
                 scenario: scenario.to_string(),
             },
         }
@@ -168,19 +324,7 @@ impl Checkpoint {
 
     /// The file's bytes.
     pub fn encode(&self) -> Vec<u8> {
-        let meta = postcard::to_allocvec(&self.meta).expect("plain data serializes");
-        let body = postcard::to_allocvec(&self.body).expect("plain data serializes");
-        let mut out = Vec::with_capacity(PREFIX + meta.len() + body.len());
-        out.extend_from_slice(MAGIC);
-        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-        out.extend_from_slice(&[0; 4]);
-        out.extend_from_slice(&(meta.len() as u32).to_le_bytes());
-        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
-        out.extend_from_slice(&meta);
-        out.extend_from_slice(&body);
-        let crc = crc32fast::hash(&out[16..]);
-        out[12..16].copy_from_slice(&crc.to_le_bytes());
-        out
+        encode_to(&self.meta, &BodyRef::of(&self.body), Vec::new()).expect("a Vec takes any write")
     }
 
     /// Decodes and verifies a checkpoint: magic, format version, lengths,
@@ -302,19 +446,6 @@ impl Checkpoint {
         }
         Err(CheckpointError::Scenario { differences })
     }
-
-    /// The histories as maps, for [`Simulation::restore`].
-    pub fn history_maps(
-        &self,
-    ) -> (
-        std::collections::HashMap<u64, History>,
-        std::collections::HashMap<u64, History>,
-    ) {
-        (
-            self.body.pair_hist.iter().copied().collect(),
-            self.body.wall_hist.iter().copied().collect(),
-        )
-    }
 }
 
 /// Key-level differences between two TOML values: `key: checkpoint A, now B`.
@@ -384,10 +515,10 @@ pub fn list(dir: &Path) -> Vec<(u64, PathBuf)> {
 /// Writes `ckpt` as `dir/checkpoint-<step>.bin` atomically (temp file,
 /// fsync, rename), then deletes all but the newest `keep` regular
 /// checkpoints. On error nothing older is touched.
-pub fn write_rotating(dir: &Path, ckpt: &Checkpoint, keep: usize) -> std::io::Result<PathBuf> {
+pub fn write_rotating(dir: &Path, snap: &Snapshot, keep: usize) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(dir)?;
-    let path = dir.join(file_name(ckpt.meta.step));
-    crate::output::atomic::write_atomic(&path, &ckpt.encode())?;
+    let path = dir.join(file_name(snap.meta.step));
+    snap.save(&path)?;
     for (_, old) in list(dir).into_iter().skip(keep.max(1)) {
         let _ = std::fs::remove_file(old);
     }
@@ -446,7 +577,6 @@ mod tests {
         );
         let back = Checkpoint::decode(&ck.encode()).unwrap();
         assert_eq!(back, ck);
-        let (ph, wh) = back.history_maps();
         let mut b = Simulation::restore(
             a.params,
             a.law,
@@ -455,8 +585,8 @@ mod tests {
             back.body.particles.clone(),
             WallSet::new(a.walls.walls.clone()),
             back.meta.step,
-            &ph,
-            &wh,
+            &back.body.pair_hist,
+            &back.body.wall_hist,
             back.body.last.clone(),
         );
         assert_eq!(b.last_evaluation(), a.last_evaluation());

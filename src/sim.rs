@@ -6,9 +6,10 @@
 //! pair contributions in the order of its partners' global ids, then its wall
 //! contacts in surface order, then gravity.
 
+use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairConst, PairTable};
 use crate::integrate;
-use crate::neighbor::{CellGrid, NeighborList, WallCandidate};
+use crate::neighbor::{CellGrid, NO_SLOT, NeighborList, WallCandidate, pair_const};
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
@@ -80,8 +81,9 @@ pub struct Simulation {
     /// did not beat the serial one at any size up to 2M particles
     /// (docs/performance.md), hence the high default.
     pub parallel_min_pairs: usize,
+    /// Output of each contact-store slot (parallel pass).
     pair_out: Vec<PairOut>,
-    /// One byte per listed pair: in contact at the last evaluation. Kept
+    /// One byte per contact-store slot: in contact at the last evaluation. Kept
     /// apart from `pair_out` so that a pair out of contact costs one byte
     /// of memory traffic, not a cache line.
     pair_touch: Vec<u8>,
@@ -226,27 +228,39 @@ impl Simulation {
         p.coordination.fill(0);
         let mut contacts = 0usize;
         let mut ratio = 0.0f64;
-        for ((pr, pc), h) in nl.pairs.iter().zip(&nl.pconst).zip(nl.hist.iter_mut()) {
+        let store = &mut nl.store;
+        for (k, (pr, slot)) in nl.pairs.iter().zip(nl.slot.iter_mut()).enumerate() {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
-            if let Some((o, r)) = pair_contact(
+            let Some((d, dist2)) = overlap_of(&p.x, &p.radius, a, b) else {
+                // out of contact: the history is forgotten
+                if *slot != NO_SLOT {
+                    store.release(*slot);
+                    *slot = NO_SLOT;
+                }
+                continue;
+            };
+            if *slot == NO_SLOT {
+                let key = pair_key(p.id[a], p.id[b]);
+                *slot = store.acquire(key, k as u32, pair_const(p, pr[0], pr[1]));
+            }
+            let s = *slot as usize;
+            let (o, r) = pair_eval(
                 law,
                 tp,
                 (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia),
-                a,
-                b,
-                pc,
-                h,
+                (a, b, d, dist2),
+                &store.pconst[s],
+                &mut store.hist[s],
                 dt,
-            ) {
-                p.f[a] += o.force_i;
-                p.t[a] += o.torque_i;
-                p.f[b] -= o.force_i;
-                p.t[b] += o.torque_j;
-                p.coordination[a] += 1;
-                p.coordination[b] += 1;
-                contacts += 1;
-                ratio = ratio.max(r);
-            }
+            );
+            p.f[a] += o.force_i;
+            p.t[a] += o.torque_i;
+            p.f[b] -= o.force_i;
+            p.t[b] += o.torque_j;
+            p.coordination[a] += 1;
+            p.coordination[b] += 1;
+            contacts += 1;
+            ratio = ratio.max(r);
         }
         let mut cands = nl.walls.iter_mut().peekable();
         for k in 0..p.len() {
@@ -281,34 +295,59 @@ impl Simulation {
         let nl = &mut self.nl;
         let n = p.len();
 
-        // pass 1: pairs
-        self.pair_out.resize(nl.pairs.len(), PairOut::default());
-        self.pair_touch.resize(nl.pairs.len(), 0);
+        // pass 0: slots for the pairs that start touching (in key order)
+        let starting: Vec<u32> = nl
+            .pairs
+            .par_iter()
+            .zip(nl.slot.par_iter())
+            .enumerate()
+            .with_min_len(CHUNK)
+            .filter_map(|(k, (pr, slot))| {
+                let touching = overlap_of(&p.x, &p.radius, pr[0] as usize, pr[1] as usize);
+                (*slot == NO_SLOT && touching.is_some()).then_some(k as u32)
+            })
+            .collect();
+        for k in starting {
+            let [a, b] = nl.pairs[k as usize];
+            let key = pair_key(p.id[a as usize], p.id[b as usize]);
+            nl.slot[k as usize] = nl.store.acquire(key, k, pair_const(p, a, b));
+        }
+
+        // pass 1: every live slot's pair
+        let slots = nl.store.len();
+        self.pair_out.resize(slots, PairOut::default());
+        self.pair_touch.resize(slots, 0);
         {
-            let (x, v, w, r, m, inertia) = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
-            nl.pairs
-                .par_iter()
-                .zip(nl.pconst.par_iter())
-                .zip(nl.hist.par_iter_mut())
+            let bodies: BodySlices = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
+            let (x, r) = (bodies.0, bodies.3);
+            let pairs = &nl.pairs;
+            let st = &mut nl.store;
+            st.hist
+                .par_iter_mut()
+                .zip(st.pconst.par_iter())
+                .zip(st.key.par_iter().zip(st.owner.par_iter()))
                 .zip(
                     self.pair_out
                         .par_iter_mut()
                         .zip(self.pair_touch.par_iter_mut()),
                 )
                 .with_min_len(CHUNK)
-                .for_each(|(((pr, pc), h), (out, touch))| {
-                    let (a, b) = (pr[0] as usize, pr[1] as usize);
-                    match pair_contact(law, tp, (x, v, w, r, m, inertia), a, b, pc, h, dt) {
-                        Some((o, ratio)) => {
-                            *out = PairOut {
-                                f: o.force_i,
-                                ti: o.torque_i,
-                                tj: o.torque_j,
-                                ratio,
-                            };
-                            *touch = 1;
-                        }
-                        None => *touch = 0,
+                .for_each(|(((h, pc), (key, owner)), (out, touch))| {
+                    *touch = 0;
+                    if *key == crate::neighbor::store::FREE_KEY {
+                        return;
+                    }
+                    let [a, b] = pairs[*owner as usize];
+                    let (a, b) = (a as usize, b as usize);
+                    if let Some((d, dist2)) = overlap_of(x, r, a, b) {
+                        let (o, ratio) = pair_eval(law, tp, bodies, (a, b, d, dist2), pc, h, dt);
+                        *out = PairOut {
+                            f: o.force_i,
+                            ti: o.torque_i,
+                            tj: o.torque_j,
+                            ratio,
+                        };
+                        *touch = 1;
                     }
                 });
         }
@@ -327,7 +366,7 @@ impl Simulation {
         }
         let pair_out = &self.pair_out;
         let pair_touch = &self.pair_touch;
-        let (inc_start, incident) = (&nl.inc_start, &nl.incident);
+        let (inc_start, incident, slot) = (&nl.inc_start, &nl.incident, &nl.slot);
         let walls = &self.walls;
         let Particles {
             x,
@@ -363,10 +402,11 @@ impl Simulation {
                     let mut tsum = DVec3::ZERO;
                     let mut coord = 0u32;
                     for &e in &incident[inc_start[k] as usize..inc_start[k + 1] as usize] {
-                        if pair_touch[(e >> 1) as usize] == 0 {
+                        let s = slot[(e >> 1) as usize];
+                        if s == NO_SLOT || pair_touch[s as usize] == 0 {
                             continue;
                         }
-                        let o = &pair_out[(e >> 1) as usize];
+                        let o = &pair_out[s as usize];
                         coord += 1;
                         if e & 1 == 0 {
                             fsum += o.f;
@@ -401,6 +441,14 @@ impl Simulation {
                 (contacts, ratio)
             })
             .collect();
+
+        // pass 3: the pairs that separated give their slots back
+        for s in 0..slots {
+            if self.pair_touch[s] == 0 && nl.store.is_live(s) {
+                nl.slot[nl.store.owner[s] as usize] = NO_SLOT;
+                nl.store.release(s as u32);
+            }
+        }
         (
             stats.iter().map(|s| s.0).sum(),
             stats.iter().map(|s| s.1).fold(0.0, f64::max),
@@ -418,15 +466,20 @@ impl Simulation {
                 contact::NormalModel::Hertz => 8.0 / 15.0 * c.e_star * r_eff.sqrt() * d.powf(2.5),
             };
         };
-        for (pr, h) in self.nl.pairs.iter().zip(&self.nl.hist) {
+        for (pr, &slot) in self.nl.pairs.iter().zip(&self.nl.slot) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             let d = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).length();
             if d > 0.0 {
+                let s = if slot == NO_SLOT {
+                    DVec3::ZERO
+                } else {
+                    self.nl.store.hist[slot as usize].s
+                };
                 add(
                     &self.pp,
                     d,
                     p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]),
-                    h.s,
+                    s,
                 );
             }
         }
@@ -446,7 +499,6 @@ impl Simulation {
             v.capacity() * std::mem::size_of::<T>()
         }
         let p = &self.particles;
-        let nl = &self.nl;
         b(&p.id)
             + b(&p.x)
             + b(&p.v)
@@ -457,16 +509,9 @@ impl Simulation {
             + b(&p.mass)
             + b(&p.inertia)
             + b(&p.coordination)
-            + b(&nl.pairs)
-            + b(&nl.keys)
-            + b(&nl.hist)
-            + b(&nl.inc_start)
-            + b(&nl.incident)
-            + b(&nl.walls)
-            + b(&nl.wall_start)
+            + self.nl.bytes()
             + b(&self.pair_out)
             + b(&self.pair_touch)
-            + 2 * p.len() * std::mem::size_of::<DVec3>()
     }
 }
 
@@ -480,30 +525,29 @@ type BodySlices<'a> = (
     &'a [f64],
 );
 
-/// Evaluates pair (`a`, `b`) if it is in contact: the law's output and
-/// overlap / smaller radius. A pair out of contact forgets its history.
+/// `(x_b - x_a, |x_b - x_a|^2)` if spheres `a` and `b` overlap.
 #[inline(always)]
-fn pair_contact(
-    law: ContactLaw,
-    tp: &PairTable,
-    (x, v, w, r, m, inertia): BodySlices,
-    a: usize,
-    b: usize,
-    pc: &PairConst,
-    h: &mut History,
-    dt: f64,
-) -> Option<(contact::ContactOut, f64)> {
+fn overlap_of(x: &[DVec3], r: &[f64], a: usize, b: usize) -> Option<(DVec3, f64)> {
     let d = x[b] - x[a];
     let reach = r[a] + r[b];
     let dist2 = d.length_squared();
-    if dist2 >= reach * reach {
-        if h.started {
-            *h = History::default();
-        }
-        return None;
-    }
+    (dist2 < reach * reach).then_some((d, dist2))
+}
+
+/// Evaluates the touching pair (`a`, `b`) with centre offset `d` and its
+/// squared length: the law's output and overlap / smaller radius.
+#[inline(always)]
+fn pair_eval(
+    law: ContactLaw,
+    tp: &PairTable,
+    (_, v, w, r, m, inertia): BodySlices,
+    (a, b, d, dist2): (usize, usize, DVec3, f64),
+    pc: &PairConst,
+    h: &mut History,
+    dt: f64,
+) -> (contact::ContactOut, f64) {
     let dist = dist2.sqrt();
-    let overlap = reach - dist;
+    let overlap = r[a] + r[b] - dist;
     let g = Geometry::particles_with(
         d * (1.0 / dist),
         overlap,
@@ -511,10 +555,10 @@ fn pair_contact(
         (r[b], m[b], inertia[b], v[b], w[b]),
         pc,
     );
-    Some((
+    (
         contact::evaluate_with::<true>(law, tp, &g, h, dt),
         overlap / r[a].min(r[b]),
-    ))
+    )
 }
 
 /// Evaluates one wall candidate of a particle, adding its force and torque
@@ -579,8 +623,8 @@ impl Simulation {
         particles: Particles,
         walls: WallSet,
         step: u64,
-        pair_hist: &std::collections::HashMap<u64, History>,
-        wall_hist: &std::collections::HashMap<u64, History>,
+        pair_hist: &[(u64, History)],
+        wall_hist: &[(u64, History)],
         last: LastEvaluation,
     ) -> Self {
         let mut sim = Self::assemble(params, law, pp, wp, particles, walls, step, last);

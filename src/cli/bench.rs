@@ -185,24 +185,24 @@ pub fn prepare(
         case.file.replace(['/', '.'], "_"),
         checkpoint::scenario_hash(&key)
     ));
-    let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
-    if let Ok(ck) = Checkpoint::read(&cache) {
-        let (ph, wh) = ck.history_maps();
-        let s = &prep.sim;
+    if let Ok(mut ck) = Checkpoint::read(&cache) {
+        let s = &loaded.setup;
         let sim = Simulation::restore(
             s.params,
             s.law,
             s.pp,
             s.wp,
-            ck.body.particles.clone(),
-            crate::walls::WallSet::new(loaded.setup.walls.clone()),
+            std::mem::take(&mut ck.body.particles),
+            crate::walls::WallSet::new(s.walls.clone()),
             ck.meta.step,
-            &ph,
-            &wh,
+            &ck.body.pair_hist,
+            &ck.body.wall_hist,
             ck.body.last.clone(),
         );
+        drop(ck);
         return Ok(replicate(&sim, case.copies));
     }
+    let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -213,12 +213,12 @@ pub fn prepare(
             prep.sim.step();
         }
     });
-    let ck = Checkpoint::capture(&prep.sim, checkpoint::OutputState::default(), &key);
+    let snap = checkpoint::Snapshot::of(&prep.sim, checkpoint::OutputState::default(), &key);
     if let Some(dir) = cache.parent() {
         // a failed cache write only costs the next run its preparation
-        let _ = std::fs::create_dir_all(dir)
-            .and_then(|_| crate::output::atomic::write_atomic(&cache, &ck.encode()));
+        let _ = std::fs::create_dir_all(dir).and_then(|_| snap.save(&cache));
     }
+    drop(snap);
     Ok(replicate(&prep.sim, case.copies))
 }
 

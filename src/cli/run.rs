@@ -201,8 +201,8 @@ fn write_checkpoint(sim: &Simulation, out: &OutputDir, ctl: &Control) -> Result<
     let Some(dir) = &ctl.checkpoint_dir else {
         return Ok(());
     };
-    let ck = Checkpoint::capture(sim, out.state(), &ctl.scenario);
-    checkpoint::write_rotating(dir, &ck, ctl.keep)
+    let snap = checkpoint::Snapshot::of(sim, out.state(), &ctl.scenario);
+    checkpoint::write_rotating(dir, &snap, ctl.keep)
         .map(|_| ())
         .map_err(|e| {
             Failure::Output(format!(
@@ -350,9 +350,8 @@ fn blow_up(
     }
     if let Some(dir) = &ctl.checkpoint_dir {
         let path = dir.join(format!("blowup-{:012}.bin", sim.step));
-        let ck = Checkpoint::capture(sim, out.state(), &ctl.scenario);
-        let r = std::fs::create_dir_all(dir)
-            .and_then(|_| crate::output::atomic::write_atomic(&path, &ck.encode()));
+        let snap = checkpoint::Snapshot::of(sim, out.state(), &ctl.scenario);
+        let r = std::fs::create_dir_all(dir).and_then(|_| snap.save(&path));
         match r {
             Ok(()) => notes.push(format!(
                 "the state at detection is in {} for inspection",
@@ -685,7 +684,7 @@ pub fn resume(a: &ResumeArgs) -> i32 {
             return 2;
         }
     };
-    let (path, ck) = match pick_checkpoint(&a.dir, a.from.as_deref()) {
+    let (path, mut ck) = match pick_checkpoint(&a.dir, a.from.as_deref()) {
         Ok(x) => x,
         Err(e) => {
             eprintln!("error: {e}");
@@ -732,17 +731,16 @@ pub fn resume(a: &ResumeArgs) -> i32 {
         );
         return 2;
     }
-    let (ph, wh) = ck.history_maps();
     let mut sim = Simulation::restore(
         setup.params,
         setup.law,
         setup.pp,
         setup.wp,
-        ck.body.particles.clone(),
+        std::mem::take(&mut ck.body.particles),
         walls,
         ck.meta.step,
-        &ph,
-        &wh,
+        &ck.body.pair_hist,
+        &ck.body.wall_hist,
         ck.body.last.clone(),
     );
     let names: Vec<&str> = setup.walls.iter().map(|w| w.name.as_str()).collect();

@@ -4,6 +4,7 @@
 //! and particle re-ordering.
 
 pub mod grid;
+pub mod store;
 
 use crate::contact::history::{pair_key, wall_key};
 use crate::contact::{History, PairConst};
@@ -13,6 +14,7 @@ use glam::DVec3;
 use std::collections::HashMap;
 
 pub use grid::CellGrid;
+pub use store::{NO_SLOT, PairStore};
 
 /// A particle-wall-surface candidate with its history.
 #[derive(Clone, Copy, Debug)]
@@ -37,14 +39,13 @@ pub struct WallCandidate {
 pub struct NeighborList {
     /// Skin (m): pairs closer than `R_i + R_j + skin` are listed.
     pub skin: f64,
-    /// Pairs as storage indices; `[0]` is the lower global id (body i).
+    /// Pairs as storage indices, sorted by pair key; `[0]` is the lower
+    /// global id (body i).
     pub pairs: Vec<[u32; 2]>,
-    /// Key of each pair (global ids).
-    pub keys: Vec<u64>,
-    /// History of each pair.
-    pub hist: Vec<History>,
-    /// Constants of each pair (effective mass, rolling radius, ...).
-    pub pconst: Vec<PairConst>,
+    /// Slot in `store` of each pair in contact, [`NO_SLOT`] otherwise.
+    pub slot: Vec<u32>,
+    /// Histories and constants of the pairs in contact.
+    pub store: PairStore,
     /// For each particle, `inc_start[k]..inc_start[k + 1]` indexes `incident`.
     pub inc_start: Vec<u32>,
     /// Incident pairs of each particle, sorted by the partner's global id:
@@ -93,20 +94,25 @@ impl NeighborList {
 
     /// Rebuilds both lists, carrying every history over by key.
     pub fn build(&mut self, p: &Particles, walls: &WallSet) {
-        let n = p.len();
-        let old: HashMap<u64, History> = self
-            .keys
-            .iter()
-            .zip(&self.hist)
-            .filter(|(_, h)| h.started)
-            .map(|(k, h)| (*k, *h))
-            .collect();
+        let old = self.store.started_by_key();
         let old_walls: HashMap<u64, History> = self
             .walls
             .iter()
             .filter(|c| c.hist.started)
             .map(|c| (wall_key(c.id, c.surface), c.hist))
             .collect();
+        self.build_lists(p, walls, &old, &old_walls);
+    }
+
+    /// Builds both lists; `old` are pair histories sorted by key.
+    fn build_lists(
+        &mut self,
+        p: &Particles,
+        walls: &WallSet,
+        old: &[(u64, History)],
+        old_walls: &HashMap<u64, History>,
+    ) {
+        let n = p.len();
 
         // particle pairs
         let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
@@ -126,25 +132,23 @@ impl NeighborList {
                 }
             });
         }
+        drop(grid);
         found.sort_unstable_by_key(|e| e.0);
-        self.keys = found.iter().map(|e| e.0).collect();
-        self.pairs = found.iter().map(|e| e.1).collect();
-        self.hist = self
-            .keys
-            .iter()
-            .map(|k| old.get(k).copied().unwrap_or_default())
-            .collect();
-        self.pconst = self
-            .pairs
-            .iter()
-            .map(|&[a, b]| {
-                let (a, b) = (a as usize, b as usize);
-                PairConst::new(
-                    (p.radius[a], p.mass[a], p.inertia[a]),
-                    (p.radius[b], p.mass[b], p.inertia[b]),
-                )
-            })
-            .collect();
+        self.pairs.clear();
+        self.pairs.extend(found.iter().map(|e| e.1));
+        self.slot.clear();
+        self.slot.resize(found.len(), NO_SLOT);
+        // carry the histories over by a merge of the two key-sorted lists;
+        // the live slots come out packed in key order
+        self.store.clear();
+        let mut old = old.iter().peekable();
+        for (k, &(key, [a, b])) in found.iter().enumerate() {
+            while old.next_if(|o| o.0 < key).is_some() {}
+            if let Some(&(_, h)) = old.next_if(|o| o.0 == key) {
+                self.slot[k] = self.store.push(key, k as u32, h, pair_const(p, a, b));
+            }
+        }
+        drop(found);
 
         // incidence, sorted by partner id
         let mut count = vec![0u32; n + 1];
@@ -216,40 +220,18 @@ impl NeighborList {
         &mut self,
         p: &Particles,
         walls: &WallSet,
-        pair_hist: &HashMap<u64, History>,
-        wall_hist: &HashMap<u64, History>,
+        pair_hist: &[(u64, History)],
+        wall_hist: &[(u64, History)],
     ) {
-        let mut pairs: Vec<(u64, History)> = pair_hist.iter().map(|(k, h)| (*k, *h)).collect();
-        pairs.sort_unstable_by_key(|e| e.0);
-        self.keys = pairs.iter().map(|e| e.0).collect();
-        self.hist = pairs.iter().map(|e| e.1).collect();
-        let mut wk: Vec<(u64, History)> = wall_hist.iter().map(|(k, h)| (*k, *h)).collect();
-        wk.sort_unstable_by_key(|e| e.0);
-        self.walls = wk
-            .iter()
-            .map(|(k, h)| WallCandidate {
-                particle: 0,
-                id: (k >> 32) as u32,
-                surface: *k as u32,
-                hist: *h,
-                touching: false,
-                force: DVec3::ZERO,
-                torque: DVec3::ZERO,
-            })
-            .collect();
-        self.build(p, walls);
+        let mut pairs = pair_hist.to_vec();
+        pairs.sort_by_key(|e| e.0);
+        let old_walls: HashMap<u64, History> = wall_hist.iter().copied().collect();
+        self.build_lists(p, walls, &pairs, &old_walls);
     }
 
-    /// The started histories by key: `(pairs, wall contacts)`, for checkpoints.
+    /// The started histories by key, sorted: `(pairs, wall contacts)`, for checkpoints.
     #[allow(clippy::type_complexity)]
     pub fn histories(&self) -> (Vec<(u64, History)>, Vec<(u64, History)>) {
-        let pairs = self
-            .keys
-            .iter()
-            .zip(&self.hist)
-            .filter(|(_, h)| h.started)
-            .map(|(k, h)| (*k, *h))
-            .collect();
         let mut w: Vec<(u64, History)> = self
             .walls
             .iter()
@@ -257,6 +239,32 @@ impl NeighborList {
             .map(|c| (wall_key(c.id, c.surface), c.hist))
             .collect();
         w.sort_unstable_by_key(|e| e.0);
-        (pairs, w)
+        (self.store.started_by_key(), w)
     }
+
+    /// Bytes held by the lists and the contact store (capacity).
+    pub fn bytes(&self) -> usize {
+        fn b<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        b(&self.pairs)
+            + b(&self.slot)
+            + self.store.bytes()
+            + b(&self.inc_start)
+            + b(&self.incident)
+            + b(&self.walls)
+            + b(&self.wall_start)
+            + b(&self.x_build)
+            + b(&self.angle_build)
+    }
+}
+
+/// Constants of the pair of storage indices `a`, `b`.
+#[inline]
+pub fn pair_const(p: &Particles, a: u32, b: u32) -> PairConst {
+    let (a, b) = (a as usize, b as usize);
+    PairConst::new(
+        (p.radius[a], p.mass[a], p.inertia[a]),
+        (p.radius[b], p.mass[b], p.inertia[b]),
+    )
 }

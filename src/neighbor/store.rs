@@ -1,0 +1,163 @@
+//! Storage of the particle-pair contacts that touch: their histories and
+//! per-pair constants, one slot each.
+//!
+//! A listed pair costs 20 bytes (its two indices, a slot index and two
+//! incidence entries); only a pair in contact takes a slot (key, history,
+//! constants, owner: 188 bytes). Most listed pairs are not touching (the
+//! skin lists neighbours before they meet), so this keeps a 2-million
+//! particle box within memory. Slots are taken when a pair starts touching
+//! and given back when it separates; at every list build the live slots are
+//! re-packed in key order, so the force loop, which walks pairs in key
+//! order, reads the slots nearly sequentially. Which slot a contact gets
+//! never enters the physics, so the slot order may differ between the
+//! serial and the parallel force pass without changing a bit of the result.
+
+use crate::contact::{History, PairConst};
+
+/// Slot index of a listed pair that is not in contact.
+pub const NO_SLOT: u32 = u32::MAX;
+
+/// Key of a free slot (no pair key is this: ids are below `u32::MAX`).
+pub const FREE_KEY: u64 = u64::MAX;
+
+/// The live contacts of the particle-pair list, structure of arrays by slot.
+#[derive(Clone, Debug, Default)]
+pub struct PairStore {
+    /// Pair key ([`crate::contact::history::pair_key`]) of each slot; `u64::MAX` when free.
+    pub key: Vec<u64>,
+    /// History of each slot.
+    pub hist: Vec<History>,
+    /// Constants of each slot's pair.
+    pub pconst: Vec<PairConst>,
+    /// Index of the listed pair that owns each slot.
+    pub owner: Vec<u32>,
+    /// Free slots, taken last-in first-out.
+    free: Vec<u32>,
+}
+
+impl PairStore {
+    /// Slots in use.
+    pub fn live(&self) -> usize {
+        self.key.len() - self.free.len()
+    }
+
+    /// Slots allocated (live or free).
+    pub fn len(&self) -> usize {
+        self.key.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.key.is_empty()
+    }
+
+    /// True if slot `s` holds a contact.
+    #[inline]
+    pub fn is_live(&self, s: usize) -> bool {
+        self.key[s] != FREE_KEY
+    }
+
+    /// Takes a slot for the listed pair `owner` with a fresh history.
+    #[inline]
+    pub fn acquire(&mut self, key: u64, owner: u32, pconst: PairConst) -> u32 {
+        if let Some(s) = self.free.pop() {
+            let k = s as usize;
+            self.key[k] = key;
+            self.hist[k] = History::default();
+            self.pconst[k] = pconst;
+            self.owner[k] = owner;
+            s
+        } else {
+            self.push(key, owner, History::default(), pconst)
+        }
+    }
+
+    /// Gives slot `s` back.
+    #[inline]
+    pub fn release(&mut self, s: u32) {
+        self.key[s as usize] = FREE_KEY;
+        self.free.push(s);
+    }
+
+    /// Appends a live slot.
+    pub fn push(&mut self, key: u64, owner: u32, hist: History, pconst: PairConst) -> u32 {
+        let s = self.key.len() as u32;
+        self.key.push(key);
+        self.hist.push(hist);
+        self.pconst.push(pconst);
+        self.owner.push(owner);
+        s
+    }
+
+    /// Empties the store, keeping its capacity.
+    pub fn clear(&mut self) {
+        self.key.clear();
+        self.hist.clear();
+        self.pconst.clear();
+        self.owner.clear();
+        self.free.clear();
+    }
+
+    /// The started histories by key, sorted by key.
+    pub fn started_by_key(&self) -> Vec<(u64, History)> {
+        let mut out: Vec<(u64, History)> = self
+            .key
+            .iter()
+            .zip(&self.hist)
+            .filter(|(k, h)| **k != FREE_KEY && h.started)
+            .map(|(k, h)| (*k, *h))
+            .collect();
+        out.sort_unstable_by_key(|e| e.0);
+        out
+    }
+
+    /// Bytes held (capacity).
+    pub fn bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.key.capacity() * size_of::<u64>()
+            + self.hist.capacity() * size_of::<History>()
+            + self.pconst.capacity() * size_of::<PairConst>()
+            + self.owner.capacity() * size_of::<u32>()
+            + self.free.capacity() * size_of::<u32>()
+    }
+
+    /// Bytes per slot.
+    pub const SLOT_BYTES: usize = std::mem::size_of::<u64>()
+        + std::mem::size_of::<History>()
+        + std::mem::size_of::<PairConst>()
+        + std::mem::size_of::<u32>();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pc() -> PairConst {
+        PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12))
+    }
+
+    #[test]
+    fn released_slots_are_reused_and_not_reported() {
+        let mut s = PairStore::default();
+        let a = s.acquire(5, 0, pc());
+        let b = s.acquire(3, 1, pc());
+        s.hist[a as usize].started = true;
+        s.hist[b as usize].started = true;
+        s.hist[b as usize].twist = 0.25;
+        assert_eq!(s.live(), 2);
+        s.release(a);
+        assert_eq!(s.live(), 1);
+        assert!(!s.is_live(a as usize));
+        assert_eq!(s.started_by_key().len(), 1);
+        assert_eq!(s.started_by_key()[0].0, 3);
+        // the freed slot comes back fresh, not with the old history
+        s.hist[a as usize].twist = 9.0;
+        let c = s.acquire(7, 2, pc());
+        assert_eq!(c, a);
+        assert_eq!(s.hist[c as usize], History::default());
+        assert_eq!(s.len(), 2);
+        // sorted by key, started only
+        s.hist[c as usize].started = true;
+        let keys: Vec<u64> = s.started_by_key().iter().map(|e| e.0).collect();
+        assert_eq!(keys, vec![3, 7]);
+    }
+}
