@@ -6,6 +6,7 @@
 //! pair contributions in the order of its partners' global ids, then its wall
 //! contacts in surface order, then gravity.
 
+use crate::contact::batch::LANES;
 use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairConst, PairTable};
 use crate::integrate;
@@ -81,6 +82,10 @@ pub struct Simulation {
     /// did not beat the serial one at any size up to 2M particles
     /// (docs/performance.md), hence the high default.
     pub parallel_min_pairs: usize,
+    /// Evaluate particle pairs [`contact::batch::LANES`] at a time with the
+    /// packed kernel where the law allows it (the same bits as the scalar
+    /// kernel, faster); false forces the scalar kernel, for comparison.
+    pub batch_pairs: bool,
     /// Output of each contact-store slot (parallel pass).
     pair_out: Vec<PairOut>,
     /// One byte per contact-store slot: in contact at the last evaluation. Kept
@@ -135,6 +140,7 @@ impl Simulation {
             wall_force: last.wall_force,
             wall_torque: last.wall_torque,
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
+            batch_pairs: true,
             pair_out: Vec::new(),
             pair_touch: Vec::new(),
         }
@@ -229,6 +235,11 @@ impl Simulation {
         let mut contacts = 0usize;
         let mut ratio = 0.0f64;
         let store = &mut nl.store;
+        // touching pairs wait here in key order until a batch is full
+        let batched = self.batch_pairs && contact::batch::supports(law);
+        let mut pending = [(0usize, 0usize, 0usize); LANES];
+        let mut geo = [Geometry::default(); LANES];
+        let mut np = 0;
         for (k, (pr, slot)) in nl.pairs.iter().zip(nl.slot.iter_mut()).enumerate() {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             let Some((d, dist2)) = overlap_of(&p.x, &p.radius, a, b) else {
@@ -244,23 +255,39 @@ impl Simulation {
                 *slot = store.acquire(key, k as u32, pair_const(p, pr[0], pr[1]));
             }
             let s = *slot as usize;
-            let (o, r) = pair_eval(
-                law,
-                tp,
-                (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia),
-                (a, b, d, dist2),
-                &store.pconst[s],
-                &mut store.hist[s],
-                dt,
+            let bodies = (
+                &p.x[..],
+                &p.v[..],
+                &p.w[..],
+                &p.radius[..],
+                &p.mass[..],
+                &p.inertia[..],
             );
-            p.f[a] += o.force_i;
-            p.t[a] += o.torque_i;
-            p.f[b] -= o.force_i;
-            p.t[b] += o.torque_j;
-            p.coordination[a] += 1;
-            p.coordination[b] += 1;
+            let (g, r) = pair_geometry(bodies, (a, b, d, dist2), &store.pconst[s]);
             contacts += 1;
             ratio = ratio.max(r);
+            if batched {
+                pending[np] = (a, b, s);
+                geo[np] = g;
+                np += 1;
+                if np == LANES {
+                    let mut h: [History; LANES] = std::array::from_fn(|q| store.hist[pending[q].2]);
+                    let out = contact::batch::evaluate_pairs(law, tp, &geo, &mut h, dt);
+                    for q in 0..LANES {
+                        let (a, b, s) = pending[q];
+                        store.hist[s] = h[q];
+                        scatter(p, a, b, &out[q]);
+                    }
+                    np = 0;
+                }
+            } else {
+                let o = contact::evaluate_with::<true>(law, tp, &g, &mut store.hist[s], dt);
+                scatter(p, a, b, &o);
+            }
+        }
+        for (&(a, b, s), g) in pending[..np].iter().zip(&geo) {
+            let o = contact::evaluate_with::<true>(law, tp, g, &mut store.hist[s], dt);
+            scatter(p, a, b, &o);
         }
         let mut cands = nl.walls.iter_mut().peekable();
         for k in 0..p.len() {
@@ -534,18 +561,14 @@ fn overlap_of(x: &[DVec3], r: &[f64], a: usize, b: usize) -> Option<(DVec3, f64)
     (dist2 < reach * reach).then_some((d, dist2))
 }
 
-/// Evaluates the touching pair (`a`, `b`) with centre offset `d` and its
-/// squared length: the law's output and overlap / smaller radius.
+/// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
+/// squared length, and overlap / smaller radius.
 #[inline(always)]
-fn pair_eval(
-    law: ContactLaw,
-    tp: &PairTable,
+fn pair_geometry(
     (_, v, w, r, m, inertia): BodySlices,
     (a, b, d, dist2): (usize, usize, DVec3, f64),
     pc: &PairConst,
-    h: &mut History,
-    dt: f64,
-) -> (contact::ContactOut, f64) {
+) -> (Geometry, f64) {
     let dist = dist2.sqrt();
     let overlap = r[a] + r[b] - dist;
     let g = Geometry::particles_with(
@@ -555,10 +578,33 @@ fn pair_eval(
         (r[b], m[b], inertia[b], v[b], w[b]),
         pc,
     );
-    (
-        contact::evaluate_with::<true>(law, tp, &g, h, dt),
-        overlap / r[a].min(r[b]),
-    )
+    (g, overlap / r[a].min(r[b]))
+}
+
+/// Adds a pair's force and torques to its two particles.
+#[inline(always)]
+fn scatter(p: &mut Particles, a: usize, b: usize, o: &contact::ContactOut) {
+    p.f[a] += o.force_i;
+    p.t[a] += o.torque_i;
+    p.f[b] -= o.force_i;
+    p.t[b] += o.torque_j;
+    p.coordination[a] += 1;
+    p.coordination[b] += 1;
+}
+
+/// Evaluates the touching pair (`a`, `b`): the law's output and overlap / smaller radius.
+#[inline(always)]
+fn pair_eval(
+    law: ContactLaw,
+    tp: &PairTable,
+    bodies: BodySlices,
+    pair: (usize, usize, DVec3, f64),
+    pc: &PairConst,
+    h: &mut History,
+    dt: f64,
+) -> (contact::ContactOut, f64) {
+    let (g, ratio) = pair_geometry(bodies, pair, pc);
+    (contact::evaluate_with::<true>(law, tp, &g, h, dt), ratio)
 }
 
 /// Evaluates one wall candidate of a particle, adding its force and torque

@@ -12,6 +12,15 @@ use scree::sim::{SimParams, Simulation};
 /// 600 spheres (several gather chunks of 256 particles, thousands of pairs)
 /// falling into a box with the full frictional law, cell re-ordering on.
 fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
+    run_with(threads, ContactLaw::default(), true, 5000)
+}
+
+fn run_with(
+    threads: usize,
+    law: ContactLaw,
+    batch: bool,
+    steps: usize,
+) -> (Vec<(u32, [u64; 9])>, usize, u64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -33,17 +42,11 @@ fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
             skin: 5e-4,
             reorder_interval: 50,
         };
-        let mut sim = Simulation::new(
-            params,
-            ContactLaw::default(),
-            c,
-            c,
-            p,
-            box_walls(lo, hi, false),
-        );
+        let mut sim = Simulation::new(params, law, c, c, p, box_walls(lo, hi, false));
         // the two-pass parallel force evaluation whenever there is more than one thread
         sim.parallel_min_pairs = 0;
-        for _ in 0..5000 {
+        sim.batch_pairs = batch;
+        for _ in 0..steps {
             sim.step();
         }
         (state_bits(&sim), sim.contacts, sim.nl.builds)
@@ -60,5 +63,33 @@ fn one_and_two_threads_agree_bit_for_bit() {
     assert_eq!((c1, b1), (c2, b2));
     if let Some(msg) = first_mismatch(&s1, &s2) {
         panic!("1 vs 2 threads: {msg}");
+    }
+}
+
+/// The packed pair kernel (four contacts per instruction) against the
+/// scalar one over whole trajectories, for every law it covers: identical
+/// bits. Tolerance: zero.
+#[test]
+fn packed_and_scalar_kernels_agree_bit_for_bit() {
+    use scree::contact::{Bending, Damping, Rolling};
+    for (damping, bending, rolling, twisting) in [
+        (Damping::Rd, Bending::Rsr, Rolling::Epsd, true),
+        (Damping::Nrd, Bending::Objective, Rolling::Epsd, false),
+        (Damping::Rd, Bending::Ssr, Rolling::None, true),
+    ] {
+        let law = ContactLaw {
+            damping,
+            bending,
+            rolling,
+            twisting,
+            ..ContactLaw::default()
+        };
+        let (a, ca, _) = run_with(1, law, true, 5000);
+        let (b, cb, _) = run_with(1, law, false, 5000);
+        assert!(ca > 300, "too few contacts ({ca})");
+        assert_eq!(ca, cb);
+        if let Some(msg) = first_mismatch(&a, &b) {
+            panic!("packed vs scalar kernel, {law:?}: {msg}");
+        }
     }
 }

@@ -442,7 +442,8 @@ fn unwritable_output_is_a_clear_error_and_keeps_old_checkpoints() {
     let cdir = d.join("checkpoints");
     let state = scree::checkpoint::OutputState::default();
     let first = Checkpoint::capture(&sim, state.clone(), "");
-    checkpoint::write_rotating(&cdir, &checkpoint::Snapshot::of(&sim, state.clone(), ""), 2).unwrap();
+    checkpoint::write_rotating(&cdir, &checkpoint::Snapshot::of(&sim, state.clone(), ""), 2)
+        .unwrap();
     sim.step();
     let second = checkpoint::Snapshot::of(&sim, state, "");
     let target = cdir.join(checkpoint::file_name(1));

@@ -293,7 +293,10 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
             );
         }
         let start = match prepare(case, Path::new("."), max_threads, &a.set) {
-            Ok(s) => s,
+            Ok(mut s) => {
+                s.batch_pairs = !a.scalar_kernel;
+                s
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 return 1;

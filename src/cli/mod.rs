@@ -51,6 +51,9 @@ pub struct BenchArgs {
     /// Override a key of the case's scenario, e.g. `--set neighbor.skin=0.001`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Time the scalar pair kernel instead of the packed one (same results), for comparison.
+    #[arg(long)]
+    pub scalar_kernel: bool,
 }
 
 /// Options shared by the commands that read a scenario.

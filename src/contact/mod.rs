@@ -9,6 +9,7 @@
 //! plain data plus the contact's [`History`], the same for particle-particle
 //! and wall-particle contacts (a wall is body `j`).
 
+pub mod batch;
 pub mod bending;
 pub mod damping;
 pub mod history;

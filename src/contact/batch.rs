@@ -1,0 +1,576 @@
+//! The particle-pair kernel for [`LANES`] contacts at once.
+//!
+//! One contact of the full model is a single long dependency chain (three
+//! square roots, divisions, the limit tests), so a scalar loop leaves most
+//! of the core idle. Here every quantity is a lane array, one contact per
+//! lane, written so that the compiler emits packed AVX instructions and the
+//! chains of [`LANES`] contacts run side by side.
+//!
+//! It is the same law as [`super::evaluate_with`] with `PAIR = true` and the
+//! linear (Hooke) normal model, operation for operation: the same
+//! association of every sum and product, and a branch where the scalar
+//! code branches becomes a per-lane select of values computed either way.
+//! IEEE arithmetic is exact per lane, so the results have the same bits
+//! (`tests` below check it over randomised contacts that take every branch).
+//! Laws it does not cover ([`supports`]) use the scalar kernel.
+
+// lane loops index several lane arrays in step
+#![allow(clippy::needless_range_loop)]
+
+use super::Rolling;
+use super::{Bending, ContactLaw, ContactOut, Damping, Geometry, History, NormalModel, PairTable};
+use glam::DVec3;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+use wide::f64x4;
+
+/// Contacts per batch.
+pub const LANES: usize = 4;
+
+/// True if [`evaluate_pairs`] implements `law` (else use the scalar kernel).
+pub fn supports(law: ContactLaw) -> bool {
+    law.normal == NormalModel::Hooke && matches!(law.rolling, Rolling::Epsd | Rolling::None)
+}
+
+/// One f64 per lane (a packed AVX register where the target has AVX).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct L(f64x4);
+
+/// A lane mask: all bits set where true.
+#[derive(Clone, Copy, Debug)]
+struct M(f64x4);
+
+impl L {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        L(f64x4::splat(v))
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; LANES]) -> Self {
+        L(f64x4::from(a))
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; LANES] {
+        self.0.to_array()
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        L(self.0.sqrt())
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        L(self.0.abs())
+    }
+    /// `f64::max(self, 0.0)` per lane (NaN gives 0, like `f64::max`).
+    #[inline(always)]
+    fn max0(self) -> Self {
+        L(self.0.max(f64x4::ZERO))
+    }
+    /// `f64::copysign(self, sign)` per lane, for `self >= 0`.
+    #[inline(always)]
+    fn copysign_of(self, sign: L) -> Self {
+        L(self.0.abs() | (sign.0 & f64x4::splat(-0.0)))
+    }
+    #[inline(always)]
+    fn gt(self, b: L) -> M {
+        M(self.0.simd_gt(b.0))
+    }
+    #[inline(always)]
+    fn eq0(self) -> M {
+        M(self.0.simd_eq(f64x4::ZERO))
+    }
+}
+
+impl M {
+    #[inline(always)]
+    fn from_bools(b: [bool; LANES]) -> Self {
+        M(f64x4::from(
+            b.map(|t| if t { f64::from_bits(u64::MAX) } else { 0.0 }),
+        ))
+    }
+    #[inline(always)]
+    fn select(self, a: L, b: L) -> L {
+        L(self.0.select(a.0, b.0))
+    }
+    #[inline(always)]
+    fn select3(self, a: V, b: V) -> V {
+        V {
+            x: self.select(a.x, b.x),
+            y: self.select(a.y, b.y),
+            z: self.select(a.z, b.z),
+        }
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for L {
+            type Output = L;
+            #[inline(always)]
+            fn $f(self, b: L) -> L {
+                L(self.0 $op b.0)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Neg for L {
+    type Output = L;
+    #[inline(always)]
+    fn neg(self) -> L {
+        L(-self.0)
+    }
+}
+
+/// A vector per lane.
+#[derive(Clone, Copy, Debug)]
+struct V {
+    x: L,
+    y: L,
+    z: L,
+}
+
+impl V {
+    const ZERO: V = V {
+        x: L(f64x4::ZERO),
+        y: L(f64x4::ZERO),
+        z: L(f64x4::ZERO),
+    };
+    #[inline(always)]
+    fn gather(f: impl Fn(usize) -> DVec3) -> V {
+        let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for k in 0..LANES {
+            let d = f(k);
+            (x[k], y[k], z[k]) = (d.x, d.y, d.z);
+        }
+        V {
+            x: L::from_array(x),
+            y: L::from_array(y),
+            z: L::from_array(z),
+        }
+    }
+    /// The lanes as vectors.
+    #[inline(always)]
+    fn lanes(&self) -> [DVec3; LANES] {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        std::array::from_fn(|k| DVec3::new(x[k], y[k], z[k]))
+    }
+    /// glam's order: `(x x' + y y') + z z'`.
+    #[inline(always)]
+    fn dot(self, b: V) -> L {
+        self.x * b.x + self.y * b.y + self.z * b.z
+    }
+    #[inline(always)]
+    fn length_squared(self) -> L {
+        self.dot(self)
+    }
+    /// glam's order: `(y z' - y' z, z x' - z' x, x y' - x' y)`.
+    #[inline(always)]
+    fn cross(self, b: V) -> V {
+        V {
+            x: self.y * b.z - b.y * self.z,
+            y: self.z * b.x - b.z * self.x,
+            z: self.x * b.y - b.x * self.y,
+        }
+    }
+    #[inline(always)]
+    fn scale(self, s: L) -> V {
+        V {
+            x: s * self.x,
+            y: s * self.y,
+            z: s * self.z,
+        }
+    }
+    #[inline(always)]
+    fn div(self, s: L) -> V {
+        V {
+            x: self.x / s,
+            y: self.y / s,
+            z: self.z / s,
+        }
+    }
+}
+
+impl Add for V {
+    type Output = V;
+    #[inline(always)]
+    fn add(self, b: V) -> V {
+        V {
+            x: self.x + b.x,
+            y: self.y + b.y,
+            z: self.z + b.z,
+        }
+    }
+}
+
+impl Sub for V {
+    type Output = V;
+    #[inline(always)]
+    fn sub(self, b: V) -> V {
+        V {
+            x: self.x - b.x,
+            y: self.y - b.y,
+            z: self.z - b.z,
+        }
+    }
+}
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        V {
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
+    }
+}
+
+/// [`history::rotate_into_plane`] per lane.
+#[inline(always)]
+fn rotate_into_plane(v: V, n: V) -> V {
+    let len2 = v.length_squared();
+    let p = v - n.scale(v.dot(n));
+    let p2 = p.length_squared();
+    let r = p.scale((len2 / p2).sqrt());
+    len2.eq0().select3(v, p2.eq0().select3(V::ZERO, r))
+}
+
+/// `v - (v . n) n`.
+#[inline(always)]
+fn project(v: V, n: V) -> V {
+    v - n.scale(v.dot(n))
+}
+
+/// Evaluates [`LANES`] touching particle pairs and advances their
+/// histories: the same bits as [`super::evaluate_with::<true>`] on each.
+/// `law` must satisfy [`supports`].
+#[inline(always)]
+pub fn evaluate_pairs(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &[Geometry; LANES],
+    h: &mut [History; LANES],
+    dt: f64,
+) -> [ContactOut; LANES] {
+    debug_assert!(supports(law));
+    let c = &t.c;
+    let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
+    let n = V::gather(|k| g[k].n);
+    let overlap = lanes(&|k| g[k].overlap);
+    let radius_i = lanes(&|k| g[k].radius_i);
+    let radius_j = lanes(&|k| g[k].radius_j);
+    let r_roll = lanes(&|k| g[k].r_roll);
+    let sm = lanes(&|k| g[k].sqrt_m_eff);
+    let sqrt_it = lanes(&|k| g[k].sqrt_i_twist);
+    let (v_i, v_j) = (V::gather(|k| g[k].v_i), V::gather(|k| g[k].v_j));
+    let (w_i, w_j) = (V::gather(|k| g[k].w_i), V::gather(|k| g[k].w_j));
+    let started = M::from_bools(std::array::from_fn(|k| h[k].started));
+    let dtl = L::splat(dt);
+
+    // normal (eq. 2) and the dashpots (eqs. 3, 12, 20), Hooke
+    let fn_el = L::splat(c.kn) * overlap;
+    let k_tan = L::splat(c.ks);
+    let k_t = match c.kt {
+        Some(kt) => L::splat(kt),
+        None => L::splat(c.ks) * r_roll * r_roll,
+    };
+    let nu_t = match c.kt {
+        Some(_) => L::splat(t.a_t),
+        None => L::splat(t.a_t) * r_roll,
+    } * sqrt_it;
+    let nu_n = L::splat(t.a_n) * sm;
+    let nu_s = L::splat(t.a_s) * sm;
+    let nu_r = L::splat(t.a_r) * sm;
+    let k_r = L::splat(c.kr.unwrap_or(c.ks));
+
+    // contact-point velocity, normal damping (eqs. 26-27)
+    let rw = w_i.scale(radius_i) + w_j.scale(radius_j);
+    let v_c = (v_i - v_j) + rw.cross(n);
+    let v_n = v_c.dot(n);
+    let damp = nu_n * v_n;
+    let damp = match law.damping {
+        Damping::Rd => damp,
+        Damping::Nrd => damp.max0(),
+    };
+    let f_norm = fn_el + damp;
+    let mut force_i = n.scale(-f_norm);
+
+    // sliding (eq. 1)
+    let v_t = v_c - n.scale(v_n);
+    let s0 = V::gather(|k| h[k].s);
+    let mut s = rotate_into_plane(s0, n) + v_t.scale(dtl);
+    let mut f_t = s.scale(-k_tan) - v_t.scale(nu_s);
+    let limit = L::splat(c.mu_s) * fn_el;
+    let mag2 = f_t.length_squared();
+    let slip = mag2.gt(limit * limit);
+    let f_lim = f_t.scale(limit / mag2.sqrt());
+    f_t = slip.select3(f_lim, f_t);
+    s = slip.select3((-f_lim).div(k_tan), s);
+    force_i = force_i + f_t;
+    let q = n.cross(f_t);
+    let mut torque_i = q.scale(radius_i);
+    let mut torque_j = q.scale(radius_j);
+
+    // rolling: EPSD (eqs. 9-16) with the bending kinematics of eq. 4-8
+    let mut b_new = V::gather(|k| h[k].b);
+    let mut vb_prev = V::gather(|k| h[k].vb_prev);
+    let mut ab_prev = V::gather(|k| h[k].ab_prev);
+    if law.rolling == Rolling::Epsd {
+        let limit = L::splat(c.mu_r) * r_roll * fn_el;
+        let vb = match law.bending {
+            Bending::Rsr => rw.cross(n),
+            Bending::Ssr => (w_i.scale(radius_i) - w_j.scale(radius_j)).cross(n),
+            Bending::Objective => (w_i - w_j).cross(n).scale(r_roll),
+        };
+        let vp = started.select3(vb_prev, vb);
+        let ap = started.select3(ab_prev, V::ZERO);
+        // history::taylor_increment on the projected previous rates
+        let (rate_prev, acc_prev) = (project(vp, n), project(ap, n));
+        let acc = (vb - rate_prev).scale(L::splat(1.0 / dt));
+        let inc = vb.scale(dtl)
+            + acc.scale(L::splat(0.5 * dt * dt))
+            + (acc - acc_prev).scale(L::splat(dt * dt / 6.0));
+        b_new = rotate_into_plane(b_new, n) + inc;
+        vb_prev = vb;
+        ab_prev = acc;
+        let mut f_b = -(b_new.scale(k_r) + vb.scale(nu_r));
+        let arm = match law.bending {
+            Bending::Objective => r_roll,
+            _ => radius_i,
+        };
+        let mag2 = f_b.length_squared();
+        let roll = (mag2 * arm * arm).gt(limit * limit);
+        let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
+        f_b = roll.select3(f_lim, f_b);
+        b_new = roll.select3((-f_lim).div(k_r), b_new);
+        let q = n.cross(f_b);
+        let (ti, tj) = match law.bending {
+            Bending::Rsr => (q.scale(radius_i), q.scale(radius_j)),
+            Bending::Ssr => (q.scale(radius_i), q.scale(-radius_j)),
+            Bending::Objective => (q.scale(r_roll), q.scale(-r_roll)),
+        };
+        torque_i = torque_i + ti;
+        torque_j = torque_j + tj;
+    }
+
+    // twisting (eqs. 17-22)
+    let mut twist = lanes(&|k| h[k].twist);
+    let mut wt_prev = lanes(&|k| h[k].wt_prev);
+    let mut at_prev = lanes(&|k| h[k].at_prev);
+    if law.twisting {
+        let wt = (w_i - w_j).dot(n);
+        let wp = started.select(wt_prev, wt);
+        let ap = started.select(at_prev, L::splat(0.0));
+        let acc = (wt - wp) * L::splat(1.0 / dt);
+        let inc = wt * dtl + acc * L::splat(0.5 * dt * dt) + (acc - ap) * L::splat(dt * dt / 6.0);
+        twist = twist + inc;
+        wt_prev = wt;
+        at_prev = acc;
+        let tq = -(k_t * twist + nu_t * wt);
+        let limit = L::splat(c.mu_t) * r_roll * fn_el;
+        let over = tq.abs().gt(limit);
+        let t_lim = limit.copysign_of(tq);
+        let tq = over.select(t_lim, tq);
+        twist = over.select(-t_lim / k_t, twist);
+        let tv = n.scale(tq);
+        torque_i = torque_i + tv;
+        torque_j = torque_j - tv;
+    }
+
+    let (s, f, ti, tj) = (
+        s.lanes(),
+        force_i.lanes(),
+        torque_i.lanes(),
+        torque_j.lanes(),
+    );
+    let (b_new, vb_prev, ab_prev) = (b_new.lanes(), vb_prev.lanes(), ab_prev.lanes());
+    let (twist, wt_prev, at_prev) = (twist.to_array(), wt_prev.to_array(), at_prev.to_array());
+    let fn_el = fn_el.to_array();
+    let mut out = [ContactOut::default(); LANES];
+    for k in 0..LANES {
+        let hk = &mut h[k];
+        hk.s = s[k];
+        if law.rolling == Rolling::Epsd {
+            hk.b = b_new[k];
+            hk.vb_prev = vb_prev[k];
+            hk.ab_prev = ab_prev[k];
+        }
+        if law.twisting {
+            hk.twist = twist[k];
+            hk.wt_prev = wt_prev[k];
+            hk.at_prev = at_prev[k];
+        }
+        hk.started = true;
+        out[k] = ContactOut {
+            force_i: f[k],
+            torque_i: ti[k],
+            torque_j: tj[k],
+            fn_elastic: fn_el[k],
+        };
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{PairCoeffs, PairConst, evaluate_with};
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn vec3(rng: &mut ChaCha8Rng, s: f64) -> DVec3 {
+        DVec3::new(
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+            rng.random_range(-s..s),
+        )
+    }
+
+    /// A random touching pair, its history (fresh, small or at a limit) and coefficients.
+    fn contact(rng: &mut ChaCha8Rng) -> (Geometry, History) {
+        let n = vec3(rng, 1.0).normalize();
+        let (ra, rb) = (rng.random_range(3e-3..8e-3), rng.random_range(3e-3..8e-3));
+        let m = |r: f64| 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+        let (ma, mb) = (m(ra), m(rb));
+        let (ia, ib) = (0.4 * ma * ra * ra, 0.4 * mb * rb * rb);
+        let pc = PairConst::new((ra, ma, ia), (rb, mb, ib));
+        // spin and speed scales spread so that some contacts slide, roll or
+        // twist past their limits and others stick
+        let vs = 10f64.powf(rng.random_range(-4.0..0.5));
+        let g = Geometry::particles_with(
+            n,
+            rng.random_range(1e-8..1e-4),
+            (ra, ma, ia, vec3(rng, vs), vec3(rng, vs * 100.0)),
+            (rb, mb, ib, vec3(rng, vs), vec3(rng, vs * 100.0)),
+            &pc,
+        );
+        let mut h = History::default();
+        match rng.random_range(0..4) {
+            0 => {}
+            1 => {
+                h.started = true;
+            }
+            _ => {
+                h.started = true;
+                let hs = 10f64.powf(rng.random_range(-9.0..-4.0));
+                h.s = vec3(rng, hs);
+                h.b = vec3(rng, hs);
+                h.vb_prev = vec3(rng, vs);
+                h.ab_prev = vec3(rng, vs * 1e3);
+                h.twist = rng.random_range(-1e-3..1e-3);
+                h.wt_prev = rng.random_range(-vs * 100.0..vs * 100.0);
+                h.at_prev = rng.random_range(-1e3..1e3);
+                if rng.random_range(0..8) == 0 {
+                    h.s = DVec3::ZERO;
+                }
+                if rng.random_range(0..8) == 0 {
+                    h.b = n * 1e-6; // rotates to zero length
+                }
+            }
+        }
+        (g, h)
+    }
+
+    fn coeffs(rng: &mut ChaCha8Rng) -> PairCoeffs {
+        let mut c = PairCoeffs::hooke(
+            10f64.powf(rng.random_range(3.0..6.0)),
+            10f64.powf(rng.random_range(2.5..5.5)),
+            rng.random_range(0.1..0.95),
+        );
+        c.mu_s = rng.random_range(0.0..0.8);
+        c.mu_r = rng.random_range(0.0..0.3);
+        c.mu_t = rng.random_range(0.0..0.3);
+        c.eta_r = rng.random_range(0.0..1.5);
+        if rng.random_range(0..3) == 0 {
+            c.kr = Some(10f64.powf(rng.random_range(2.0..5.0)));
+        }
+        if rng.random_range(0..3) == 0 {
+            c.kt = Some(10f64.powf(rng.random_range(-3.0..0.0)));
+        }
+        c
+    }
+
+    fn bits(o: &ContactOut, h: &History) -> Vec<u64> {
+        let mut v: Vec<u64> = [
+            o.force_i, o.torque_i, o.torque_j, h.s, h.b, h.vb_prev, h.ab_prev,
+        ]
+        .iter()
+        .flat_map(|d| d.to_array())
+        .map(f64::to_bits)
+        .collect();
+        v.extend(
+            [o.fn_elastic, h.twist, h.wt_prev, h.at_prev]
+                .iter()
+                .map(|x| x.to_bits()),
+        );
+        v.push(h.started as u64);
+        v
+    }
+
+    #[test]
+    fn same_bits_as_the_scalar_kernel_in_every_branch() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut engaged = [0usize; 3];
+        for round in 0..3000 {
+            let law = ContactLaw {
+                normal: NormalModel::Hooke,
+                damping: [Damping::Rd, Damping::Nrd][round % 2],
+                rolling: [Rolling::Epsd, Rolling::None][(round / 2) % 5 / 4],
+                bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 3) % 3],
+                twisting: round % 7 != 0,
+            };
+            assert!(supports(law));
+            let t = PairTable::new(&coeffs(&mut rng));
+            let dt = [1e-6, 1e-5][round % 2];
+            let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| contact(&mut rng)).collect();
+            let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
+            let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
+            let out = evaluate_pairs(law, &t, &g, &mut hb, dt);
+            for k in 0..LANES {
+                let mut hs = cs[k].1;
+                let o = evaluate_with::<true>(law, &t, &g[k], &mut hs, dt);
+                assert_eq!(
+                    bits(&out[k], &hb[k]),
+                    bits(&o, &hs),
+                    "round {round} lane {k} {law:?}\nbatch {:?} {:?}\nscalar {o:?} {hs:?}",
+                    out[k],
+                    hb[k]
+                );
+                // count the limits the scalar kernel hit, to know the test reaches them
+                let fn_el = o.fn_elastic;
+                let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
+                if f_t.length() >= t.c.mu_s * fn_el * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
+                    engaged[0] += 1;
+                }
+                if law.twisting
+                    && (hs.twist * t.c.kt.unwrap_or(t.c.ks * g[k].r_roll * g[k].r_roll)).abs()
+                        >= t.c.mu_t * g[k].r_roll * fn_el * (1.0 - 1e-12)
+                {
+                    engaged[1] += 1;
+                }
+                if law.rolling == Rolling::Epsd && hs.b.length() > 0.0 {
+                    let kr = t.c.kr.unwrap_or(t.c.ks);
+                    let arm = if law.bending == Bending::Objective {
+                        g[k].r_roll
+                    } else {
+                        g[k].radius_i
+                    };
+                    let f_el = kr * hs.b.length();
+                    if f_el * arm >= t.c.mu_r * g[k].r_roll * fn_el * 0.999 {
+                        engaged[2] += 1;
+                    }
+                }
+            }
+        }
+        // every limit taken in a fair share of the contacts
+        assert!(
+            engaged.iter().all(|&e| e > 300),
+            "limits engaged: {engaged:?}"
+        );
+    }
+}
