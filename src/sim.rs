@@ -237,8 +237,10 @@ impl Simulation {
         let store = &mut nl.store;
         // touching pairs wait here in key order until a batch is full
         let batched = self.batch_pairs && contact::batch::supports(law);
-        let mut pending = [(0usize, 0usize, 0usize); LANES];
-        let mut geo = [Geometry::default(); LANES];
+        let mut pending = [(0usize, 0usize); LANES];
+        let mut pslot = [0usize; LANES];
+        let mut pd = [DVec3::ZERO; LANES];
+        let mut pdist2 = [0.0; LANES];
         let mut np = 0;
         for (k, (pr, slot)) in nl.pairs.iter().zip(nl.slot.iter_mut()).enumerate() {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
@@ -255,6 +257,54 @@ impl Simulation {
                 *slot = store.acquire(key, k as u32, pair_const(p, pr[0], pr[1]));
             }
             let s = *slot as usize;
+            contacts += 1;
+            if !batched {
+                let bodies = (
+                    &p.x[..],
+                    &p.v[..],
+                    &p.w[..],
+                    &p.radius[..],
+                    &p.mass[..],
+                    &p.inertia[..],
+                );
+                let (o, r) = pair_eval(
+                    law,
+                    tp,
+                    bodies,
+                    (a, b, d, dist2),
+                    &store.pconst[s],
+                    &mut store.hist[s],
+                    dt,
+                );
+                ratio = ratio.max(r);
+                scatter(p, a, b, &o);
+                continue;
+            }
+            (pending[np], pslot[np], pd[np], pdist2[np]) = ((a, b), s, d, dist2);
+            np += 1;
+            if np == LANES {
+                let mut h: [History; LANES] = std::array::from_fn(|q| store.hist[pslot[q]]);
+                let pc: [PairConst; LANES] = std::array::from_fn(|q| store.pconst[pslot[q]]);
+                let (out, r) = contact::batch::evaluate_touching(
+                    law,
+                    tp,
+                    (&p.v, &p.w, &p.radius),
+                    &pending,
+                    &pd,
+                    pdist2,
+                    &pc,
+                    &mut h,
+                    dt,
+                );
+                for q in 0..LANES {
+                    store.hist[pslot[q]] = h[q];
+                    scatter(p, pending[q].0, pending[q].1, &out[q]);
+                    ratio = ratio.max(r[q]);
+                }
+                np = 0;
+            }
+        }
+        for q in 0..np {
             let bodies = (
                 &p.x[..],
                 &p.v[..],
@@ -263,30 +313,19 @@ impl Simulation {
                 &p.mass[..],
                 &p.inertia[..],
             );
-            let (g, r) = pair_geometry(bodies, (a, b, d, dist2), &store.pconst[s]);
-            contacts += 1;
+            let (a, b) = pending[q];
+            let s = pslot[q];
+            let pair = (a, b, pd[q], pdist2[q]);
+            let (o, r) = pair_eval(
+                law,
+                tp,
+                bodies,
+                pair,
+                &store.pconst[s],
+                &mut store.hist[s],
+                dt,
+            );
             ratio = ratio.max(r);
-            if batched {
-                pending[np] = (a, b, s);
-                geo[np] = g;
-                np += 1;
-                if np == LANES {
-                    let mut h: [History; LANES] = std::array::from_fn(|q| store.hist[pending[q].2]);
-                    let out = contact::batch::evaluate_pairs(law, tp, &geo, &mut h, dt);
-                    for q in 0..LANES {
-                        let (a, b, s) = pending[q];
-                        store.hist[s] = h[q];
-                        scatter(p, a, b, &out[q]);
-                    }
-                    np = 0;
-                }
-            } else {
-                let o = contact::evaluate_with::<true>(law, tp, &g, &mut store.hist[s], dt);
-                scatter(p, a, b, &o);
-            }
-        }
-        for (&(a, b, s), g) in pending[..np].iter().zip(&geo) {
-            let o = contact::evaluate_with::<true>(law, tp, g, &mut store.hist[s], dt);
             scatter(p, a, b, &o);
         }
         let mut cands = nl.walls.iter_mut().peekable();

@@ -18,7 +18,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::Rolling;
-use super::{Bending, ContactLaw, ContactOut, Damping, Geometry, History, NormalModel, PairTable};
+use super::{
+    Bending, ContactLaw, ContactOut, Damping, Geometry, History, NormalModel, PairConst, PairTable,
+};
 use glam::DVec3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use wide::f64x4;
@@ -246,6 +248,22 @@ fn project(v: V, n: V) -> V {
     v - n.scale(v.dot(n))
 }
 
+/// The kinematics of [`LANES`] contacts, one per lane.
+#[derive(Clone, Copy)]
+struct Inputs {
+    n: V,
+    overlap: L,
+    radius_i: L,
+    radius_j: L,
+    r_roll: L,
+    sqrt_m_eff: L,
+    sqrt_i_twist: L,
+    v_i: V,
+    v_j: V,
+    w_i: V,
+    w_j: V,
+}
+
 /// Evaluates [`LANES`] touching particle pairs and advances their
 /// histories: the same bits as [`super::evaluate_with::<true>`] on each.
 /// `law` must satisfy [`supports`].
@@ -257,18 +275,89 @@ pub fn evaluate_pairs(
     h: &mut [History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
+    let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
+    let inp = Inputs {
+        n: V::gather(|k| g[k].n),
+        overlap: lanes(&|k| g[k].overlap),
+        radius_i: lanes(&|k| g[k].radius_i),
+        radius_j: lanes(&|k| g[k].radius_j),
+        r_roll: lanes(&|k| g[k].r_roll),
+        sqrt_m_eff: lanes(&|k| g[k].sqrt_m_eff),
+        sqrt_i_twist: lanes(&|k| g[k].sqrt_i_twist),
+        v_i: V::gather(|k| g[k].v_i),
+        v_j: V::gather(|k| g[k].v_j),
+        w_i: V::gather(|k| g[k].w_i),
+        w_j: V::gather(|k| g[k].w_j),
+    };
+    kernel(law, t, &inp, h, dt)
+}
+
+/// [`evaluate_pairs`] straight from the particle arrays (velocity, angular
+/// velocity, radius): `pairs` are storage indices `(a, b)` with centre
+/// offset `d = x_b - x_a` and its squared length `dist2`, `pc` their
+/// constants. The geometry is built in lanes too, as
+/// [`Geometry::particles_with`] builds it. Also returns overlap / smaller
+/// radius per lane.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_touching(
+    law: ContactLaw,
+    t: &PairTable,
+    (v, w, r): (&[DVec3], &[DVec3], &[f64]),
+    pairs: &[(usize, usize); LANES],
+    d: &[DVec3; LANES],
+    dist2: [f64; LANES],
+    pc: &[PairConst; LANES],
+    h: &mut [History; LANES],
+    dt: f64,
+) -> ([ContactOut; LANES], [f64; LANES]) {
+    let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
+    let dist = L::from_array(dist2).sqrt();
+    let radius_i = lanes(&|k| r[pairs[k].0]);
+    let radius_j = lanes(&|k| r[pairs[k].1]);
+    let overlap = radius_i + radius_j - dist;
+    let inv = L::splat(1.0) / dist;
+    let inp = Inputs {
+        n: V::gather(|k| d[k]).scale(inv),
+        overlap,
+        radius_i,
+        radius_j,
+        r_roll: lanes(&|k| pc[k].r_roll),
+        sqrt_m_eff: lanes(&|k| pc[k].sqrt_m_eff),
+        sqrt_i_twist: lanes(&|k| pc[k].sqrt_i_twist),
+        v_i: V::gather(|k| v[pairs[k].0]),
+        v_j: V::gather(|k| v[pairs[k].1]),
+        w_i: V::gather(|k| w[pairs[k].0]),
+        w_j: V::gather(|k| w[pairs[k].1]),
+    };
+    let ratio = L(overlap.0 / radius_i.0.min(radius_j.0)).to_array();
+    (kernel(law, t, &inp, h, dt), ratio)
+}
+
+#[inline(always)]
+fn kernel(
+    law: ContactLaw,
+    t: &PairTable,
+    inp: &Inputs,
+    h: &mut [History; LANES],
+    dt: f64,
+) -> [ContactOut; LANES] {
     debug_assert!(supports(law));
     let c = &t.c;
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
-    let n = V::gather(|k| g[k].n);
-    let overlap = lanes(&|k| g[k].overlap);
-    let radius_i = lanes(&|k| g[k].radius_i);
-    let radius_j = lanes(&|k| g[k].radius_j);
-    let r_roll = lanes(&|k| g[k].r_roll);
-    let sm = lanes(&|k| g[k].sqrt_m_eff);
-    let sqrt_it = lanes(&|k| g[k].sqrt_i_twist);
-    let (v_i, v_j) = (V::gather(|k| g[k].v_i), V::gather(|k| g[k].v_j));
-    let (w_i, w_j) = (V::gather(|k| g[k].w_i), V::gather(|k| g[k].w_j));
+    let Inputs {
+        n,
+        overlap,
+        radius_i,
+        radius_j,
+        r_roll,
+        sqrt_m_eff: sm,
+        sqrt_i_twist: sqrt_it,
+        v_i,
+        v_j,
+        w_i,
+        w_j,
+    } = *inp;
     let started = M::from_bools(std::array::from_fn(|k| h[k].started));
     let dtl = L::splat(dt);
 
@@ -418,7 +507,7 @@ pub fn evaluate_pairs(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{PairCoeffs, PairConst, evaluate_with};
+    use super::super::{PairCoeffs, evaluate_with};
     use super::*;
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
