@@ -23,10 +23,10 @@ use super::{
 };
 use glam::DVec3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
-use wide::f64x4;
+use wide::f64x8;
 
 /// Contacts per batch.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// True if [`evaluate_pairs`] implements `law` (else use the scalar kernel).
 pub fn supports(law: ContactLaw) -> bool {
@@ -35,20 +35,20 @@ pub fn supports(law: ContactLaw) -> bool {
 
 /// One f64 per lane (a packed AVX register where the target has AVX).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct L(f64x4);
+struct L(f64x8);
 
 /// A lane mask: all bits set where true.
 #[derive(Clone, Copy, Debug)]
-struct M(f64x4);
+struct M(f64x8);
 
 impl L {
     #[inline(always)]
     fn splat(v: f64) -> Self {
-        L(f64x4::splat(v))
+        L(f64x8::splat(v))
     }
     #[inline(always)]
     fn from_array(a: [f64; LANES]) -> Self {
-        L(f64x4::from(a))
+        L(f64x8::from(a))
     }
     #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
@@ -65,12 +65,12 @@ impl L {
     /// `f64::max(self, 0.0)` per lane (NaN gives 0, like `f64::max`).
     #[inline(always)]
     fn max0(self) -> Self {
-        L(self.0.max(f64x4::ZERO))
+        L(self.0.max(f64x8::ZERO))
     }
     /// `f64::copysign(self, sign)` per lane, for `self >= 0`.
     #[inline(always)]
     fn copysign_of(self, sign: L) -> Self {
-        L(self.0.abs() | (sign.0 & f64x4::splat(-0.0)))
+        L(self.0.abs() | (sign.0 & f64x8::splat(-0.0)))
     }
     #[inline(always)]
     fn gt(self, b: L) -> M {
@@ -78,14 +78,14 @@ impl L {
     }
     #[inline(always)]
     fn eq0(self) -> M {
-        M(self.0.simd_eq(f64x4::ZERO))
+        M(self.0.simd_eq(f64x8::ZERO))
     }
 }
 
 impl M {
     #[inline(always)]
     fn from_bools(b: [bool; LANES]) -> Self {
-        M(f64x4::from(
+        M(f64x8::from(
             b.map(|t| if t { f64::from_bits(u64::MAX) } else { 0.0 }),
         ))
     }
@@ -137,9 +137,9 @@ struct V {
 
 impl V {
     const ZERO: V = V {
-        x: L(f64x4::ZERO),
-        y: L(f64x4::ZERO),
-        z: L(f64x4::ZERO),
+        x: L(f64x8::ZERO),
+        y: L(f64x8::ZERO),
+        z: L(f64x8::ZERO),
     };
     #[inline(always)]
     fn gather(f: impl Fn(usize) -> DVec3) -> V {
