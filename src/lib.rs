@@ -9,6 +9,8 @@
 //! - [`contact`]: the contact law (normal, damping, sliding, rolling, twisting)
 //!   as pure functions over plain data;
 //! - [`walls`]: rigid walls with prescribed rotation and removal;
+//! - [`forces`]: the force pass (pairs, walls, gravity), serial or split by
+//!   particle ranges over threads;
 //! - [`integrate`]: velocity Verlet;
 //! - [`sim`]: the step loop tying them together;
 //! - [`scenario`]: TOML input, overrides and validation;
@@ -22,6 +24,7 @@ pub mod analysis;
 pub mod checkpoint;
 pub mod cli;
 pub mod contact;
+pub mod forces;
 pub mod insert;
 pub mod integrate;
 pub mod neighbor;

@@ -1,20 +1,16 @@
 //! The step loop: kick, drift, walls, neighbours, forces, kick.
 //!
-//! Forces are computed in two passes so that the result does not depend on
-//! the thread count or on the storage order: (1) every listed pair is
-//! evaluated independently into its own slot; (2) every particle gathers its
-//! pair contributions in the order of its partners' global ids, then its wall
-//! contacts in surface order, then gravity.
+//! The force pass ([`crate::forces`]) adds every particle's contributions in
+//! a fixed order (partners by global id, then walls, then gravity), so the
+//! result does not depend on the thread count.
 
-use crate::contact::batch::LANES;
-use crate::contact::history::pair_key;
-use crate::contact::{self, ContactLaw, Geometry, History, PairCoeffs, PairConst, PairTable};
+use crate::contact::{self, ContactLaw, History, PairCoeffs, PairTable};
+use crate::forces::{self, ForcePass};
 use crate::integrate;
-use crate::neighbor::{CellGrid, NO_SLOT, NeighborList, WallCandidate, pair_const};
+use crate::neighbor::{CellGrid, NO_SLOT, NeighborList};
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// Every tunable of the step loop.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,19 +36,8 @@ impl Default for SimParams {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default)]
-struct PairOut {
-    f: DVec3,
-    ti: DVec3,
-    tj: DVec3,
-    ratio: f64,
-}
-
 /// Default of [`Simulation::parallel_min_pairs`].
-pub const DEFAULT_PARALLEL_MIN_PAIRS: usize = 50_000_000;
-
-/// Particles per task of the gather pass.
-const CHUNK: usize = 256;
+pub const DEFAULT_PARALLEL_MIN_PAIRS: usize = 2_000;
 
 /// A running DEM simulation.
 #[derive(Clone, Debug)]
@@ -76,22 +61,16 @@ pub struct Simulation {
     pub wall_force: Vec<DVec3>,
     /// Torque on each wall about its reference point (N m).
     pub wall_torque: Vec<DVec3>,
-    /// Listed pairs from which the force evaluation runs in parallel on more
-    /// than one thread; below it the serial pass runs (the same bits either
-    /// way). On the 2-core machine this was measured on, the parallel pass
-    /// did not beat the serial one at any size up to 2M particles
-    /// (docs/performance.md), hence the high default.
+    /// Listed pairs from which the force pass is split over the threads;
+    /// below it one thread does it (the same bits either way: fewer pairs
+    /// do not pay for the fork-join, docs/performance.md).
     pub parallel_min_pairs: usize,
     /// Evaluate particle pairs [`contact::batch::LANES`] at a time with the
     /// packed kernel where the law allows it (the same bits as the scalar
     /// kernel, faster); false forces the scalar kernel, for comparison.
     pub batch_pairs: bool,
-    /// Output of each contact-store slot (parallel pass).
-    pair_out: Vec<PairOut>,
-    /// One byte per contact-store slot: in contact at the last evaluation. Kept
-    /// apart from `pair_out` so that a pair out of contact costs one byte
-    /// of memory traffic, not a cache line.
-    pair_touch: Vec<u8>,
+    /// Per-thread work and scratch of the force pass.
+    pass: ForcePass,
 }
 
 impl Simulation {
@@ -141,8 +120,7 @@ impl Simulation {
             wall_torque: last.wall_torque,
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             batch_pairs: true,
-            pair_out: Vec::new(),
-            pair_touch: Vec::new(),
+            pass: ForcePass::default(),
         }
     }
 
@@ -197,21 +175,27 @@ impl Simulation {
 
     /// Evaluates all contact forces and torques at the current state.
     ///
-    /// On one thread the pairs are evaluated and scattered in key order; on
-    /// several, evaluated in parallel into per-pair slots and gathered per
-    /// particle in partner-id order. Key order visits each particle's
-    /// partners in ascending id (all lower ids, as first body, come before
-    /// its own row), so both paths add the same numbers in the same order:
-    /// the result has the same bits on any thread count.
+    /// See [`crate::forces`]: every particle adds the same numbers in the
+    /// same order on any thread count, so the result has the same bits.
     pub fn compute_forces(&mut self) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
-        let (contacts, ratio) =
-            if rayon::current_num_threads() == 1 || self.nl.pairs.len() < self.parallel_min_pairs {
-                self.forces_serial(&tp, &tw)
-            } else {
-                self.forces_parallel(&tp, &tw)
-            };
+        let threads = if self.nl.pairs.len() < self.parallel_min_pairs {
+            1
+        } else {
+            rayon::current_num_threads()
+        };
+        let (contacts, ratio) = forces::compute(
+            &mut self.pass,
+            self.law,
+            (&tp, &tw),
+            (self.params.dt, self.params.gravity),
+            self.batch_pairs,
+            threads,
+            &mut self.particles,
+            &mut self.nl,
+            &self.walls,
+        );
         self.contacts = contacts;
         self.max_overlap_ratio = ratio;
         for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
@@ -223,302 +207,6 @@ impl Simulation {
             self.wall_force[wall] += c.force;
             self.wall_torque[wall] += c.torque;
         }
-    }
-
-    fn forces_serial(&mut self, tp: &PairTable, tw: &PairTable) -> (usize, f64) {
-        let (law, dt, gravity) = (self.law, self.params.dt, self.params.gravity);
-        let p = &mut self.particles;
-        let nl = &mut self.nl;
-        p.f.fill(DVec3::ZERO);
-        p.t.fill(DVec3::ZERO);
-        p.coordination.fill(0);
-        let mut contacts = 0usize;
-        let mut ratio = 0.0f64;
-        let store = &mut nl.store;
-        // touching pairs wait here in key order until a batch is full
-        let batched = self.batch_pairs && contact::batch::supports(law);
-        let mut pending = [(0usize, 0usize); LANES];
-        let mut pslot = [0usize; LANES];
-        let mut pd = [DVec3::ZERO; LANES];
-        let mut pdist2 = [0.0; LANES];
-        let mut np = 0;
-        for (k, (pr, slot)) in nl.pairs.iter().zip(nl.slot.iter_mut()).enumerate() {
-            let (a, b) = (pr[0] as usize, pr[1] as usize);
-            let Some((d, dist2)) = overlap_of(&p.x, &p.radius, a, b) else {
-                // out of contact: the history is forgotten
-                if *slot != NO_SLOT {
-                    store.release(*slot);
-                    *slot = NO_SLOT;
-                }
-                continue;
-            };
-            if *slot == NO_SLOT {
-                let key = pair_key(p.id[a], p.id[b]);
-                *slot = store.acquire(key, k as u32, pair_const(p, pr[0], pr[1]));
-            }
-            let s = *slot as usize;
-            contacts += 1;
-            if !batched {
-                let bodies = (
-                    &p.x[..],
-                    &p.v[..],
-                    &p.w[..],
-                    &p.radius[..],
-                    &p.mass[..],
-                    &p.inertia[..],
-                );
-                let (o, r) = pair_eval(
-                    law,
-                    tp,
-                    bodies,
-                    (a, b, d, dist2),
-                    &store.pconst[s],
-                    &mut store.hist[s],
-                    dt,
-                );
-                ratio = ratio.max(r);
-                scatter(p, a, b, &o);
-                continue;
-            }
-            (pending[np], pslot[np], pd[np], pdist2[np]) = ((a, b), s, d, dist2);
-            np += 1;
-            if np == LANES {
-                let mut h: [History; LANES] = std::array::from_fn(|q| store.hist[pslot[q]]);
-                let pc: [PairConst; LANES] = std::array::from_fn(|q| store.pconst[pslot[q]]);
-                let (out, r) = contact::batch::evaluate_touching(
-                    law,
-                    tp,
-                    (&p.v, &p.w, &p.radius),
-                    &pending,
-                    &pd,
-                    pdist2,
-                    &pc,
-                    &mut h,
-                    dt,
-                );
-                for q in 0..LANES {
-                    store.hist[pslot[q]] = h[q];
-                    scatter(p, pending[q].0, pending[q].1, &out[q]);
-                    ratio = ratio.max(r[q]);
-                }
-                np = 0;
-            }
-        }
-        for q in 0..np {
-            let bodies = (
-                &p.x[..],
-                &p.v[..],
-                &p.w[..],
-                &p.radius[..],
-                &p.mass[..],
-                &p.inertia[..],
-            );
-            let (a, b) = pending[q];
-            let s = pslot[q];
-            let pair = (a, b, pd[q], pdist2[q]);
-            let (o, r) = pair_eval(
-                law,
-                tp,
-                bodies,
-                pair,
-                &store.pconst[s],
-                &mut store.hist[s],
-                dt,
-            );
-            ratio = ratio.max(r);
-            scatter(p, a, b, &o);
-        }
-        let mut cands = nl.walls.iter_mut().peekable();
-        for k in 0..p.len() {
-            let (mut fk, mut tk) = (p.f[k], p.t[k]);
-            let mut ck = p.coordination[k];
-            while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
-                if let Some(r) = wall_contact(
-                    law,
-                    tw,
-                    &self.walls,
-                    (p.x[k], p.v[k], p.w[k], p.radius[k], p.mass[k], p.inertia[k]),
-                    c,
-                    &mut fk,
-                    &mut tk,
-                    dt,
-                ) {
-                    ck += 1;
-                    contacts += 1;
-                    ratio = ratio.max(r);
-                }
-            }
-            p.f[k] = fk + gravity * p.mass[k];
-            p.t[k] = tk;
-            p.coordination[k] = ck;
-        }
-        (contacts, ratio)
-    }
-
-    fn forces_parallel(&mut self, tp: &PairTable, tw: &PairTable) -> (usize, f64) {
-        let (law, dt, gravity) = (self.law, self.params.dt, self.params.gravity);
-        let p = &mut self.particles;
-        let nl = &mut self.nl;
-        let n = p.len();
-
-        // pass 0: slots for the pairs that start touching (in key order)
-        let starting: Vec<u32> = nl
-            .pairs
-            .par_iter()
-            .zip(nl.slot.par_iter())
-            .enumerate()
-            .with_min_len(CHUNK)
-            .filter_map(|(k, (pr, slot))| {
-                let touching = overlap_of(&p.x, &p.radius, pr[0] as usize, pr[1] as usize);
-                (*slot == NO_SLOT && touching.is_some()).then_some(k as u32)
-            })
-            .collect();
-        for k in starting {
-            let [a, b] = nl.pairs[k as usize];
-            let key = pair_key(p.id[a as usize], p.id[b as usize]);
-            nl.slot[k as usize] = nl.store.acquire(key, k, pair_const(p, a, b));
-        }
-
-        // pass 1: every live slot's pair
-        let slots = nl.store.len();
-        self.pair_out.resize(slots, PairOut::default());
-        self.pair_touch.resize(slots, 0);
-        {
-            let bodies: BodySlices = (&p.x, &p.v, &p.w, &p.radius, &p.mass, &p.inertia);
-            let (x, r) = (bodies.0, bodies.3);
-            let pairs = &nl.pairs;
-            let st = &mut nl.store;
-            st.hist
-                .par_iter_mut()
-                .zip(st.pconst.par_iter())
-                .zip(st.key.par_iter().zip(st.owner.par_iter()))
-                .zip(
-                    self.pair_out
-                        .par_iter_mut()
-                        .zip(self.pair_touch.par_iter_mut()),
-                )
-                .with_min_len(CHUNK)
-                .for_each(|(((h, pc), (key, owner)), (out, touch))| {
-                    *touch = 0;
-                    if *key == crate::neighbor::store::FREE_KEY {
-                        return;
-                    }
-                    let [a, b] = pairs[*owner as usize];
-                    let (a, b) = (a as usize, b as usize);
-                    if let Some((d, dist2)) = overlap_of(x, r, a, b) {
-                        let (o, ratio) = pair_eval(law, tp, bodies, (a, b, d, dist2), pc, h, dt);
-                        *out = PairOut {
-                            f: o.force_i,
-                            ti: o.torque_i,
-                            tj: o.torque_j,
-                            ratio,
-                        };
-                        *touch = 1;
-                    }
-                });
-        }
-
-        // pass 2: gather per particle, walls, gravity
-        let mut jobs: Vec<&mut [WallCandidate]> = Vec::with_capacity(n.div_ceil(CHUNK));
-        {
-            let mut rest: &mut [WallCandidate] = &mut nl.walls;
-            for lo in (0..n).step_by(CHUNK) {
-                let hi = (lo + CHUNK).min(n);
-                let cnt = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
-                let (head, tail) = rest.split_at_mut(cnt);
-                jobs.push(head);
-                rest = tail;
-            }
-        }
-        let pair_out = &self.pair_out;
-        let pair_touch = &self.pair_touch;
-        let (inc_start, incident, slot) = (&nl.inc_start, &nl.incident, &nl.slot);
-        let walls = &self.walls;
-        let Particles {
-            x,
-            v,
-            w,
-            f,
-            t,
-            radius,
-            mass,
-            inertia,
-            coordination,
-            ..
-        } = p;
-        let stats: Vec<(usize, f64)> = f
-            .par_chunks_mut(CHUNK)
-            .zip(t.par_chunks_mut(CHUNK))
-            .zip(coordination.par_chunks_mut(CHUNK))
-            .zip(jobs.into_par_iter())
-            .enumerate()
-            .map(|(chunk, (((fs, ts), cs), wc))| {
-                let base = chunk * CHUNK;
-                let mut contacts = 0usize;
-                let mut ratio = 0.0f64;
-                let mut cands = wc.iter_mut().peekable();
-                for (off, ((fk, tk), ck)) in fs
-                    .iter_mut()
-                    .zip(ts.iter_mut())
-                    .zip(cs.iter_mut())
-                    .enumerate()
-                {
-                    let k = base + off;
-                    let mut fsum = DVec3::ZERO;
-                    let mut tsum = DVec3::ZERO;
-                    let mut coord = 0u32;
-                    for &e in &incident[inc_start[k] as usize..inc_start[k + 1] as usize] {
-                        let s = slot[(e >> 1) as usize];
-                        if s == NO_SLOT || pair_touch[s as usize] == 0 {
-                            continue;
-                        }
-                        let o = &pair_out[s as usize];
-                        coord += 1;
-                        if e & 1 == 0 {
-                            fsum += o.f;
-                            tsum += o.ti;
-                            contacts += 1;
-                            ratio = ratio.max(o.ratio);
-                        } else {
-                            fsum -= o.f;
-                            tsum += o.tj;
-                        }
-                    }
-                    while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
-                        if let Some(r) = wall_contact(
-                            law,
-                            tw,
-                            walls,
-                            (x[k], v[k], w[k], radius[k], mass[k], inertia[k]),
-                            c,
-                            &mut fsum,
-                            &mut tsum,
-                            dt,
-                        ) {
-                            coord += 1;
-                            contacts += 1;
-                            ratio = ratio.max(r);
-                        }
-                    }
-                    *fk = fsum + gravity * mass[k];
-                    *tk = tsum;
-                    *ck = coord;
-                }
-                (contacts, ratio)
-            })
-            .collect();
-
-        // pass 3: the pairs that separated give their slots back
-        for s in 0..slots {
-            if self.pair_touch[s] == 0 && nl.store.is_live(s) {
-                nl.slot[nl.store.owner[s] as usize] = NO_SLOT;
-                nl.store.release(s as u32);
-            }
-        }
-        (
-            stats.iter().map(|s| s.0).sum(),
-            stats.iter().map(|s| s.1).fold(0.0, f64::max),
-        )
     }
 
     /// Elastic energy stored in the normal and tangential springs (J), for
@@ -576,120 +264,8 @@ impl Simulation {
             + b(&p.inertia)
             + b(&p.coordination)
             + self.nl.bytes()
-            + b(&self.pair_out)
-            + b(&self.pair_touch)
+            + self.pass.bytes()
     }
-}
-
-/// Position, velocity, angular velocity, radius, mass, inertia slices.
-type BodySlices<'a> = (
-    &'a [DVec3],
-    &'a [DVec3],
-    &'a [DVec3],
-    &'a [f64],
-    &'a [f64],
-    &'a [f64],
-);
-
-/// `(x_b - x_a, |x_b - x_a|^2)` if spheres `a` and `b` overlap.
-#[inline(always)]
-fn overlap_of(x: &[DVec3], r: &[f64], a: usize, b: usize) -> Option<(DVec3, f64)> {
-    let d = x[b] - x[a];
-    let reach = r[a] + r[b];
-    let dist2 = d.length_squared();
-    (dist2 < reach * reach).then_some((d, dist2))
-}
-
-/// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
-/// squared length, and overlap / smaller radius.
-#[inline(always)]
-fn pair_geometry(
-    (_, v, w, r, m, inertia): BodySlices,
-    (a, b, d, dist2): (usize, usize, DVec3, f64),
-    pc: &PairConst,
-) -> (Geometry, f64) {
-    let dist = dist2.sqrt();
-    let overlap = r[a] + r[b] - dist;
-    let g = Geometry::particles_with(
-        d * (1.0 / dist),
-        overlap,
-        (r[a], m[a], inertia[a], v[a], w[a]),
-        (r[b], m[b], inertia[b], v[b], w[b]),
-        pc,
-    );
-    (g, overlap / r[a].min(r[b]))
-}
-
-/// Adds a pair's force and torques to its two particles.
-#[inline(always)]
-fn scatter(p: &mut Particles, a: usize, b: usize, o: &contact::ContactOut) {
-    p.f[a] += o.force_i;
-    p.t[a] += o.torque_i;
-    p.f[b] -= o.force_i;
-    p.t[b] += o.torque_j;
-    p.coordination[a] += 1;
-    p.coordination[b] += 1;
-}
-
-/// Evaluates the touching pair (`a`, `b`): the law's output and overlap / smaller radius.
-#[inline(always)]
-fn pair_eval(
-    law: ContactLaw,
-    tp: &PairTable,
-    bodies: BodySlices,
-    pair: (usize, usize, DVec3, f64),
-    pc: &PairConst,
-    h: &mut History,
-    dt: f64,
-) -> (contact::ContactOut, f64) {
-    let (g, ratio) = pair_geometry(bodies, pair, pc);
-    (contact::evaluate_with::<true>(law, tp, &g, h, dt), ratio)
-}
-
-/// Evaluates one wall candidate of a particle, adding its force and torque
-/// to `fsum`, `tsum` and recording the wall's load; returns overlap / radius
-/// when in contact.
-#[inline(always)]
-fn wall_contact(
-    law: ContactLaw,
-    tw: &PairTable,
-    walls: &WallSet,
-    (x, v, w, radius, mass, inertia): (DVec3, DVec3, DVec3, f64, f64, f64),
-    c: &mut WallCandidate,
-    fsum: &mut DVec3,
-    tsum: &mut DVec3,
-    dt: f64,
-) -> Option<f64> {
-    let surf = &walls.surfaces[c.surface as usize];
-    let hit = if surf.active {
-        surf.shape.hit(x, radius, 0.0)
-    } else {
-        None
-    };
-    let Some(hit) = hit else {
-        if c.hist.started {
-            c.hist = History::default();
-        }
-        c.touching = false;
-        return None;
-    };
-    let wall = &walls.walls[surf.wall as usize];
-    let omega = walls.omega[surf.wall as usize];
-    let r_j = hit.p - wall.lever_origin(hit.p);
-    let g = Geometry::wall(hit.n, hit.overlap, radius, mass, inertia, v, w, r_j, omega);
-    let o = contact::evaluate_with::<false>(law, tw, &g, &mut c.hist, dt);
-    *fsum += o.force_i;
-    *tsum += o.torque_i;
-    // torque on the wall about its reference point: the contact force at p
-    // plus the pseudo-torques (rolling, twisting) the law puts on body j
-    let origin = wall
-        .rotation
-        .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
-    let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
-    c.touching = true;
-    c.force = -o.force_i;
-    c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
-    Some(hit.overlap / radius)
 }
 
 /// Checkpoint support (kept apart from the step loop above).

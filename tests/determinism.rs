@@ -1,6 +1,7 @@
-//! Thread-count independence: every pair is evaluated into its own slot and
-//! every particle gathers its contributions in a fixed order, so the state
-//! after N steps must be bit-identical whatever the rayon pool size.
+//! Thread-count independence: every particle adds its contributions in a
+//! fixed order whichever thread evaluates them (pairs across two threads'
+//! particle ranges are evaluated by both), so the state after N steps must
+//! be bit-identical whatever the rayon pool size.
 
 mod common;
 
@@ -9,7 +10,7 @@ use glam::DVec3;
 use scree::contact::{ContactLaw, PairCoeffs};
 use scree::sim::{SimParams, Simulation};
 
-/// 600 spheres (several gather chunks of 256 particles, thousands of pairs)
+/// 600 spheres (thousands of pairs, many across the threads' ranges)
 /// falling into a box with the full frictional law, cell re-ordering on.
 fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
     run_with(threads, ContactLaw::default(), true, 5000)
@@ -43,7 +44,7 @@ fn run_with(
             reorder_interval: 50,
         };
         let mut sim = Simulation::new(params, law, c, c, p, box_walls(lo, hi, false));
-        // the two-pass parallel force evaluation whenever there is more than one thread
+        // the force pass split over the threads whenever there is more than one
         sim.parallel_min_pairs = 0;
         sim.batch_pairs = batch;
         for _ in 0..steps {
@@ -53,20 +54,22 @@ fn run_with(
     })
 }
 
-/// 1 thread vs 2 threads: identical bits. Tolerance: zero.
+/// 1 thread vs 2 and 3 threads (an uneven split): identical bits. Tolerance: zero.
 #[test]
 fn one_and_two_threads_agree_bit_for_bit() {
     let (s1, c1, b1) = run(1);
-    let (s2, c2, b2) = run(2);
     println!("threads: contacts {c1}, builds {b1}");
     assert!(c1 > 300, "too few contacts ({c1})");
-    assert_eq!((c1, b1), (c2, b2));
-    if let Some(msg) = first_mismatch(&s1, &s2) {
-        panic!("1 vs 2 threads: {msg}");
+    for threads in [2, 3] {
+        let (s, c, b) = run(threads);
+        assert_eq!((c1, b1), (c, b), "{threads} threads");
+        if let Some(msg) = first_mismatch(&s1, &s) {
+            panic!("1 vs {threads} threads: {msg}");
+        }
     }
 }
 
-/// The packed pair kernel (four contacts per instruction) against the
+/// The packed pair kernel (eight contacts per instruction) against the
 /// scalar one over whole trajectories, for every law it covers: identical
 /// bits. Tolerance: zero.
 #[test]

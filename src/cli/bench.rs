@@ -295,6 +295,9 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
         let start = match prepare(case, Path::new("."), max_threads, &a.set) {
             Ok(mut s) => {
                 s.batch_pairs = !a.scalar_kernel;
+                if a.serial_forces {
+                    s.parallel_min_pairs = usize::MAX;
+                }
                 s
             }
             Err(e) => {

@@ -54,6 +54,10 @@ pub struct BenchArgs {
     /// Time the scalar pair kernel instead of the packed one (same results), for comparison.
     #[arg(long)]
     pub scalar_kernel: bool,
+    /// Keep the force pass on one thread whatever `--threads` says (same
+    /// results; only integration runs in parallel), for comparison.
+    #[arg(long)]
+    pub serial_forces: bool,
 }
 
 /// Options shared by the commands that read a scenario.

@@ -1,0 +1,598 @@
+//! The force pass of a step: every touching particle pair (the packed
+//! kernel, [`LANES`] at a time), then per particle its wall contacts in
+//! surface order, then gravity.
+//!
+//! **Summation order.** Each particle adds its pair contributions in the
+//! order of the pair list, which is sorted by pair key, so a particle sees
+//! its partners in ascending global id; then its walls; then gravity. That
+//! order does not depend on the thread count, hence the same bits on any.
+//!
+//! **Parallel.** The particles are split into as many contiguous storage
+//! ranges as there are threads (spatially compact after cell re-ordering),
+//! balanced by their pair and wall counts. Thread `t` walks, in key order,
+//! every pair with a body in its range and adds forces to its own particles
+//! only: a pair across two ranges is evaluated by both threads from the same
+//! stored history (the same bits twice); the thread of its lower-id body
+//! owns it and keeps the new history. Histories of pairs inside a range are
+//! written in place by their thread; those of cross pairs, and of pairs
+//! that start or stop touching (which take or give back a store slot),
+//! after the pass, serially. One fork-join per step, no atomics, no
+//! per-pair result buffer. On one thread the same sweep runs over all pairs.
+
+use crate::contact::batch::{self, LANES};
+use crate::contact::history::pair_key;
+use crate::contact::{self, ContactLaw, ContactOut, Geometry, History, PairConst, PairTable};
+use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate};
+use crate::state::Particles;
+use crate::walls::WallSet;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Entry flag: the pair's body i (lower id) is in the thread's range; the
+/// thread owns the pair.
+const SIDE_I: u32 = 1 << 31;
+/// Entry flag: body j is in the thread's range.
+const SIDE_J: u32 = 1 << 30;
+/// Entry bits holding the pair index.
+const INDEX: u32 = SIDE_J - 1;
+
+/// Scratch and per-thread work of the force pass, kept between steps so
+/// that a step allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct ForcePass {
+    /// `NeighborList::builds` and thread count the partition was made for.
+    made_for: Option<(u64, usize, usize)>,
+    /// Thread `t` owns particles `bounds[t]..bounds[t + 1]`.
+    bounds: Vec<usize>,
+    /// Per thread, its pairs in key order with [`SIDE_I`] / [`SIDE_J`] flags.
+    lists: Vec<Vec<u32>>,
+    /// Per thread, what the pass leaves to do afterwards.
+    bufs: Vec<ThreadBuf>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct ThreadBuf {
+    /// Pairs that started touching, with their first history.
+    births: Vec<(u32, History)>,
+    /// Pairs that stopped touching.
+    deaths: Vec<u32>,
+    /// New histories of cross-range pairs, by slot.
+    deferred: Vec<(u32, History)>,
+    contacts: usize,
+    ratio: f64,
+}
+
+impl ThreadBuf {
+    /// Keeps a new history for after the pass: a pair that started touching,
+    /// or a cross-range pair.
+    #[cold]
+    #[inline(never)]
+    fn later(&mut self, e: u32, slot: u32, h: History) {
+        if slot == NO_SLOT {
+            self.births.push((e & INDEX, h));
+        } else {
+            self.deferred.push((slot, h));
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn death(&mut self, k: usize) {
+        self.deaths.push(k as u32);
+    }
+}
+
+impl ForcePass {
+    /// Bytes held by the per-thread lists and buffers.
+    pub fn bytes(&self) -> usize {
+        self.lists
+            .iter()
+            .map(|l| l.capacity() * size_of::<u32>())
+            .sum::<usize>()
+            + self.bounds.capacity() * size_of::<usize>()
+    }
+
+    /// Splits the particles into `threads` ranges and lists each range's pairs.
+    fn partition(&mut self, nl: &NeighborList, n: usize, threads: usize) {
+        let key = (nl.builds, threads, n);
+        if self.made_for == Some(key) {
+            return;
+        }
+        assert!(nl.pairs.len() < INDEX as usize, "too many listed pairs");
+        self.bufs.resize_with(threads, ThreadBuf::default);
+        self.made_for = Some(key);
+        self.bounds.clear();
+        if threads == 1 {
+            // one sweep over all pairs, no lists
+            self.bounds.extend([0, n]);
+            self.lists.clear();
+            return;
+        }
+        let weight = |k: usize| {
+            (nl.inc_start[k + 1] - nl.inc_start[k]) as usize
+                + 2 * (nl.wall_start[k + 1] - nl.wall_start[k]) as usize
+                + 1
+        };
+        let total: usize = (0..n).map(weight).sum();
+        self.bounds.push(0);
+        let mut acc = 0usize;
+        for k in 0..n {
+            let t = self.bounds.len();
+            if t < threads && acc * threads >= total * t {
+                self.bounds.push(k);
+            }
+            acc += weight(k);
+        }
+        while self.bounds.len() <= threads {
+            self.bounds.push(n);
+        }
+        let mut owner = vec![0u16; n];
+        for t in 0..threads {
+            owner[self.bounds[t]..self.bounds[t + 1]].fill(t as u16);
+        }
+        self.lists.resize_with(threads, Vec::new);
+        for l in &mut self.lists {
+            l.clear();
+        }
+        for (k, &[a, b]) in nl.pairs.iter().enumerate() {
+            let (ta, tb) = (owner[a as usize] as usize, owner[b as usize] as usize);
+            let k = k as u32;
+            if ta == tb {
+                self.lists[ta].push(k | SIDE_I | SIDE_J);
+            } else {
+                self.lists[ta].push(k | SIDE_I);
+                self.lists[tb].push(k | SIDE_J);
+            }
+        }
+    }
+}
+
+/// Pair histories shared by the threads of a pass. Each slot is written by
+/// at most one thread, the owner of a pair inside its range, which is also
+/// the only thread that reads it; cross-range slots are only read during
+/// the pass.
+#[derive(Clone, Copy)]
+struct Hist(*mut History);
+// SAFETY: see the type's invariant; the pointer outlives the pass.
+unsafe impl Send for Hist {}
+unsafe impl Sync for Hist {}
+
+/// What every thread reads.
+struct Shared<'a> {
+    law: ContactLaw,
+    tp: &'a PairTable,
+    tw: &'a PairTable,
+    walls: &'a WallSet,
+    dt: f64,
+    gravity: DVec3,
+    batched: bool,
+    x: &'a [DVec3],
+    v: &'a [DVec3],
+    w: &'a [DVec3],
+    r: &'a [f64],
+    m: &'a [f64],
+    inertia: &'a [f64],
+    pairs: &'a [[u32; 2]],
+    slot: &'a [u32],
+    pconst: &'a [PairConst],
+    hist: Hist,
+    nslots: usize,
+}
+
+/// A thread's particles `lo..lo + f.len()` and their wall candidates.
+struct Range<'a> {
+    lo: usize,
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    coord: &'a mut [u32],
+    cands: &'a mut [WallCandidate],
+}
+
+/// Touching pairs waiting for their batch, in list order.
+struct Batch {
+    entry: [u32; LANES],
+    ab: [(usize, usize); LANES],
+    slot: [u32; LANES],
+    d: [DVec3; LANES],
+    dist2: [f64; LANES],
+}
+
+/// Evaluates all contact forces; returns (contacts, largest overlap ratio).
+#[allow(clippy::too_many_arguments)]
+pub fn compute(
+    pass: &mut ForcePass,
+    law: ContactLaw,
+    (tp, tw): (&PairTable, &PairTable),
+    (dt, gravity): (f64, DVec3),
+    batched: bool,
+    threads: usize,
+    p: &mut Particles,
+    nl: &mut NeighborList,
+    walls: &WallSet,
+) -> (usize, f64) {
+    let n = p.len();
+    pass.partition(nl, n, threads);
+    let Particles {
+        id,
+        x,
+        v,
+        w,
+        f,
+        t,
+        radius,
+        mass,
+        inertia,
+        coordination,
+        ..
+    } = p;
+    {
+        let shared = Shared {
+            law,
+            tp,
+            tw,
+            walls,
+            dt,
+            gravity,
+            batched: batched && batch::supports(law),
+            x,
+            v,
+            w,
+            r: radius,
+            m: mass,
+            inertia,
+            pairs: &nl.pairs,
+            slot: &nl.slot,
+            pconst: &nl.store.pconst,
+            hist: Hist(nl.store.hist.as_mut_ptr()),
+            nslots: nl.store.hist.len(),
+        };
+        let mut ranges = Vec::with_capacity(threads);
+        let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
+        let mut cands = &mut nl.walls[..];
+        for k in 0..threads {
+            let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
+            let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
+            let (f0, f1) = std::mem::take(&mut f).split_at_mut(hi - lo);
+            let (t0, t1) = std::mem::take(&mut t).split_at_mut(hi - lo);
+            let (c0, c1) = std::mem::take(&mut coord).split_at_mut(hi - lo);
+            let (w0, w1) = std::mem::take(&mut cands).split_at_mut(nw);
+            (f, t, coord, cands) = (f1, t1, c1, w1);
+            ranges.push(Range {
+                lo,
+                f: f0,
+                t: t0,
+                coord: c0,
+                cands: w0,
+            });
+        }
+        if threads == 1 {
+            let rg = ranges.pop().expect("one range");
+            sweep(&shared, None, rg, &mut pass.bufs[0]);
+        } else {
+            ranges
+                .into_par_iter()
+                .zip(pass.lists.par_iter())
+                .zip(pass.bufs.par_iter_mut())
+                .with_max_len(1)
+                .for_each(|((rg, list), buf)| sweep(&shared, Some(list), rg, buf));
+        }
+    }
+
+    // serial epilogue, thread by thread (the slot each contact gets never
+    // enters the physics)
+    let store = &mut nl.store;
+    let (mut contacts, mut ratio) = (0usize, 0.0f64);
+    for buf in &mut pass.bufs {
+        contacts += buf.contacts;
+        ratio = ratio.max(buf.ratio);
+        for &(s, h) in &buf.deferred {
+            store.hist[s as usize] = h;
+        }
+        for &k in &buf.deaths {
+            store.release(nl.slot[k as usize]);
+            nl.slot[k as usize] = NO_SLOT;
+        }
+    }
+    for buf in &mut pass.bufs {
+        for &(k, h) in &buf.births {
+            let [a, b] = nl.pairs[k as usize];
+            let key = pair_key(id[a as usize], id[b as usize]);
+            let s = store.acquire(key, k, pair_const_of(radius, mass, inertia, a, b));
+            store.hist[s as usize] = h;
+            nl.slot[k as usize] = s;
+        }
+    }
+    (contacts, ratio)
+}
+
+fn pair_const_of(r: &[f64], m: &[f64], inertia: &[f64], a: u32, b: u32) -> PairConst {
+    let (a, b) = (a as usize, b as usize);
+    PairConst::new((r[a], m[a], inertia[a]), (r[b], m[b], inertia[b]))
+}
+
+/// One thread's part: its pairs in key order (`list`, or all pairs when
+/// `None`), then its particles' walls and gravity.
+fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut ThreadBuf) {
+    buf.births.clear();
+    buf.deaths.clear();
+    buf.deferred.clear();
+    rg.f.fill(DVec3::ZERO);
+    rg.t.fill(DVec3::ZERO);
+    rg.coord.fill(0);
+    let Range {
+        lo,
+        f,
+        t,
+        coord,
+        cands,
+    } = rg;
+    let mut acc = Acc {
+        lo,
+        f,
+        t,
+        coord,
+        buf,
+        hist: sh.hist,
+        contacts: 0,
+        ratio: 0.0,
+    };
+    match list {
+        Some(list) => pairs_of(sh, list.iter().copied(), &mut acc),
+        None => {
+            let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
+            pairs_of(sh, all, &mut acc)
+        }
+    }
+
+    let Acc {
+        f,
+        t,
+        coord,
+        buf,
+        lo,
+        mut contacts,
+        mut ratio,
+        ..
+    } = acc;
+    let mut cands = cands.iter_mut().peekable();
+    for (off, ((fk, tk), ck)) in f
+        .iter_mut()
+        .zip(t.iter_mut())
+        .zip(coord.iter_mut())
+        .enumerate()
+    {
+        let k = lo + off;
+        while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
+            let body = (sh.x[k], sh.v[k], sh.w[k], sh.r[k], sh.m[k], sh.inertia[k]);
+            if let Some(r) = wall_contact(sh.law, sh.tw, sh.walls, body, c, fk, tk, sh.dt) {
+                *ck += 1;
+                contacts += 1;
+                ratio = ratio.max(r);
+            }
+        }
+        *fk += sh.gravity * sh.m[k];
+    }
+    buf.contacts = contacts;
+    buf.ratio = ratio;
+}
+
+/// The pairs of `entries` (key order): touching ones are evaluated in
+/// batches and added in order, the others forget their history.
+#[inline(always)]
+fn pairs_of(sh: &Shared, entries: impl Iterator<Item = u32>, acc: &mut Acc) {
+    let mut q = Batch {
+        entry: [0; LANES],
+        ab: [(0, 0); LANES],
+        slot: [0; LANES],
+        d: [DVec3::ZERO; LANES],
+        dist2: [0.0; LANES],
+    };
+    let mut np = 0;
+    for e in entries {
+        let k = (e & INDEX) as usize;
+        let [a, b] = sh.pairs[k];
+        let (a, b) = (a as usize, b as usize);
+        let s = sh.slot[k];
+        let Some((d, dist2)) = overlap_of(sh.x, sh.r, a, b) else {
+            // out of contact: the history is forgotten
+            if e & SIDE_I != 0 && s != NO_SLOT {
+                acc.buf.death(k);
+            }
+            continue;
+        };
+        (q.entry[np], q.ab[np], q.slot[np], q.d[np], q.dist2[np]) = (e, (a, b), s, d, dist2);
+        np += 1;
+        if !sh.batched {
+            eval_one(sh, &q, 0, acc);
+            np = 0;
+        } else if np == LANES {
+            eval_batch(sh, &q, acc);
+            np = 0;
+        }
+    }
+    for l in 0..np {
+        eval_one(sh, &q, l, acc);
+    }
+}
+
+/// A thread's force accumulators and buffer.
+struct Acc<'a, 'b> {
+    lo: usize,
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    coord: &'a mut [u32],
+    buf: &'b mut ThreadBuf,
+    hist: Hist,
+    contacts: usize,
+    ratio: f64,
+}
+
+impl Acc<'_, '_> {
+    /// Keeps lane `l`'s new history and adds its output to the range's bodies.
+    #[inline(always)]
+    fn finish(&mut self, q: &Batch, l: usize, h: History, o: &ContactOut, ratio: f64) {
+        let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
+        if e & SIDE_I != 0 {
+            let i = a - self.lo;
+            self.f[i] += o.force_i;
+            self.t[i] += o.torque_i;
+            self.coord[i] += 1;
+            self.contacts += 1;
+            self.ratio = self.ratio.max(ratio);
+            if e & SIDE_J != 0 && slot != NO_SLOT {
+                // SAFETY: an in-range pair's slot is touched by this thread only
+                unsafe { *self.hist.0.add(slot as usize) = h };
+            } else {
+                self.buf.later(e, slot, h);
+            }
+        }
+        if e & SIDE_J != 0 {
+            let j = b - self.lo;
+            self.f[j] -= o.force_i;
+            self.t[j] += o.torque_j;
+            self.coord[j] += 1;
+        }
+    }
+}
+
+/// The stored history and constants of lane `l` (fresh ones if the pair
+/// has just started touching).
+#[inline(always)]
+fn inputs(sh: &Shared, q: &Batch, l: usize) -> (History, PairConst) {
+    let (a, b) = q.ab[l];
+    let s = q.slot[l] as usize;
+    if q.slot[l] == NO_SLOT {
+        fresh(sh, a, b)
+    } else {
+        debug_assert!(s < sh.nslots);
+        // SAFETY: read by the owner before its own write, or by a thread of
+        // a cross pair, which no thread writes during the pass
+        (unsafe { *sh.hist.0.add(s) }, sh.pconst[s])
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn fresh(sh: &Shared, a: usize, b: usize) -> (History, PairConst) {
+    let pc = pair_const_of(sh.r, sh.m, sh.inertia, a as u32, b as u32);
+    (History::default(), pc)
+}
+
+#[inline(always)]
+fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
+    let (mut h, pc) = inputs(sh, q, l);
+    let bodies = (sh.x, sh.v, sh.w, sh.r, sh.m, sh.inertia);
+    let (a, b) = q.ab[l];
+    let (g, ratio) = pair_geometry(bodies, (a, b, q.d[l], q.dist2[l]), &pc);
+    let o = contact::evaluate_with::<true>(sh.law, sh.tp, &g, &mut h, sh.dt);
+    acc.finish(q, l, h, &o, ratio);
+}
+
+#[inline(always)]
+fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
+    let mut h = [History::default(); LANES];
+    let mut pc = [PairConst::default(); LANES];
+    for l in 0..LANES {
+        (h[l], pc[l]) = inputs(sh, q, l);
+    }
+    let (out, ratio) = batch::evaluate_touching(
+        sh.law,
+        sh.tp,
+        (sh.v, sh.w, sh.r),
+        &q.ab,
+        &q.d,
+        q.dist2,
+        &pc,
+        &mut h,
+        sh.dt,
+    );
+    for l in 0..LANES {
+        acc.finish(q, l, h[l], &out[l], ratio[l]);
+    }
+}
+
+/// Position, velocity, angular velocity, radius, mass, inertia slices.
+pub(crate) type BodySlices<'a> = (
+    &'a [DVec3],
+    &'a [DVec3],
+    &'a [DVec3],
+    &'a [f64],
+    &'a [f64],
+    &'a [f64],
+);
+
+/// `(x_b - x_a, |x_b - x_a|^2)` if spheres `a` and `b` overlap.
+#[inline(always)]
+fn overlap_of(x: &[DVec3], r: &[f64], a: usize, b: usize) -> Option<(DVec3, f64)> {
+    let d = x[b] - x[a];
+    let reach = r[a] + r[b];
+    let dist2 = d.length_squared();
+    (dist2 < reach * reach).then_some((d, dist2))
+}
+
+/// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
+/// squared length, and overlap / smaller radius.
+#[inline(always)]
+fn pair_geometry(
+    (_, v, w, r, m, inertia): BodySlices,
+    (a, b, d, dist2): (usize, usize, DVec3, f64),
+    pc: &PairConst,
+) -> (Geometry, f64) {
+    let dist = dist2.sqrt();
+    let overlap = r[a] + r[b] - dist;
+    let g = Geometry::particles_with(
+        d * (1.0 / dist),
+        overlap,
+        (r[a], m[a], inertia[a], v[a], w[a]),
+        (r[b], m[b], inertia[b], v[b], w[b]),
+        pc,
+    );
+    (g, overlap / r[a].min(r[b]))
+}
+
+/// Evaluates one wall candidate of a particle, adding its force and torque
+/// to `fsum`, `tsum` and recording the wall's load; returns overlap / radius
+/// when in contact.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn wall_contact(
+    law: ContactLaw,
+    tw: &PairTable,
+    walls: &WallSet,
+    (x, v, w, radius, mass, inertia): (DVec3, DVec3, DVec3, f64, f64, f64),
+    c: &mut WallCandidate,
+    fsum: &mut DVec3,
+    tsum: &mut DVec3,
+    dt: f64,
+) -> Option<f64> {
+    let surf = &walls.surfaces[c.surface as usize];
+    let hit = if surf.active {
+        surf.shape.hit(x, radius, 0.0)
+    } else {
+        None
+    };
+    let Some(hit) = hit else {
+        if c.hist.started {
+            c.hist = History::default();
+        }
+        c.touching = false;
+        return None;
+    };
+    let wall = &walls.walls[surf.wall as usize];
+    let omega = walls.omega[surf.wall as usize];
+    let r_j = hit.p - wall.lever_origin(hit.p);
+    let g = Geometry::wall(hit.n, hit.overlap, radius, mass, inertia, v, w, r_j, omega);
+    let o = contact::evaluate_with::<false>(law, tw, &g, &mut c.hist, dt);
+    *fsum += o.force_i;
+    *tsum += o.torque_i;
+    // torque on the wall about its reference point: the contact force at p
+    // plus the pseudo-torques (rolling, twisting) the law puts on body j
+    let origin = wall
+        .rotation
+        .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
+    let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
+    c.touching = true;
+    c.force = -o.force_i;
+    c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+    Some(hit.overlap / radius)
+}
