@@ -93,7 +93,8 @@ impl ForcePass {
     }
 
     /// Splits the particles into `threads` ranges and lists each range's pairs.
-    fn partition(&mut self, nl: &NeighborList, n: usize, threads: usize) {
+    fn partition(&mut self, nl: &NeighborList, coord: &[u32], threads: usize) {
+        let n = coord.len();
         let key = (nl.builds, threads, n);
         if self.made_for == Some(key) {
             return;
@@ -108,10 +109,14 @@ impl ForcePass {
             self.lists.clear();
             return;
         }
+        // cost model: a listed pair's distance test, a contact's law
+        // (about 12 tests; `coord` is the last evaluation's count), a
+        // wall candidate's distance query
         let weight = |k: usize| {
             (nl.inc_start[k + 1] - nl.inc_start[k]) as usize
-                + 2 * (nl.wall_start[k + 1] - nl.wall_start[k]) as usize
-                + 1
+                + 12 * coord[k] as usize
+                + 4 * (nl.wall_start[k + 1] - nl.wall_start[k]) as usize
+                + 2
         };
         let total: usize = (0..n).map(weight).sum();
         self.bounds.push(0);
@@ -210,8 +215,7 @@ pub fn compute(
     nl: &mut NeighborList,
     walls: &WallSet,
 ) -> (usize, f64) {
-    let n = p.len();
-    pass.partition(nl, n, threads);
+    pass.partition(nl, &p.coordination, threads);
     let Particles {
         id,
         x,

@@ -98,6 +98,12 @@ pub fn cpu_seconds() -> f64 {
         * 1e-9
 }
 
+/// Starts the peak resident set size afresh (Linux `clear_refs`), so that
+/// each row reports its own peak; without it the peak is the process's.
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
 /// Peak resident set size of this process (bytes), from /proc.
 pub fn peak_rss_bytes() -> u64 {
     std::fs::read_to_string("/proc/self/status")
@@ -112,9 +118,9 @@ pub fn peak_rss_bytes() -> u64 {
 
 /// Copies the bed of a prepared drum `copies` times along its axis into a
 /// drum `copies` times as long (ids renumbered; histories start afresh).
-fn replicate(sim: &Simulation, copies: usize) -> Simulation {
+fn replicate(sim: Simulation, copies: usize) -> Simulation {
     if copies <= 1 {
-        return sim.clone();
+        return sim;
     }
     let mut walls = sim.walls.walls.clone();
     let (axis, len) = match walls[0].shapes[0] {
@@ -200,7 +206,7 @@ pub fn prepare(
             ck.body.last.clone(),
         );
         drop(ck);
-        return Ok(replicate(&sim, case.copies));
+        return Ok(replicate(sim, case.copies));
     }
     let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
@@ -219,13 +225,13 @@ pub fn prepare(
         let _ = std::fs::create_dir_all(dir).and_then(|_| snap.save(&cache));
     }
     drop(snap);
-    Ok(replicate(&prep.sim, case.copies))
+    Ok(replicate(prep.sim, case.copies))
 }
 
-/// Times `steps` steps of a clone of `start` on `threads` threads.
+/// Times `steps` steps of `sim` on `threads` threads.
 pub fn measure(
     case: &str,
-    start: &Simulation,
+    mut sim: Simulation,
     threads: usize,
     steps: u64,
 ) -> Result<BenchRow, String> {
@@ -233,7 +239,6 @@ pub fn measure(
         .num_threads(threads)
         .build()
         .map_err(|e| e.to_string())?;
-    let mut sim = start.clone();
     // one warm-up step outside the timed window (lists built, pages touched)
     pool.install(|| sim.step());
     let builds0 = sim.nl.builds;
@@ -292,21 +297,24 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 case.name, case.file, case.prepare_until
             );
         }
-        let start = match prepare(case, Path::new("."), max_threads, &a.set) {
-            Ok(mut s) => {
-                s.batch_pairs = !a.scalar_kernel;
-                if a.serial_forces {
-                    s.parallel_min_pairs = usize::MAX;
-                }
-                s
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return 1;
-            }
-        };
         for &t in &a.threads {
-            match measure(case.name, &start, t, a.steps.unwrap_or(case.default_steps)) {
+            // a fresh start (from the cache after the first) for each thread
+            // count, so that each row's peak memory is that of one run
+            reset_peak_rss();
+            let start = match prepare(case, Path::new("."), max_threads, &a.set) {
+                Ok(mut s) => {
+                    s.batch_pairs = !a.scalar_kernel;
+                    if a.serial_forces {
+                        s.parallel_min_pairs = usize::MAX;
+                    }
+                    s
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return 1;
+                }
+            };
+            match measure(case.name, start, t, a.steps.unwrap_or(case.default_steps)) {
                 Ok(r) => {
                     if !a.json {
                         eprintln!(
