@@ -397,20 +397,24 @@ fn pairs_of(sh: &Shared, entries: impl Iterator<Item = u32>, acc: &mut Acc) {
         let [a, b] = sh.pairs[k];
         let (a, b) = (a as usize, b as usize);
         let s = sh.slot[k];
-        let Some((d, dist2)) = overlap_of(sh.x, sh.r, a, b) else {
-            // out of contact: the history is forgotten
-            if e & SIDE_I != 0 && s != NO_SLOT {
-                acc.buf.death(k);
-            }
-            continue;
-        };
+        let d = sh.x[b] - sh.x[a];
+        let reach = sh.r[a] + sh.r[b];
+        let dist2 = d.length_squared();
+        let touching = dist2 < reach * reach;
+        // out of contact: the history is forgotten (rare, so one branch on
+        // all three conditions)
+        if !touching & (s != NO_SLOT) & (e & SIDE_I != 0) {
+            acc.buf.death(k);
+        }
+        // written either way, kept by advancing `np` only when touching:
+        // about half the listed pairs touch, a branch here would mispredict
         (q.entry[np], q.ab[np], q.slot[np], q.d[np], q.dist2[np]) = (e, (a, b), s, d, dist2);
-        np += 1;
-        if !sh.batched {
-            eval_one(sh, &q, 0, acc);
-            np = 0;
-        } else if np == LANES {
+        np += touching as usize;
+        if np == LANES {
             eval_batch(sh, &q, acc);
+            np = 0;
+        } else if !sh.batched && np == 1 {
+            eval_one(sh, &q, 0, acc);
             np = 0;
         }
     }
@@ -524,15 +528,6 @@ pub(crate) type BodySlices<'a> = (
     &'a [f64],
     &'a [f64],
 );
-
-/// `(x_b - x_a, |x_b - x_a|^2)` if spheres `a` and `b` overlap.
-#[inline(always)]
-fn overlap_of(x: &[DVec3], r: &[f64], a: usize, b: usize) -> Option<(DVec3, f64)> {
-    let d = x[b] - x[a];
-    let reach = r[a] + r[b];
-    let dist2 = d.length_squared();
-    (dist2 < reach * reach).then_some((d, dist2))
-}
 
 /// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
 /// squared length, and overlap / smaller radius.
