@@ -9,7 +9,8 @@
 //!
 //! **Parallel.** The particles are split into as many contiguous storage
 //! ranges as there are threads (spatially compact after cell re-ordering),
-//! balanced by their pair and wall counts. Thread `t` walks, in key order,
+//! balanced by a cost model (listed pairs, last contacts, wall candidates).
+//! Thread `t` walks, in key order,
 //! every pair with a body in its range and adds forces to its own particles
 //! only: a pair across two ranges is evaluated by both threads from the same
 //! stored history (the same bits twice); the thread of its lower-id body
