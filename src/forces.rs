@@ -23,7 +23,7 @@
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, ContactOut, Geometry, History, PairConst, PairTable};
-use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate};
+use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate, pair_const};
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
@@ -38,10 +38,11 @@ const SIDE_J: u32 = 1 << 30;
 const INDEX: u32 = SIDE_J - 1;
 
 /// Scratch and per-thread work of the force pass, kept between steps so
-/// that a step allocates nothing.
+/// that a step allocates only the short list of per-thread slices.
 #[derive(Clone, Debug, Default)]
 pub struct ForcePass {
-    /// `NeighborList::builds` and thread count the partition was made for.
+    /// `NeighborList::builds`, thread count and particle count the
+    /// partition was made for.
     made_for: Option<(u64, usize, usize)>,
     /// Thread `t` owns particles `bounds[t]..bounds[t + 1]`.
     bounds: Vec<usize>,
@@ -91,6 +92,14 @@ impl ForcePass {
             .map(|l| l.capacity() * size_of::<u32>())
             .sum::<usize>()
             + self.bounds.capacity() * size_of::<usize>()
+            + self
+                .bufs
+                .iter()
+                .map(|b| {
+                    (b.births.capacity() + b.deferred.capacity()) * size_of::<(u32, History)>()
+                        + b.deaths.capacity() * size_of::<u32>()
+                })
+                .sum::<usize>()
     }
 
     /// Splits the particles into `threads` ranges and lists each range's pairs.
@@ -302,17 +311,12 @@ pub fn compute(
         for &(k, h) in &buf.births {
             let [a, b] = nl.pairs[k as usize];
             let key = pair_key(id[a as usize], id[b as usize]);
-            let s = store.acquire(key, k, pair_const_of(radius, mass, inertia, a, b));
+            let s = store.acquire(key, pair_const((radius, mass, inertia), a, b));
             store.hist[s as usize] = h;
             nl.slot[k as usize] = s;
         }
     }
     (contacts, ratio)
-}
-
-fn pair_const_of(r: &[f64], m: &[f64], inertia: &[f64], a: u32, b: u32) -> PairConst {
-    let (a, b) = (a as usize, b as usize);
-    PairConst::new((r[a], m[a], inertia[a]), (r[b], m[b], inertia[b]))
 }
 
 /// One thread's part: its pairs in key order (`list`, or all pairs when
@@ -337,7 +341,6 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut ThreadBuf) {
         t,
         coord,
         buf,
-        hist: sh.hist,
         contacts: 0,
         ratio: 0.0,
     };
@@ -431,7 +434,6 @@ struct Acc<'a, 'b> {
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
     buf: &'b mut ThreadBuf,
-    hist: Hist,
     contacts: usize,
     ratio: f64,
 }
@@ -439,7 +441,7 @@ struct Acc<'a, 'b> {
 impl Acc<'_, '_> {
     /// Keeps lane `l`'s new history and adds its output to the range's bodies.
     #[inline(always)]
-    fn finish(&mut self, q: &Batch, l: usize, h: History, o: &ContactOut, ratio: f64) {
+    fn finish(&mut self, sh: &Shared, q: &Batch, l: usize, h: History, o: &ContactOut, ratio: f64) {
         let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
         if e & SIDE_I != 0 {
             let i = a - self.lo;
@@ -450,7 +452,7 @@ impl Acc<'_, '_> {
             self.ratio = self.ratio.max(ratio);
             if e & SIDE_J != 0 && slot != NO_SLOT {
                 // SAFETY: an in-range pair's slot is touched by this thread only
-                unsafe { *self.hist.0.add(slot as usize) = h };
+                unsafe { *sh.hist.0.add(slot as usize) = h };
             } else {
                 self.buf.later(e, slot, h);
             }
@@ -483,18 +485,17 @@ fn inputs(sh: &Shared, q: &Batch, l: usize) -> (History, PairConst) {
 #[cold]
 #[inline(never)]
 fn fresh(sh: &Shared, a: usize, b: usize) -> (History, PairConst) {
-    let pc = pair_const_of(sh.r, sh.m, sh.inertia, a as u32, b as u32);
+    let pc = pair_const((sh.r, sh.m, sh.inertia), a as u32, b as u32);
     (History::default(), pc)
 }
 
 #[inline(always)]
 fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
     let (mut h, pc) = inputs(sh, q, l);
-    let bodies = (sh.x, sh.v, sh.w, sh.r, sh.m, sh.inertia);
     let (a, b) = q.ab[l];
-    let (g, ratio) = pair_geometry(bodies, (a, b, q.d[l], q.dist2[l]), &pc);
+    let (g, ratio) = pair_geometry(sh, (a, b, q.d[l], q.dist2[l]), &pc);
     let o = contact::evaluate_with::<true>(sh.law, sh.tp, &g, &mut h, sh.dt);
-    acc.finish(q, l, h, &o, ratio);
+    acc.finish(sh, q, l, h, &o, ratio);
 }
 
 #[inline(always)]
@@ -516,28 +517,19 @@ fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
         sh.dt,
     );
     for l in 0..LANES {
-        acc.finish(q, l, h[l], &out[l], ratio[l]);
+        acc.finish(sh, q, l, h[l], &out[l], ratio[l]);
     }
 }
-
-/// Position, velocity, angular velocity, radius, mass, inertia slices.
-pub(crate) type BodySlices<'a> = (
-    &'a [DVec3],
-    &'a [DVec3],
-    &'a [DVec3],
-    &'a [f64],
-    &'a [f64],
-    &'a [f64],
-);
 
 /// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
 /// squared length, and overlap / smaller radius.
 #[inline(always)]
 fn pair_geometry(
-    (_, v, w, r, m, inertia): BodySlices,
+    sh: &Shared,
     (a, b, d, dist2): (usize, usize, DVec3, f64),
     pc: &PairConst,
 ) -> (Geometry, f64) {
+    let (v, w, r, m, inertia) = (sh.v, sh.w, sh.r, sh.m, sh.inertia);
     let dist = dist2.sqrt();
     let overlap = r[a] + r[b] - dist;
     let g = Geometry::particles_with(

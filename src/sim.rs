@@ -62,8 +62,10 @@ pub struct Simulation {
     /// Torque on each wall about its reference point (N m).
     pub wall_torque: Vec<DVec3>,
     /// Listed pairs from which the force pass is split over the threads;
-    /// below it one thread does it (the same bits either way: fewer pairs
-    /// do not pay for the fork-join, docs/performance.md).
+    /// below it one thread does it (the same bits either way). The default
+    /// sits below the smallest case measured to gain (the ledge and drum,
+    /// about 5,600 listed pairs; docs/performance.md): a guess for where
+    /// the fork-join stops paying, not a measurement.
     pub parallel_min_pairs: usize,
     /// Evaluate particle pairs [`contact::batch::LANES`] at a time with the
     /// packed kernel where the law allows it (the same bits as the scalar

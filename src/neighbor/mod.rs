@@ -145,7 +145,9 @@ impl NeighborList {
         for (k, &(key, [a, b])) in found.iter().enumerate() {
             while old.next_if(|o| o.0 < key).is_some() {}
             if let Some(&(_, h)) = old.next_if(|o| o.0 == key) {
-                self.slot[k] = self.store.push(key, k as u32, h, pair_const(p, a, b));
+                self.slot[k] =
+                    self.store
+                        .push(key, h, pair_const((&p.radius, &p.mass, &p.inertia), a, b));
             }
         }
         drop(found);
@@ -259,12 +261,10 @@ impl NeighborList {
     }
 }
 
-/// Constants of the pair of storage indices `a`, `b`.
+/// Constants of the pair of storage indices `a`, `b`, from the radius,
+/// mass and inertia arrays.
 #[inline]
-pub fn pair_const(p: &Particles, a: u32, b: u32) -> PairConst {
+pub fn pair_const((r, m, inertia): (&[f64], &[f64], &[f64]), a: u32, b: u32) -> PairConst {
     let (a, b) = (a as usize, b as usize);
-    PairConst::new(
-        (p.radius[a], p.mass[a], p.inertia[a]),
-        (p.radius[b], p.mass[b], p.inertia[b]),
-    )
+    PairConst::new((r[a], m[a], inertia[a]), (r[b], m[b], inertia[b]))
 }

@@ -3,7 +3,7 @@
 //!
 //! A listed pair costs 20 bytes (its two indices, a slot index and two
 //! incidence entries); only a pair in contact takes a slot (key, history,
-//! constants, owner: 188 bytes). Most listed pairs are not touching (the
+//! constants: 184 bytes). Most listed pairs are not touching (the
 //! skin lists neighbours before they meet), so this keeps a 2-million
 //! particle box within memory. Slots are taken when a pair starts touching
 //! and given back when it separates; at every list build the live slots are
@@ -29,8 +29,6 @@ pub struct PairStore {
     pub hist: Vec<History>,
     /// Constants of each slot's pair.
     pub pconst: Vec<PairConst>,
-    /// Index of the listed pair that owns each slot.
-    pub owner: Vec<u32>,
     /// Free slots, taken last-in first-out.
     free: Vec<u32>,
 }
@@ -56,18 +54,17 @@ impl PairStore {
         self.key[s] != FREE_KEY
     }
 
-    /// Takes a slot for the listed pair `owner` with a fresh history.
+    /// Takes a slot for the pair `key` with a fresh history.
     #[inline]
-    pub fn acquire(&mut self, key: u64, owner: u32, pconst: PairConst) -> u32 {
+    pub fn acquire(&mut self, key: u64, pconst: PairConst) -> u32 {
         if let Some(s) = self.free.pop() {
             let k = s as usize;
             self.key[k] = key;
             self.hist[k] = History::default();
             self.pconst[k] = pconst;
-            self.owner[k] = owner;
             s
         } else {
-            self.push(key, owner, History::default(), pconst)
+            self.push(key, History::default(), pconst)
         }
     }
 
@@ -79,12 +76,11 @@ impl PairStore {
     }
 
     /// Appends a live slot.
-    pub fn push(&mut self, key: u64, owner: u32, hist: History, pconst: PairConst) -> u32 {
+    pub fn push(&mut self, key: u64, hist: History, pconst: PairConst) -> u32 {
         let s = self.key.len() as u32;
         self.key.push(key);
         self.hist.push(hist);
         self.pconst.push(pconst);
-        self.owner.push(owner);
         s
     }
 
@@ -93,7 +89,6 @@ impl PairStore {
         self.key.clear();
         self.hist.clear();
         self.pconst.clear();
-        self.owner.clear();
         self.free.clear();
     }
 
@@ -116,15 +111,8 @@ impl PairStore {
         self.key.capacity() * size_of::<u64>()
             + self.hist.capacity() * size_of::<History>()
             + self.pconst.capacity() * size_of::<PairConst>()
-            + self.owner.capacity() * size_of::<u32>()
             + self.free.capacity() * size_of::<u32>()
     }
-
-    /// Bytes per slot.
-    pub const SLOT_BYTES: usize = std::mem::size_of::<u64>()
-        + std::mem::size_of::<History>()
-        + std::mem::size_of::<PairConst>()
-        + std::mem::size_of::<u32>();
 }
 
 #[cfg(test)]
@@ -138,8 +126,8 @@ mod tests {
     #[test]
     fn released_slots_are_reused_and_not_reported() {
         let mut s = PairStore::default();
-        let a = s.acquire(5, 0, pc());
-        let b = s.acquire(3, 1, pc());
+        let a = s.acquire(5, pc());
+        let b = s.acquire(3, pc());
         s.hist[a as usize].started = true;
         s.hist[b as usize].started = true;
         s.hist[b as usize].twist = 0.25;
@@ -151,7 +139,7 @@ mod tests {
         assert_eq!(s.started_by_key()[0].0, 3);
         // the freed slot comes back fresh, not with the old history
         s.hist[a as usize].twist = 9.0;
-        let c = s.acquire(7, 2, pc());
+        let c = s.acquire(7, pc());
         assert_eq!(c, a);
         assert_eq!(s.hist[c as usize], History::default());
         assert_eq!(s.len(), 2);
