@@ -17,17 +17,18 @@
 //! owns it and keeps the new history. Histories of pairs inside a range are
 //! written in place by their thread; those of cross pairs, and of pairs
 //! that start or stop touching (which take or give back a store slot),
-//! after the pass, serially. One fork-join per step, no atomics, no
-//! per-pair result buffer. On one thread the same sweep runs over all pairs.
+//! after the pass, serially. One dispatch to the step's thread team
+//! ([`crate::team`]) per step, no atomics, no per-pair result buffer. On
+//! one thread the same sweep runs over all pairs.
 
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, ContactOut, Geometry, History, PairConst, PairTable};
 use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate, pair_const};
 use crate::state::Particles;
+use crate::team::Team;
 use crate::walls::WallSet;
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// Entry flag: the pair's body i (lower id) is in the thread's range; the
 /// thread owns the pair.
@@ -220,11 +221,12 @@ pub fn compute(
     (tp, tw): (&PairTable, &PairTable),
     (dt, gravity): (f64, DVec3),
     batched: bool,
-    threads: usize,
+    team: Option<&Team>,
     p: &mut Particles,
     nl: &mut NeighborList,
     walls: &WallSet,
 ) -> (usize, f64) {
+    let threads = team.map_or(1, Team::threads);
     pass.partition(nl, &p.coordination, threads);
     let Particles {
         id,
@@ -279,16 +281,23 @@ pub fn compute(
                 cands: w0,
             });
         }
-        if threads == 1 {
-            let rg = ranges.pop().expect("one range");
-            sweep(&shared, None, rg, &mut pass.bufs[0]);
-        } else {
-            ranges
-                .into_par_iter()
-                .zip(pass.lists.par_iter())
-                .zip(pass.bufs.par_iter_mut())
-                .with_max_len(1)
-                .for_each(|((rg, list), buf)| sweep(&shared, Some(list), rg, buf));
+        match team {
+            Some(team) if threads > 1 => {
+                let mut work: Vec<_> = ranges
+                    .into_iter()
+                    .zip(&pass.lists)
+                    .zip(&mut pass.bufs)
+                    .map(Some)
+                    .collect();
+                team.each(&mut work, |w| {
+                    let ((rg, list), buf) = w.take().expect("one sweep per thread");
+                    sweep(&shared, Some(list), rg, buf);
+                });
+            }
+            _ => {
+                let rg = ranges.pop().expect("one range");
+                sweep(&shared, None, rg, &mut pass.bufs[0]);
+            }
         }
     }
 

@@ -2,39 +2,59 @@
 //!
 //! A step is `kick(dt/2) + drift(dt) -> forces -> kick(dt/2)`. Forces that
 //! depend on velocity (dashpots, friction) see the half-step velocity, as in
-//! LAMMPS and LIGGGHTS. Each pass is one parallel loop over all arrays of a
-//! particle (one fork-join, not one per array); below `CHUNK` particles it
-//! runs on the calling thread.
+//! LAMMPS and LIGGGHTS. Each pass is one loop over all arrays of a particle
+//! (one dispatch to the step's [`Team`], not one per array); below
+//! [`PARALLEL_MIN`] particles, or without a team, it runs on the calling
+//! thread. Every
+//! particle's update is independent, so the split cannot change a bit.
 
 use crate::state::Particles;
-use rayon::prelude::*;
+use crate::team::Team;
+use glam::DVec3;
 
-const CHUNK: usize = 4096;
+/// Particles from which a pass is split over the team's threads.
+pub const PARALLEL_MIN: usize = 4096;
 
-/// `v += f/m h`, `w += t/I h`.
-pub fn kick(p: &mut Particles, h: f64) {
-    let Particles {
-        v,
-        w,
-        f,
-        t,
-        mass,
-        inertia,
-        ..
-    } = p;
-    v.par_iter_mut()
-        .zip(w.par_iter_mut())
-        .zip(f.par_iter().zip(t.par_iter()))
-        .zip(mass.par_iter().zip(inertia.par_iter()))
-        .with_min_len(CHUNK)
-        .for_each(|(((v, w), (f, t)), (m, i))| {
-            *v += *f * (h / m);
-            *w += *t * (h / i);
-        });
+/// One thread's share of the particle arrays.
+struct Part<'a> {
+    x: &'a mut [DVec3],
+    v: &'a mut [DVec3],
+    w: &'a mut [DVec3],
+    f: &'a [DVec3],
+    t: &'a [DVec3],
+    mass: &'a [f64],
+    inertia: &'a [f64],
 }
 
-/// The first half of a step: `kick(h)` then `x += v dt`, in one pass.
-pub fn kick_drift(p: &mut Particles, h: f64, dt: f64) {
+impl Part<'_> {
+    /// `v += f/m h`, `w += t/I h`, then `x += v dt` if `dt` is given.
+    #[inline]
+    fn pass(&mut self, h: f64, dt: Option<f64>) {
+        let it = self
+            .v
+            .iter_mut()
+            .zip(self.w.iter_mut())
+            .zip(self.f.iter().zip(self.t.iter()))
+            .zip(self.mass.iter().zip(self.inertia.iter()));
+        match dt {
+            Some(dt) => {
+                for ((((v, w), (f, t)), (m, i)), x) in it.zip(self.x.iter_mut()) {
+                    *v += *f * (h / m);
+                    *w += *t * (h / i);
+                    *x += *v * dt;
+                }
+            }
+            None => {
+                for (((v, w), (f, t)), (m, i)) in it {
+                    *v += *f * (h / m);
+                    *w += *t * (h / i);
+                }
+            }
+        }
+    }
+}
+
+fn run(p: &mut Particles, h: f64, dt: Option<f64>, team: Option<&Team>) {
     let Particles {
         x,
         v,
@@ -45,14 +65,97 @@ pub fn kick_drift(p: &mut Particles, h: f64, dt: f64) {
         inertia,
         ..
     } = p;
-    x.par_iter_mut()
-        .zip(v.par_iter_mut().zip(w.par_iter_mut()))
-        .zip(f.par_iter().zip(t.par_iter()))
-        .zip(mass.par_iter().zip(inertia.par_iter()))
-        .with_min_len(CHUNK)
-        .for_each(|(((x, (v, w)), (f, t)), (m, i))| {
-            *v += *f * (h / m);
-            *w += *t * (h / i);
-            *x += *v * dt;
+    let whole = Part {
+        x,
+        v,
+        w,
+        f,
+        t,
+        mass,
+        inertia,
+    };
+    let team = team.filter(|tm| tm.threads() > 1 && whole.v.len() >= PARALLEL_MIN);
+    let Some(team) = team else {
+        let mut whole = whole;
+        whole.pass(h, dt);
+        return;
+    };
+    let n = whole.v.len();
+    let per = n.div_ceil(team.threads());
+    let mut parts = Vec::with_capacity(team.threads());
+    let mut rest = whole;
+    while !rest.v.is_empty() {
+        let k = per.min(rest.v.len());
+        let (x0, x1) = std::mem::take(&mut rest.x).split_at_mut(k);
+        let (v0, v1) = std::mem::take(&mut rest.v).split_at_mut(k);
+        let (w0, w1) = std::mem::take(&mut rest.w).split_at_mut(k);
+        let (f0, f1) = rest.f.split_at(k);
+        let (t0, t1) = rest.t.split_at(k);
+        let (m0, m1) = rest.mass.split_at(k);
+        let (i0, i1) = rest.inertia.split_at(k);
+        parts.push(Part {
+            x: x0,
+            v: v0,
+            w: w0,
+            f: f0,
+            t: t0,
+            mass: m0,
+            inertia: i0,
         });
+        rest = Part {
+            x: x1,
+            v: v1,
+            w: w1,
+            f: f1,
+            t: t1,
+            mass: m1,
+            inertia: i1,
+        };
+    }
+    team.each(&mut parts, |part| part.pass(h, dt));
+}
+
+/// `v += f/m h`, `w += t/I h`.
+pub fn kick(p: &mut Particles, h: f64, team: Option<&Team>) {
+    run(p, h, None, team);
+}
+
+/// The first half of a step: `kick(h)` then `x += v dt`, in one pass.
+pub fn kick_drift(p: &mut Particles, h: f64, dt: f64, team: Option<&Team>) {
+    run(p, h, Some(dt), team);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Particles with distinct, awkward values in every array.
+    fn bed(n: usize) -> Particles {
+        let mut p = Particles::default();
+        for k in 0..n {
+            let s = k as f64;
+            let v = DVec3::new(0.1 * s.sin(), 0.3 * s.cos(), -0.01 * s);
+            p.push_sphere(k as u32, v * 3.0, v, v * 17.0, 1e-3 + 1e-7 * s, 2500.0);
+            p.f[k] = DVec3::new(s.cos(), -s, 1.0 / (1.0 + s)) * 1e-3;
+            p.t[k] = DVec3::new(s.sqrt(), 0.5, -s.cos()) * 1e-7;
+        }
+        p
+    }
+
+    #[test]
+    fn split_passes_give_the_serial_bits() {
+        // above PARALLEL_MIN, and not a multiple of the thread count
+        let n = PARALLEL_MIN * 2 + 7;
+        for threads in [2, 3] {
+            let team = Team::new(threads);
+            let (mut serial, mut split) = (bed(n), bed(n));
+            kick_drift(&mut serial, 5e-6, 1e-5, None);
+            kick_drift(&mut split, 5e-6, 1e-5, Some(&team));
+            kick(&mut serial, 5e-6, None);
+            kick(&mut split, 5e-6, Some(&team));
+            assert_eq!(serial, split, "{threads} threads");
+            // and every particle moved (no part skipped)
+            assert!(serial.x.iter().zip(&bed(n).x).all(|(a, b)| a != b));
+        }
+    }
 }

@@ -33,4 +33,5 @@ pub mod render;
 pub mod scenario;
 pub mod sim;
 pub mod state;
+pub mod team;
 pub mod walls;

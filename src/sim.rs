@@ -9,6 +9,7 @@ use crate::forces::{self, ForcePass};
 use crate::integrate;
 use crate::neighbor::{CellGrid, NO_SLOT, NeighborList};
 use crate::state::Particles;
+use crate::team::{Team, TeamSlot};
 use crate::walls::WallSet;
 use glam::DVec3;
 
@@ -65,7 +66,7 @@ pub struct Simulation {
     /// below it one thread does it (the same bits either way). The default
     /// sits below the smallest case measured to gain (the ledge and drum,
     /// about 5,600 listed pairs; docs/performance.md): a guess for where
-    /// the fork-join stops paying, not a measurement.
+    /// the split stops paying, not a measurement.
     pub parallel_min_pairs: usize,
     /// Evaluate particle pairs [`contact::batch::LANES`] at a time with the
     /// packed kernel where the law allows it (the same bits as the scalar
@@ -73,6 +74,16 @@ pub struct Simulation {
     pub batch_pairs: bool,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
+    /// Worker threads of the step's parallel regions, made when a region
+    /// is first big enough to split, as many as the current rayon pool has.
+    team: TeamSlot,
+}
+
+/// The step's team if `wanted` and the current rayon pool has more than
+/// one thread.
+fn team_of(slot: &mut TeamSlot, wanted: bool) -> Option<&Team> {
+    let threads = rayon::current_num_threads();
+    (wanted && threads > 1).then(|| slot.get(threads))
 }
 
 impl Simulation {
@@ -123,6 +134,7 @@ impl Simulation {
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             batch_pairs: true,
             pass: ForcePass::default(),
+            team: TeamSlot::default(),
         }
     }
 
@@ -143,7 +155,13 @@ impl Simulation {
     /// Advances one time step.
     pub fn step(&mut self) {
         let dt = self.params.dt;
-        integrate::kick_drift(&mut self.particles, 0.5 * dt, dt);
+        let split = self.particles.len() >= integrate::PARALLEL_MIN;
+        integrate::kick_drift(
+            &mut self.particles,
+            0.5 * dt,
+            dt,
+            team_of(&mut self.team, split),
+        );
         self.step += 1;
         self.walls.update(self.time());
         let ri = self.params.reorder_interval;
@@ -154,7 +172,11 @@ impl Simulation {
             self.nl.build(&self.particles, &self.walls);
         }
         self.compute_forces();
-        integrate::kick(&mut self.particles, 0.5 * dt);
+        integrate::kick(
+            &mut self.particles,
+            0.5 * dt,
+            team_of(&mut self.team, split),
+        );
     }
 
     /// Re-orders particle storage in cell order (ties by id); histories
@@ -182,18 +204,15 @@ impl Simulation {
     pub fn compute_forces(&mut self) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
-        let threads = if self.nl.pairs.len() < self.parallel_min_pairs {
-            1
-        } else {
-            rayon::current_num_threads()
-        };
+        let split = self.nl.pairs.len() >= self.parallel_min_pairs;
+        let team = team_of(&mut self.team, split);
         let (contacts, ratio) = forces::compute(
             &mut self.pass,
             self.law,
             (&tp, &tw),
             (self.params.dt, self.params.gravity),
             self.batch_pairs,
-            threads,
+            team,
             &mut self.particles,
             &mut self.nl,
             &self.walls,
