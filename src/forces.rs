@@ -103,8 +103,9 @@ impl ForcePass {
                 .sum::<usize>()
     }
 
-    /// Splits the particles into `threads` ranges and lists each range's pairs.
-    fn partition(&mut self, nl: &NeighborList, coord: &[u32], threads: usize) {
+    /// Splits the particles into `threads` ranges and lists each range's
+    /// pairs; groups the store's slots by owning thread.
+    fn partition(&mut self, nl: &mut NeighborList, coord: &[u32], threads: usize) {
         let n = coord.len();
         let key = (nl.builds, threads, n);
         if self.made_for == Some(key) {
@@ -159,6 +160,25 @@ impl ForcePass {
                 self.lists[ta].push(k | SIDE_I);
                 self.lists[tb].push(k | SIDE_J);
             }
+        }
+        // The store comes packed in key order, which interleaves the
+        // threads (ids are not in storage order), so two threads would
+        // write histories into the same cache lines. Regrouped thread by
+        // thread, each in its list order: drum sweeps on two threads about
+        // 8 % faster (docs/performance.md).
+        let mut order = Vec::with_capacity(nl.store.live());
+        for l in &self.lists {
+            for &e in l.iter().filter(|&&e| e & SIDE_I != 0) {
+                let s = nl.slot[(e & INDEX) as usize];
+                if s != NO_SLOT {
+                    order.push(s);
+                }
+            }
+        }
+        debug_assert_eq!(order.len(), nl.store.live());
+        let new_of = nl.store.permute(&order);
+        for s in nl.slot.iter_mut().filter(|s| **s != NO_SLOT) {
+            *s = new_of[*s as usize];
         }
     }
 }

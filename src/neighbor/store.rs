@@ -92,6 +92,22 @@ impl PairStore {
         self.free.clear();
     }
 
+    /// Keeps only the slots `order` names, in that order: new slot `j` is
+    /// old slot `order[j]`. Returns, per old slot, its new index
+    /// ([`NO_SLOT`] for those dropped).
+    pub fn permute(&mut self, order: &[u32]) -> Vec<u32> {
+        let mut new_of = vec![NO_SLOT; self.key.len()];
+        for (j, &s) in order.iter().enumerate() {
+            new_of[s as usize] = j as u32;
+        }
+        let pick = |s: &u32| *s as usize;
+        self.key = order.iter().map(|s| self.key[pick(s)]).collect();
+        self.hist = order.iter().map(|s| self.hist[pick(s)]).collect();
+        self.pconst = order.iter().map(|s| self.pconst[pick(s)]).collect();
+        self.free.clear();
+        new_of
+    }
+
     /// The started histories by key, sorted by key.
     pub fn started_by_key(&self) -> Vec<(u64, History)> {
         let mut out: Vec<(u64, History)> = self
@@ -147,5 +163,25 @@ mod tests {
         s.hist[c as usize].started = true;
         let keys: Vec<u64> = s.started_by_key().iter().map(|e| e.0).collect();
         assert_eq!(keys, vec![3, 7]);
+    }
+
+    #[test]
+    fn permute_keeps_the_named_slots_in_the_given_order() {
+        let mut s = PairStore::default();
+        for key in [10, 11, 12, 13] {
+            let k = s.acquire(key, pc());
+            s.hist[k as usize].twist = key as f64;
+        }
+        s.release(1);
+        let new_of = s.permute(&[3, 0, 2]);
+        assert_eq!(new_of, vec![1, NO_SLOT, 2, 0]);
+        assert_eq!(s.key, vec![13, 10, 12]);
+        assert_eq!(
+            s.hist.iter().map(|h| h.twist).collect::<Vec<_>>(),
+            [13.0, 10.0, 12.0]
+        );
+        assert_eq!((s.live(), s.len()), (3, 3));
+        // the free list went with the dropped slot: a new pair appends
+        assert_eq!(s.acquire(20, pc()), 3);
     }
 }
