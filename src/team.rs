@@ -16,7 +16,8 @@
 //! any of them is re-raised on the caller.
 
 use std::any::Any;
-use std::cell::UnsafeCell;
+use std::cell::{Cell, UnsafeCell};
+use std::marker::PhantomData;
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -57,9 +58,19 @@ unsafe impl Sync for Inner {}
 unsafe impl Send for Inner {}
 
 /// A team of `threads` threads: the caller and `threads - 1` workers.
+///
+/// Not `Sync`: one thread at a time dispatches (a job cannot reach the
+/// team either, so dispatches never nest), which is what lets [`Inner::job`]
+/// do without a lock.
+///
+/// ```compile_fail
+/// fn shared<T: Sync>() {}
+/// shared::<scree::team::Team>();
+/// ```
 pub struct Team {
     inner: Arc<Inner>,
     workers: Vec<JoinHandle<()>>,
+    _one_dispatcher: PhantomData<Cell<()>>,
 }
 
 impl std::fmt::Debug for Team {
@@ -90,7 +101,11 @@ impl Team {
                     .expect("spawning a worker thread")
             })
             .collect();
-        Team { inner, workers }
+        Team {
+            inner,
+            workers,
+            _one_dispatcher: PhantomData,
+        }
     }
 
     /// Threads of the team, the caller included.
