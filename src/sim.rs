@@ -179,14 +179,16 @@ impl Simulation {
         );
     }
 
-    /// Re-orders particle storage in cell order (ties by id); histories
-    /// follow through their id keys.
+    /// Re-orders particle storage in cell order (ties by id), the bed's
+    /// longest side slowest ([`CellGrid::slab_index`]: the force pass's
+    /// thread ranges are then slabs across it); histories follow through
+    /// their id keys.
     pub fn reorder(&mut self) {
         let p = &self.particles;
         let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
         let grid = CellGrid::build(&p.x, 2.0 * rmax + self.params.skin);
         let mut order: Vec<usize> = (0..p.len()).collect();
-        order.sort_by_key(|&k| (grid.cell_index(p.x[k]), p.id[k]));
+        order.sort_by_key(|&k| (grid.slab_index(p.x[k]), p.id[k]));
         self.apply_order(&order);
     }
 

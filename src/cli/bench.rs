@@ -117,7 +117,9 @@ pub fn peak_rss_bytes() -> u64 {
 }
 
 /// Copies the bed of a prepared drum `copies` times along its axis into a
-/// drum `copies` times as long (ids renumbered; histories start afresh).
+/// drum `copies` times as long (ids renumbered; histories start afresh),
+/// stored in cell order, as a run keeps it (`neighbor.reorder_interval`),
+/// not copy by copy.
 fn replicate(sim: Simulation, copies: usize) -> Simulation {
     if copies <= 1 {
         return sim;
@@ -166,6 +168,7 @@ fn replicate(sim: Simulation, copies: usize) -> Simulation {
     );
     out.step = sim.step;
     out.walls.update(out.time());
+    out.reorder();
     out
 }
 

@@ -71,6 +71,19 @@ impl CellGrid {
         ]
     }
 
+    /// A cell order whose slowest axis is the grid's longest side (then the
+    /// middle one, then the shortest): contiguous ranges of it are slabs
+    /// across the longest side, so splitting storage in this order into
+    /// thread ranges cuts the bed across its smallest cross-section.
+    pub fn slab_index(&self, p: DVec3) -> usize {
+        let c = self.coords(p);
+        let mut axes = [0, 1, 2];
+        // stable: on ties z stays slowest, as in `cell_index`
+        axes.sort_by_key(|&a| self.dims[a]);
+        let [fast, mid, slow] = axes;
+        (c[slow] * self.dims[mid] + c[mid]) * self.dims[fast] + c[fast]
+    }
+
     #[inline]
     pub fn cell_index(&self, p: DVec3) -> usize {
         let c = self.coords(p);
@@ -91,5 +104,41 @@ impl CellGrid {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slab_order_runs_along_the_longest_side() {
+        // a bed 1 m long in y, 0.1 m in x and z: y varies slowest
+        let x: Vec<DVec3> = (0..200)
+            .map(|k| {
+                let s = k as f64;
+                DVec3::new(
+                    0.1 * (s * 0.37).fract(),
+                    s / 200.0,
+                    0.1 * (s * 0.73).fract(),
+                )
+            })
+            .collect();
+        let g = CellGrid::build(&x, 0.02);
+        assert!(g.dims[1] > g.dims[0] && g.dims[1] > g.dims[2]);
+        let mut order: Vec<usize> = (0..x.len()).collect();
+        order.sort_by_key(|&k| g.slab_index(x[k]));
+        let cy: Vec<usize> = order.iter().map(|&k| g.coords(x[k])[1]).collect();
+        assert!(cy.windows(2).all(|w| w[0] <= w[1]), "y cells not slowest");
+        // cell_index keeps z slowest, which here would cut along the bed
+        order.sort_by_key(|&k| g.cell_index(x[k]));
+        let cy: Vec<usize> = order.iter().map(|&k| g.coords(x[k])[1]).collect();
+        assert!(!cy.windows(2).all(|w| w[0] <= w[1]));
+        // a cube: the same order as cell_index
+        let c: Vec<DVec3> = (0..64)
+            .map(|k| DVec3::new((k % 4) as f64, (k / 4 % 4) as f64, (k / 16) as f64) * 0.1)
+            .collect();
+        let g = CellGrid::build(&c, 0.1);
+        assert!(c.iter().all(|&p| g.slab_index(p) == g.cell_index(p)));
     }
 }
