@@ -37,6 +37,17 @@ impl Default for SimParams {
     }
 }
 
+/// `steps * dt` (s) rounded to 13 significant digits, as
+/// [`Simulation::time`] reports it.
+pub fn time_of(steps: u64, dt: f64) -> f64 {
+    let t = steps as f64 * dt;
+    if t == 0.0 || !t.is_finite() {
+        return t;
+    }
+    let scale = 10f64.powi(12 - t.abs().log10().floor() as i32);
+    (t * scale).round() / scale
+}
+
 /// Default of [`Simulation::parallel_min_pairs`].
 pub const DEFAULT_PARALLEL_MIN_PAIRS: usize = 2_000;
 
@@ -144,12 +155,7 @@ impl Simulation {
     /// of 1e-5 s are 6 s and not 6.000000000000001 s in every output (the
     /// rounding is far below dt for any run shorter than 1e6 s at dt = 1e-6).
     pub fn time(&self) -> f64 {
-        let t = self.step as f64 * self.params.dt;
-        if t == 0.0 || !t.is_finite() {
-            return t;
-        }
-        let scale = 10f64.powi(12 - t.abs().log10().floor() as i32);
-        (t * scale).round() / scale
+        time_of(self.step, self.params.dt)
     }
 
     /// Advances one time step.
@@ -336,4 +342,22 @@ pub struct LastEvaluation {
     pub max_overlap_ratio: f64,
     pub wall_force: Vec<DVec3>,
     pub wall_torque: Vec<DVec3>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::time_of;
+
+    #[test]
+    fn times_are_rounded_to_13_digits_not_to_dt() {
+        // the plain products carry a last-digit error
+        assert_ne!(30000.0 * 1e-5, 0.3);
+        assert_ne!(600000.0 * 1e-5, 6.0);
+        assert_eq!(time_of(30000, 1e-5), 0.3);
+        assert_eq!(time_of(600000, 1e-5), 6.0);
+        assert_eq!(time_of(0, 1e-5), 0.0);
+        // a step still moves the time at dt = 1e-6 after 60 s
+        assert!(time_of(60_000_001, 1e-6) > time_of(60_000_000, 1e-6));
+        assert_eq!(time_of(60_000_000, 1e-6), 60.0);
+    }
 }

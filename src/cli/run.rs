@@ -336,7 +336,7 @@ fn blow_up(
 ) -> Failure {
     let mut notes = Vec::new();
     if mon.last_frame_step != Some(mon.good_step) {
-        let t = mon.good_step as f64 * sim.params.dt;
+        let t = crate::sim::time_of(mon.good_step, sim.params.dt);
         let mut walls = WallSet::new(sim.walls.walls.clone());
         walls.update(t);
         match out.write_frame_of(t, &mon.good, &walls) {
@@ -472,7 +472,7 @@ impl Job<'_> {
         };
         let threads = pool.current_num_threads();
         let plan = self.plan;
-        let duration = plan.total_steps as f64 * sim.params.dt;
+        let duration = crate::sim::time_of(plan.total_steps, sim.params.dt);
         if !self.quiet {
             eprintln!(
                 "running {} particles from step {} to {} ({} s) on {threads} thread(s) into {}",
@@ -712,7 +712,7 @@ pub fn resume(a: &ResumeArgs) -> i32 {
         eprintln!(
             "error: the checkpoint is at t = {} s, past the end {} s; pass --until to go further",
             ck.meta.time,
-            plan.total_steps as f64 * setup.params.dt
+            crate::sim::time_of(plan.total_steps, setup.params.dt)
         );
         return 2;
     }
