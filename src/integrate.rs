@@ -26,7 +26,37 @@ struct Part<'a> {
     inertia: &'a [f64],
 }
 
-impl Part<'_> {
+impl<'a> Part<'a> {
+    /// The first `k` particles and the rest.
+    fn split_at(self, k: usize) -> (Part<'a>, Part<'a>) {
+        let (x0, x1) = self.x.split_at_mut(k);
+        let (v0, v1) = self.v.split_at_mut(k);
+        let (w0, w1) = self.w.split_at_mut(k);
+        let (f0, f1) = self.f.split_at(k);
+        let (t0, t1) = self.t.split_at(k);
+        let (m0, m1) = self.mass.split_at(k);
+        let (i0, i1) = self.inertia.split_at(k);
+        let head = Part {
+            x: x0,
+            v: v0,
+            w: w0,
+            f: f0,
+            t: t0,
+            mass: m0,
+            inertia: i0,
+        };
+        let tail = Part {
+            x: x1,
+            v: v1,
+            w: w1,
+            f: f1,
+            t: t1,
+            mass: m1,
+            inertia: i1,
+        };
+        (head, tail)
+    }
+
     /// `v += f/m h`, `w += t/I h`, then `x += v dt` if `dt` is given.
     #[inline]
     fn pass(&mut self, h: f64, dt: Option<f64>) {
@@ -74,43 +104,19 @@ fn run(p: &mut Particles, h: f64, dt: Option<f64>, team: Option<&Team>) {
         mass,
         inertia,
     };
-    let team = team.filter(|tm| tm.threads() > 1 && whole.v.len() >= PARALLEL_MIN);
-    let Some(team) = team else {
+    let Some(team) = team.filter(|_| whole.v.len() >= PARALLEL_MIN) else {
         let mut whole = whole;
         whole.pass(h, dt);
         return;
     };
-    let n = whole.v.len();
-    let per = n.div_ceil(team.threads());
+    let per = whole.v.len().div_ceil(team.threads());
     let mut parts = Vec::with_capacity(team.threads());
     let mut rest = whole;
     while !rest.v.is_empty() {
         let k = per.min(rest.v.len());
-        let (x0, x1) = std::mem::take(&mut rest.x).split_at_mut(k);
-        let (v0, v1) = std::mem::take(&mut rest.v).split_at_mut(k);
-        let (w0, w1) = std::mem::take(&mut rest.w).split_at_mut(k);
-        let (f0, f1) = rest.f.split_at(k);
-        let (t0, t1) = rest.t.split_at(k);
-        let (m0, m1) = rest.mass.split_at(k);
-        let (i0, i1) = rest.inertia.split_at(k);
-        parts.push(Part {
-            x: x0,
-            v: v0,
-            w: w0,
-            f: f0,
-            t: t0,
-            mass: m0,
-            inertia: i0,
-        });
-        rest = Part {
-            x: x1,
-            v: v1,
-            w: w1,
-            f: f1,
-            t: t1,
-            mass: m1,
-            inertia: i1,
-        };
+        let (head, tail) = rest.split_at(k);
+        parts.push(head);
+        rest = tail;
     }
     team.each(&mut parts, |part| part.pass(h, dt));
 }
