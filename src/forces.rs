@@ -164,7 +164,7 @@ impl ForcePass {
         // The store comes packed in key order, which interleaves the
         // threads (ids are not in storage order), so two threads would
         // write histories into the same cache lines. Regrouped thread by
-        // thread, each in its list order: drum sweeps on two threads about
+        // thread, each in its list order: the drum's two-thread pass about
         // 8 % faster (docs/performance.md).
         let mut order = Vec::with_capacity(nl.store.live());
         for l in &self.lists {
