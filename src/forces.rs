@@ -7,19 +7,22 @@
 //! its partners in ascending global id; then its walls; then gravity. That
 //! order does not depend on the thread count, hence the same bits on any.
 //!
-//! **Parallel.** The particles are split into as many contiguous storage
-//! ranges as there are threads (spatially compact after cell re-ordering),
-//! balanced by a cost model (listed pairs, last contacts, wall candidates).
-//! Thread `t` walks, in key order,
-//! every pair with a body in its range and adds forces to its own particles
-//! only: a pair across two ranges is evaluated by both threads from the same
-//! stored history (the same bits twice); the thread of its lower-id body
-//! owns it and keeps the new history. Histories of pairs inside a range are
-//! written in place by their thread; those of cross pairs, and of pairs
-//! that start or stop touching (which take or give back a store slot),
-//! after the pass, serially. One dispatch to the step's thread team
-//! ([`crate::team`]) per step, no atomics, no per-pair result buffer. On
-//! one thread the same sweep runs over all pairs.
+//! **Parallel.** The particles are split into contiguous storage ranges
+//! (spatially compact after cell re-ordering) by a cost model (listed
+//! pairs, last contacts, wall candidates): one range per thread, its share
+//! corrected at each list build from the measured times, or, from
+//! [`SHARE_MIN`] particles, [`RANGES_PER_THREAD`] equal ranges per thread
+//! handed out to whichever thread is free. The sweep of a range walks, in
+//! key order, every pair with a body in the range and adds forces to the
+//! range's particles only: a pair across two ranges is evaluated by both
+//! sweeps from the same stored history (the same bits twice); the range of
+//! its lower-id body owns it and keeps the new history. Histories of pairs
+//! inside a range are written in place by its sweep; those of cross pairs,
+//! and of pairs that start or stop touching (which take or give back a
+//! store slot), after the pass, serially, range by range. One dispatch to
+//! the step's thread team ([`crate::team`]) per step, no atomics, no
+//! per-pair result buffer. On one thread the same sweep runs over all
+//! pairs. Which range a particle falls in never changes a bit.
 
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
@@ -29,6 +32,14 @@ use crate::state::Particles;
 use crate::team::Team;
 use crate::walls::WallSet;
 use glam::DVec3;
+use std::time::Instant;
+
+/// Default particle count from which the pass is cut into
+/// [`RANGES_PER_THREAD`] ranges per thread, handed out dynamically
+/// (`Simulation::share_min`).
+pub const SHARE_MIN: usize = 16384;
+/// Ranges per thread for a large pass.
+pub const RANGES_PER_THREAD: usize = 4;
 
 /// Entry flag: the pair's body i (lower id) is in the thread's range; the
 /// thread owns the pair.
@@ -51,6 +62,12 @@ pub struct ForcePass {
     lists: Vec<Vec<u32>>,
     /// Per thread, what the pass leaves to do afterwards.
     bufs: Vec<ThreadBuf>,
+    /// Per thread, the share of the cost model's total weight its range
+    /// gets at the next partition (equal at first, then from the measured
+    /// times).
+    shares: Vec<f64>,
+    /// Per thread, the cost model's weight of its range at the last partition.
+    weights: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -61,8 +78,14 @@ struct ThreadBuf {
     deaths: Vec<u32>,
     /// New histories of cross-range pairs, by slot.
     deferred: Vec<(u32, History)>,
+    /// Loads of the range's wall contacts in candidate order: wall index,
+    /// force (N) and torque (N m) on the wall.
+    loads: Vec<(u32, DVec3, DVec3)>,
     contacts: usize,
     ratio: f64,
+    /// Seconds from the dispatch to the end of this thread's sweeps, summed
+    /// since the last partition.
+    busy: f64,
 }
 
 impl ThreadBuf {
@@ -99,13 +122,15 @@ impl ForcePass {
                 .map(|b| {
                     (b.births.capacity() + b.deferred.capacity()) * size_of::<(u32, History)>()
                         + b.deaths.capacity() * size_of::<u32>()
+                        + b.loads.capacity() * size_of::<(u32, DVec3, DVec3)>()
                 })
                 .sum::<usize>()
     }
 
-    /// Splits the particles into `threads` ranges and lists each range's
-    /// pairs; groups the store's slots by owning thread.
-    fn partition(&mut self, nl: &mut NeighborList, coord: &[u32], threads: usize) {
+    /// Splits the particles into `threads` ranges (`balance`: re-balanced
+    /// from the measured times, one range per thread) and lists each
+    /// range's pairs; groups the store's slots by owning range.
+    fn partition(&mut self, nl: &mut NeighborList, coord: &[u32], threads: usize, balance: bool) {
         let n = coord.len();
         let key = (nl.builds, threads, n);
         if self.made_for == Some(key) {
@@ -113,6 +138,14 @@ impl ForcePass {
         }
         assert!(nl.pairs.len() < INDEX as usize, "too many listed pairs");
         self.bufs.resize_with(threads, ThreadBuf::default);
+        if balance && self.made_for.map(|(_, t, _)| t) == Some(threads) {
+            self.rebalance();
+        } else {
+            self.shares = vec![1.0 / threads as f64; threads];
+        }
+        for b in &mut self.bufs {
+            b.busy = 0.0;
+        }
         self.made_for = Some(key);
         self.bounds.clear();
         if threads == 1 {
@@ -125,23 +158,39 @@ impl ForcePass {
         // (about 12 tests; `coord` is the last evaluation's count), a
         // wall candidate's distance query
         let weight = |k: usize| {
-            (nl.inc_start[k + 1] - nl.inc_start[k]) as usize
+            (nl.pair_start[k + 1] - nl.pair_start[k]) as usize
                 + 12 * coord[k] as usize
                 + 4 * (nl.wall_start[k + 1] - nl.wall_start[k]) as usize
                 + 2
         };
         let total: usize = (0..n).map(weight).sum();
+        // thread t's range ends where the running weight reaches the sum of
+        // the shares up to t
+        let mut cut = 0.0;
+        let cuts: Vec<f64> = self.shares[..threads - 1]
+            .iter()
+            .map(|s| {
+                cut += s * total as f64;
+                cut
+            })
+            .collect();
         self.bounds.push(0);
+        self.weights.clear();
         let mut acc = 0usize;
+        let mut from = 0usize;
         for k in 0..n {
             let t = self.bounds.len();
-            if t < threads && acc * threads >= total * t {
+            if t < threads && acc as f64 >= cuts[t - 1] {
                 self.bounds.push(k);
+                self.weights.push((acc - from) as f64);
+                from = acc;
             }
             acc += weight(k);
         }
         while self.bounds.len() <= threads {
             self.bounds.push(n);
+            self.weights.push((acc - from) as f64);
+            from = acc;
         }
         let mut owner = vec![0u16; n];
         for t in 0..threads {
@@ -179,6 +228,43 @@ impl ForcePass {
         let new_of = nl.store.permute(&order);
         for s in nl.slot.iter_mut().filter(|s| **s != NO_SLOT) {
             *s = new_of[*s as usize];
+        }
+    }
+}
+
+impl ForcePass {
+    /// Moves the shares toward equal finishing times: thread `t` did weight
+    /// `W_t` in `T_t` seconds, so a range it finishes as fast as the others
+    /// has weight in proportion to `W_t / T_t`. Half way there per
+    /// partition (the times are noisy and the ranges' costs change as the
+    /// cut moves), and no thread below half or above 1.5 times an equal
+    /// share. Which particles a thread gets never changes a bit of the
+    /// result, only who waits for whom.
+    fn rebalance(&mut self) {
+        let threads = self.bufs.len();
+        if threads < 2
+            || self.weights.len() != threads
+            || self.bufs.iter().any(|b| b.busy <= 0.0)
+            || self.weights.iter().any(|&w| w <= 0.0)
+        {
+            return;
+        }
+        let total_w: f64 = self.weights.iter().sum();
+        let rate: Vec<f64> = self
+            .weights
+            .iter()
+            .zip(&self.bufs)
+            .map(|(w, b)| w / b.busy)
+            .collect();
+        let total_rate: f64 = rate.iter().sum();
+        let equal = 1.0 / threads as f64;
+        for ((share, w), r) in self.shares.iter_mut().zip(&self.weights).zip(&rate) {
+            let fit = (r / total_rate).clamp(0.5 * equal, 1.5 * equal);
+            *share = 0.5 * (w / total_w + fit);
+        }
+        let sum: f64 = self.shares.iter().sum();
+        for s in &mut self.shares {
+            *s /= sum;
         }
     }
 }
@@ -233,7 +319,9 @@ struct Batch {
     dist2: [f64; LANES],
 }
 
-/// Evaluates all contact forces; returns (contacts, largest overlap ratio).
+/// Evaluates all contact forces, and the total force (N) and torque (N m)
+/// on each wall into `wall_load` (indexed like `WallSet::walls`); returns
+/// (contacts, largest overlap ratio).
 #[allow(clippy::too_many_arguments)]
 pub fn compute(
     pass: &mut ForcePass,
@@ -241,13 +329,23 @@ pub fn compute(
     (tp, tw): (&PairTable, &PairTable),
     (dt, gravity): (f64, DVec3),
     batched: bool,
-    team: Option<&Team>,
+    (team, share_min): (Option<&Team>, usize),
     p: &mut Particles,
     nl: &mut NeighborList,
     walls: &WallSet,
+    wall_load: (&mut [DVec3], &mut [DVec3]),
 ) -> (usize, f64) {
     let threads = team.map_or(1, Team::threads);
-    pass.partition(nl, &p.coordination, threads);
+    // large cases: more ranges than threads, handed out to whichever thread
+    // is free (one slowed by the machine takes fewer); small ones: one range
+    // per thread (more cuts would mean more pairs evaluated twice), sized
+    // from the measured times
+    let ranges = if threads > 1 && p.len() >= share_min {
+        RANGES_PER_THREAD * threads
+    } else {
+        threads
+    };
+    pass.partition(nl, &p.coordination, ranges, ranges == threads);
     let Particles {
         id,
         x,
@@ -282,10 +380,11 @@ pub fn compute(
             hist: Hist(nl.store.hist.as_mut_ptr()),
             nslots: nl.store.hist.len(),
         };
-        let mut ranges = Vec::with_capacity(threads);
+        let nranges = ranges;
+        let mut ranges = Vec::with_capacity(nranges);
         let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
         let mut cands = &mut nl.walls[..];
-        for k in 0..threads {
+        for k in 0..nranges {
             let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
             let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
             let (f0, f1) = std::mem::take(&mut f).split_at_mut(hi - lo);
@@ -302,6 +401,18 @@ pub fn compute(
             });
         }
         match team {
+            Some(team) if nranges > threads => {
+                let mut work: Vec<_> = ranges
+                    .into_iter()
+                    .zip(&pass.lists)
+                    .zip(&mut pass.bufs)
+                    .map(Some)
+                    .collect();
+                team.share(&mut work, |w| {
+                    let ((rg, list), buf) = w.take().expect("one sweep per range");
+                    sweep(&shared, Some(list), rg, buf);
+                });
+            }
             Some(team) if threads > 1 => {
                 let mut work: Vec<_> = ranges
                     .into_iter()
@@ -309,9 +420,12 @@ pub fn compute(
                     .zip(&mut pass.bufs)
                     .map(Some)
                     .collect();
+                let start = Instant::now();
                 team.each(&mut work, |w| {
                     let ((rg, list), buf) = w.take().expect("one sweep per thread");
                     sweep(&shared, Some(list), rg, buf);
+                    // from the dispatch: a late start counts against the thread
+                    buf.busy += start.elapsed().as_secs_f64();
                 });
             }
             _ => {
@@ -322,12 +436,20 @@ pub fn compute(
     }
 
     // serial epilogue, thread by thread (the slot each contact gets never
-    // enters the physics)
+    // enters the physics; the wall loads add up in candidate order, as on
+    // one thread)
     let store = &mut nl.store;
     let (mut contacts, mut ratio) = (0usize, 0.0f64);
+    let (wall_f, wall_t) = wall_load;
+    wall_f.fill(DVec3::ZERO);
+    wall_t.fill(DVec3::ZERO);
     for buf in &mut pass.bufs {
         contacts += buf.contacts;
         ratio = ratio.max(buf.ratio);
+        for &(w, f, t) in &buf.loads {
+            wall_f[w as usize] += f;
+            wall_t[w as usize] += t;
+        }
         for &(s, h) in &buf.deferred {
             store.hist[s as usize] = h;
         }
@@ -354,6 +476,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut ThreadBuf) {
     buf.births.clear();
     buf.deaths.clear();
     buf.deferred.clear();
+    buf.loads.clear();
     rg.f.fill(DVec3::ZERO);
     rg.t.fill(DVec3::ZERO);
     rg.coord.fill(0);
@@ -401,7 +524,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut ThreadBuf) {
         let k = lo + off;
         while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
             let body = (sh.x[k], sh.v[k], sh.w[k], sh.r[k], sh.m[k], sh.inertia[k]);
-            if let Some(r) = wall_contact(sh.law, sh.tw, sh.walls, body, c, fk, tk, sh.dt) {
+            if let Some(r) = wall_contact(sh.law, sh.tw, sh.walls, body, c, fk, tk, sh.dt, buf) {
                 *ck += 1;
                 contacts += 1;
                 ratio = ratio.max(r);
@@ -572,7 +695,7 @@ fn pair_geometry(
 }
 
 /// Evaluates one wall candidate of a particle, adding its force and torque
-/// to `fsum`, `tsum` and recording the wall's load; returns overlap / radius
+/// to `fsum`, `tsum` and the wall's load to `buf`; returns overlap / radius
 /// when in contact.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -585,6 +708,7 @@ fn wall_contact(
     fsum: &mut DVec3,
     tsum: &mut DVec3,
     dt: f64,
+    buf: &mut ThreadBuf,
 ) -> Option<f64> {
     let surf = &walls.surfaces[c.surface as usize];
     let hit = if surf.active {
@@ -596,7 +720,6 @@ fn wall_contact(
         if c.hist.started {
             c.hist = History::default();
         }
-        c.touching = false;
         return None;
     };
     let wall = &walls.walls[surf.wall as usize];
@@ -612,8 +735,56 @@ fn wall_contact(
         .rotation
         .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
     let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
-    c.touching = true;
-    c.force = -o.force_i;
-    c.torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+    let torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
+    buf.loads.push((surf.wall, -o.force_i, torque));
     Some(hit.overlap / radius)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pass_with(busy: &[f64], weights: &[f64]) -> ForcePass {
+        let n = busy.len();
+        let mut p = ForcePass {
+            shares: vec![1.0 / n as f64; n],
+            weights: weights.to_vec(),
+            ..ForcePass::default()
+        };
+        p.bufs = busy
+            .iter()
+            .map(|&b| ThreadBuf {
+                busy: b,
+                ..ThreadBuf::default()
+            })
+            .collect();
+        p
+    }
+
+    #[test]
+    fn rebalance_moves_work_to_the_faster_thread() {
+        // thread 0 took twice as long for the same weight: it runs at half
+        // the speed, so a third of the work would finish together; half way
+        // from 1/2 there is 5/12
+        let mut p = pass_with(&[2.0, 1.0], &[1.0, 1.0]);
+        p.rebalance();
+        assert!((p.shares[0] - 5.0 / 12.0).abs() < 1e-12, "{:?}", p.shares);
+        assert!((p.shares[1] - 7.0 / 12.0).abs() < 1e-12, "{:?}", p.shares);
+        // balanced already: unchanged
+        let mut p = pass_with(&[1.0, 1.0, 1.0], &[2.0, 1.0, 1.0]);
+        p.shares = vec![0.5, 0.25, 0.25];
+        // thread 0 did twice the weight in the same time: keep
+        p.rebalance();
+        for (s, e) in p.shares.iter().zip([0.5, 0.25, 0.25]) {
+            assert!((s - e).abs() < 1e-12, "{:?}", p.shares);
+        }
+        // a thread stalled by something else: no more than 1.5 equal shares
+        // for the other, and nothing measured: no change
+        let mut p = pass_with(&[100.0, 1.0], &[1.0, 1.0]);
+        p.rebalance();
+        assert!((p.shares[1] - 0.5 * (0.5 + 0.75)).abs() < 1e-12);
+        let mut p = pass_with(&[0.0, 1.0], &[1.0, 1.0]);
+        p.rebalance();
+        assert_eq!(p.shares, vec![0.5, 0.5]);
+    }
 }

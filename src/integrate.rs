@@ -7,6 +7,10 @@
 //! [`PARALLEL_MIN`] particles, or without a team, it runs on the calling
 //! thread. Every
 //! particle's update is independent, so the split cannot change a bit.
+//!
+//! The drift also measures how far the particles moved since the last
+//! neighbour-list build (the Verlet rebuild test), while it has the
+//! positions in hand: the test is then no separate pass over the state.
 
 use crate::state::Particles;
 use crate::team::Team;
@@ -24,6 +28,10 @@ struct Part<'a> {
     t: &'a [DVec3],
     mass: &'a [f64],
     inertia: &'a [f64],
+    /// Positions at the last list build (empty: not measured).
+    since: &'a [DVec3],
+    /// Largest squared displacement from `since` after the drift (m^2).
+    moved2: f64,
 }
 
 impl<'a> Part<'a> {
@@ -36,6 +44,11 @@ impl<'a> Part<'a> {
         let (t0, t1) = self.t.split_at(k);
         let (m0, m1) = self.mass.split_at(k);
         let (i0, i1) = self.inertia.split_at(k);
+        let (s0, s1) = if self.since.is_empty() {
+            (self.since, self.since)
+        } else {
+            self.since.split_at(k)
+        };
         let head = Part {
             x: x0,
             v: v0,
@@ -44,6 +57,8 @@ impl<'a> Part<'a> {
             t: t0,
             mass: m0,
             inertia: i0,
+            since: s0,
+            moved2: 0.0,
         };
         let tail = Part {
             x: x1,
@@ -53,11 +68,14 @@ impl<'a> Part<'a> {
             t: t1,
             mass: m1,
             inertia: i1,
+            since: s1,
+            moved2: 0.0,
         };
         (head, tail)
     }
 
-    /// `v += f/m h`, `w += t/I h`, then `x += v dt` if `dt` is given.
+    /// `v += f/m h`, `w += t/I h`, then `x += v dt` if `dt` is given
+    /// (and the largest squared displacement from `since` into `moved2`).
     #[inline]
     fn pass(&mut self, h: f64, dt: Option<f64>) {
         let it = self
@@ -67,6 +85,18 @@ impl<'a> Part<'a> {
             .zip(self.f.iter().zip(self.t.iter()))
             .zip(self.mass.iter().zip(self.inertia.iter()));
         match dt {
+            Some(dt) if !self.since.is_empty() => {
+                let mut moved2 = 0.0f64;
+                for (((((v, w), (f, t)), (m, i)), x), x0) in
+                    it.zip(self.x.iter_mut()).zip(self.since)
+                {
+                    *v += *f * (h / m);
+                    *w += *t * (h / i);
+                    *x += *v * dt;
+                    moved2 = moved2.max((*x - *x0).length_squared());
+                }
+                self.moved2 = moved2;
+            }
             Some(dt) => {
                 for ((((v, w), (f, t)), (m, i)), x) in it.zip(self.x.iter_mut()) {
                     *v += *f * (h / m);
@@ -84,7 +114,9 @@ impl<'a> Part<'a> {
     }
 }
 
-fn run(p: &mut Particles, h: f64, dt: Option<f64>, team: Option<&Team>) {
+/// Runs the pass; returns the largest squared displacement from `since`
+/// (0 when `since` is empty).
+fn run(p: &mut Particles, h: f64, dt: Option<f64>, since: &[DVec3], team: Option<&Team>) -> f64 {
     let Particles {
         x,
         v,
@@ -103,11 +135,13 @@ fn run(p: &mut Particles, h: f64, dt: Option<f64>, team: Option<&Team>) {
         t,
         mass,
         inertia,
+        since,
+        moved2: 0.0,
     };
     let Some(team) = team.filter(|_| whole.v.len() >= PARALLEL_MIN) else {
         let mut whole = whole;
         whole.pass(h, dt);
-        return;
+        return whole.moved2;
     };
     let per = whole.v.len().div_ceil(team.threads());
     let mut parts = Vec::with_capacity(team.threads());
@@ -119,16 +153,23 @@ fn run(p: &mut Particles, h: f64, dt: Option<f64>, team: Option<&Team>) {
         rest = tail;
     }
     team.each(&mut parts, |part| part.pass(h, dt));
+    // a maximum: the same whichever part found it
+    parts.iter().map(|part| part.moved2).fold(0.0, f64::max)
 }
 
 /// `v += f/m h`, `w += t/I h`.
 pub fn kick(p: &mut Particles, h: f64, team: Option<&Team>) {
-    run(p, h, None, team);
+    run(p, h, None, &[], team);
 }
 
 /// The first half of a step: `kick(h)` then `x += v dt`, in one pass.
-pub fn kick_drift(p: &mut Particles, h: f64, dt: f64, team: Option<&Team>) {
-    run(p, h, Some(dt), team);
+/// Returns the largest squared displacement (m^2) of a particle from its
+/// position in `since` (the positions at the last list build). Unless
+/// `since` holds one position per particle (nothing built yet, particles
+/// added since), nothing is measured and it returns 0.
+pub fn kick_drift(p: &mut Particles, h: f64, dt: f64, since: &[DVec3], team: Option<&Team>) -> f64 {
+    let since = if since.len() == p.len() { since } else { &[] };
+    run(p, h, Some(dt), since, team)
 }
 
 #[cfg(test)]
@@ -155,13 +196,39 @@ mod tests {
         for threads in [2, 3] {
             let team = Team::new(threads);
             let (mut serial, mut split) = (bed(n), bed(n));
-            kick_drift(&mut serial, 5e-6, 1e-5, None);
-            kick_drift(&mut split, 5e-6, 1e-5, Some(&team));
+            let since = bed(n).x;
+            let m_serial = kick_drift(&mut serial, 5e-6, 1e-5, &since, None);
+            let m_split = kick_drift(&mut split, 5e-6, 1e-5, &since, Some(&team));
+            assert_eq!(m_serial.to_bits(), m_split.to_bits(), "{threads} threads");
             kick(&mut serial, 5e-6, None);
             kick(&mut split, 5e-6, Some(&team));
             assert_eq!(serial, split, "{threads} threads");
             // and every particle moved (no part skipped)
             assert!(serial.x.iter().zip(&bed(n).x).all(|(a, b)| a != b));
+        }
+    }
+
+    #[test]
+    fn drift_measures_the_largest_displacement() {
+        let n = PARALLEL_MIN * 2 + 7;
+        let team = Team::new(2);
+        for far in [3, n / 2 + 1, n - 1] {
+            let (mut p, since) = (bed(n), bed(n).x);
+            // one particle far faster than the rest, in either thread's part
+            for (k, v) in p.v.iter_mut().enumerate() {
+                *v = DVec3::new(0.01 * (k % 7) as f64, 0.0, -0.02);
+            }
+            p.v[far] = DVec3::new(0.0, 0.0, -40.0);
+            let mut q = p.clone();
+            let m = kick_drift(&mut p, 0.0, 1e-3, &since, Some(&team));
+            let expect = (0..n)
+                .map(|k| (since[k] + q.v[k] * 1e-3 - since[k]).length_squared())
+                .fold(0.0, f64::max);
+            assert!((m - expect).abs() <= 1e-12 * expect, "{m} vs {expect}");
+            assert!((m - 0.04f64.powi(2)).abs() < 1e-6, "{m}");
+            // without one position per particle: not measured
+            assert_eq!(kick_drift(&mut q, 0.0, 1e-3, &[], None), 0.0);
+            assert_eq!(kick_drift(&mut q, 0.0, 1e-3, &since[1..], None), 0.0);
         }
     }
 }

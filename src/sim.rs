@@ -83,6 +83,10 @@ pub struct Simulation {
     /// packed kernel where the law allows it (the same bits as the scalar
     /// kernel, faster); false forces the scalar kernel, for comparison.
     pub batch_pairs: bool,
+    /// Particles from which the force pass is cut into several ranges per
+    /// thread, handed out dynamically ([`forces::SHARE_MIN`] by default;
+    /// the same bits either way).
+    pub share_min: usize,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
     /// Worker threads of the step's parallel regions, made when a region
@@ -144,6 +148,7 @@ impl Simulation {
             wall_torque: last.wall_torque,
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             batch_pairs: true,
+            share_min: forces::SHARE_MIN,
             pass: ForcePass::default(),
             team: TeamSlot::default(),
         }
@@ -162,19 +167,23 @@ impl Simulation {
     pub fn step(&mut self) {
         let dt = self.params.dt;
         let split = self.particles.len() >= integrate::PARALLEL_MIN;
-        integrate::kick_drift(
+        let moved2 = integrate::kick_drift(
             &mut self.particles,
             0.5 * dt,
             dt,
+            self.nl.build_positions(),
             team_of(&mut self.team, split),
         );
         self.step += 1;
         self.walls.update(self.time());
         let ri = self.params.reorder_interval;
         if ri > 0 && self.step.is_multiple_of(ri) {
+            // re-ordering builds the lists
             self.reorder();
-        }
-        if self.nl.needs_rebuild(&self.particles, &self.walls) {
+        } else if self
+            .nl
+            .needs_rebuild(moved2, self.particles.len(), &self.walls)
+        {
             self.nl.build(&self.particles, &self.walls);
         }
         self.compute_forces();
@@ -220,22 +229,14 @@ impl Simulation {
             (&tp, &tw),
             (self.params.dt, self.params.gravity),
             self.batch_pairs,
-            team,
+            (team, self.share_min),
             &mut self.particles,
             &mut self.nl,
             &self.walls,
+            (&mut self.wall_force, &mut self.wall_torque),
         );
         self.contacts = contacts;
         self.max_overlap_ratio = ratio;
-        for (fw, tw) in self.wall_force.iter_mut().zip(self.wall_torque.iter_mut()) {
-            *fw = DVec3::ZERO;
-            *tw = DVec3::ZERO;
-        }
-        for c in self.nl.walls.iter().filter(|c| c.touching) {
-            let wall = self.walls.surfaces[c.surface as usize].wall as usize;
-            self.wall_force[wall] += c.force;
-            self.wall_torque[wall] += c.torque;
-        }
     }
 
     /// Elastic energy stored in the normal and tangential springs (J), for

@@ -19,7 +19,7 @@ use std::any::Any;
 use std::cell::{Cell, UnsafeCell};
 use std::marker::PhantomData;
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -166,6 +166,27 @@ impl Team {
             }
         });
     }
+
+    /// Runs `f` on every item of `items`, each exactly once, handing the
+    /// items out in order to whichever thread is free (any number of
+    /// items): a thread slowed by something else takes fewer.
+    pub fn share<T: Send>(&self, items: &mut [T], f: impl Fn(&mut T) + Sync) {
+        struct Base<T>(*mut T);
+        // SAFETY: each index is handed out once, below
+        unsafe impl<T: Send> Sync for Base<T> {}
+        let (base, n) = (Base(items.as_mut_ptr()), items.len());
+        let (base, next) = (&base, AtomicUsize::new(0));
+        self.run(&|_| {
+            loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= n {
+                    break;
+                }
+                // SAFETY: i < n, and no other thread got i
+                f(unsafe { &mut *base.0.add(i) })
+            }
+        });
+    }
 }
 
 impl Drop for Team {
@@ -255,7 +276,6 @@ impl TeamSlot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::atomic::AtomicUsize;
 
     #[test]
     fn every_index_runs_once_per_dispatch() {
@@ -277,6 +297,19 @@ mod tests {
             team.each(&mut items, |v| v.iter_mut().for_each(|x| *x += round));
         }
         assert!(items.iter().flatten().all(|&x| x == 4950));
+    }
+
+    #[test]
+    fn share_hands_every_item_out_once() {
+        for threads in [1, 2, 3] {
+            let team = Team::new(threads);
+            let mut items: Vec<(usize, u32)> = (0..37).map(|k| (k, 0)).collect();
+            for _ in 0..50 {
+                team.share(&mut items, |it| it.1 += 1);
+            }
+            assert!(items.iter().all(|it| it.1 == 50), "{threads} threads");
+            team.share(&mut [] as &mut [u8], |_| unreachable!());
+        }
     }
 
     #[test]

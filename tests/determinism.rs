@@ -12,8 +12,21 @@ use scree::sim::{SimParams, Simulation};
 
 /// 600 spheres (thousands of pairs, many across the threads' ranges)
 /// falling into a box with the full frictional law, cell re-ordering on.
-fn run(threads: usize) -> (Vec<(u32, [u64; 9])>, usize, u64) {
-    run_with(threads, ContactLaw::default(), true, 5000)
+/// Final state bits, contacts, list builds, wall-load bits.
+type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 6]>);
+
+fn run(threads: usize) -> Outcome {
+    run_with(threads, ContactLaw::default(), true, 5000, usize::MAX)
+}
+
+/// The bits of the total force and torque on each wall.
+fn wall_bits(sim: &Simulation) -> Vec<[u64; 6]> {
+    (sim.wall_force.iter().zip(&sim.wall_torque))
+        .map(|(f, t)| {
+            let b = |v: f64| v.to_bits();
+            [b(f.x), b(f.y), b(f.z), b(t.x), b(t.y), b(t.z)]
+        })
+        .collect()
 }
 
 fn run_with(
@@ -21,7 +34,8 @@ fn run_with(
     law: ContactLaw,
     batch: bool,
     steps: usize,
-) -> (Vec<(u32, [u64; 9])>, usize, u64) {
+    share_min: usize,
+) -> Outcome {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -47,24 +61,51 @@ fn run_with(
         // the force pass split over the threads whenever there is more than one
         sim.parallel_min_pairs = 0;
         sim.batch_pairs = batch;
+        sim.share_min = share_min;
         for _ in 0..steps {
             sim.step();
         }
-        (state_bits(&sim), sim.contacts, sim.nl.builds)
+        (
+            state_bits(&sim),
+            sim.contacts,
+            sim.nl.builds,
+            wall_bits(&sim),
+        )
     })
 }
 
-/// 1 thread vs 2 and 3 threads (an uneven split): identical bits. Tolerance: zero.
+/// 1 thread vs 2 and 3 threads (an uneven split, and re-balanced from
+/// measured times, so not the same split twice): identical bits of the
+/// state and of the loads on the walls. Tolerance: zero.
 #[test]
 fn one_and_two_threads_agree_bit_for_bit() {
-    let (s1, c1, b1) = run(1);
+    let (s1, c1, b1, w1) = run(1);
     println!("threads: contacts {c1}, builds {b1}");
     assert!(c1 > 300, "too few contacts ({c1})");
+    // the bed rests on the floor: a load to compare
+    assert!(w1.iter().any(|w| w[2] != 0), "no wall load");
     for threads in [2, 3] {
-        let (s, c, b) = run(threads);
+        let (s, c, b, w) = run(threads);
         assert_eq!((c1, b1), (c, b), "{threads} threads");
+        assert_eq!(w1, w, "wall loads, {threads} threads");
         if let Some(msg) = first_mismatch(&s1, &s) {
             panic!("1 vs {threads} threads: {msg}");
+        }
+    }
+}
+
+/// The pass cut into four ranges per thread and handed out dynamically
+/// (as for large cases), 2 and 3 threads against 1: identical bits.
+/// Tolerance: zero.
+#[test]
+fn ranges_handed_out_dynamically_agree_bit_for_bit() {
+    let (s1, c1, b1, w1) = run(1);
+    for threads in [2, 3] {
+        let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0);
+        assert_eq!((c1, b1), (c, b), "{threads} threads");
+        assert_eq!(w1, w, "wall loads, {threads} threads");
+        if let Some(msg) = first_mismatch(&s1, &s) {
+            panic!("1 vs {threads} threads, shared ranges: {msg}");
         }
     }
 }
@@ -87,8 +128,8 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
             twisting,
             ..ContactLaw::default()
         };
-        let (a, ca, _) = run_with(1, law, true, 5000);
-        let (b, cb, _) = run_with(1, law, false, 5000);
+        let (a, ca, _, _) = run_with(1, law, true, 5000, usize::MAX);
+        let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX);
         assert!(ca > 300, "too few contacts ({ca})");
         assert_eq!(ca, cb);
         if let Some(msg) = first_mismatch(&a, &b) {

@@ -82,6 +82,9 @@ pub struct BenchRow {
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
     pub bytes_per_particle: f64,
+    /// [`clock_probe`] around the timed window (mean of before and after),
+    /// billions of dependent multiply-add steps per second.
+    pub clock_probe_gops: f64,
 }
 
 /// CPU time (s) used so far by all threads of this process, from
@@ -231,6 +234,26 @@ pub fn prepare(
     Ok(replicate(prep.sim, case.copies))
 }
 
+/// How fast this core runs right now on a chain of dependent 64-bit
+/// shift-xor-multiply steps, in billions of steps per second (each step
+/// needs the one before, and two cannot be folded into one as affine
+/// steps can; on x86 a step is 5 cycles of latency, so 5x this is the
+/// clock the chain saw, in GHz). It catches a core clocked down or
+/// time-sliced away; it barely sees other tenants sharing the core's
+/// caches and execution units, which slow the bench's memory-bound
+/// stepping far more. Rows are only comparable at similar probes, and even
+/// then only roughly.
+pub fn clock_probe() -> f64 {
+    let n = 4_000_000u64;
+    let t0 = Instant::now();
+    let mut x = std::hint::black_box(0x2545_F491_4F6C_DD1Du64);
+    for _ in 0..n {
+        x = (x ^ (x >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+    std::hint::black_box(x);
+    n as f64 / t0.elapsed().as_secs_f64() / 1e9
+}
+
 /// Times `steps` steps of `sim` on `threads` threads.
 pub fn measure(
     case: &str,
@@ -244,6 +267,7 @@ pub fn measure(
         .map_err(|e| e.to_string())?;
     // one warm-up step outside the timed window (lists built, pages touched)
     pool.install(|| sim.step());
+    let probe0 = clock_probe();
     let builds0 = sim.nl.builds;
     let mut contacts = 0u64;
     let mut listed = 0u64;
@@ -258,6 +282,7 @@ pub fn measure(
     });
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds() - c0;
+    let probe = 0.5 * (probe0 + clock_probe());
     let n = sim.particles.len();
     Ok(BenchRow {
         case: case.to_string(),
@@ -274,6 +299,7 @@ pub fn measure(
         rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
+        clock_probe_gops: probe,
     })
 }
 
@@ -341,12 +367,12 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
         );
     } else {
         println!(
-            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | rebuilds/1000 steps | peak RSS (MB) | bytes/particle |"
+            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &rows {
             println!(
-                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.1} | {:.1} | {:.0} |",
+                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.1} | {:.1} | {:.0} | {:.3} |",
                 r.case,
                 r.threads,
                 r.particles,
@@ -357,7 +383,8 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 r.contacts_mean,
                 r.rebuilds_per_1000_steps,
                 r.peak_rss_bytes as f64 / 1e6,
-                r.bytes_per_particle
+                r.bytes_per_particle,
+                r.clock_probe_gops
             );
         }
     }

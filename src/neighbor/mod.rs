@@ -11,6 +11,7 @@ use crate::contact::{History, PairConst};
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
+use rayon::prelude::*;
 use std::collections::HashMap;
 
 pub use grid::CellGrid;
@@ -26,12 +27,6 @@ pub struct WallCandidate {
     /// Index into `WallSet::surfaces`.
     pub surface: u32,
     pub hist: History,
-    /// In contact at the last force evaluation.
-    pub touching: bool,
-    /// Force on the wall (N) at the last evaluation.
-    pub force: DVec3,
-    /// Torque on the wall about its reference point (N m) at the last evaluation.
-    pub torque: DVec3,
 }
 
 /// Verlet lists and their contact histories.
@@ -46,11 +41,9 @@ pub struct NeighborList {
     pub slot: Vec<u32>,
     /// Histories and constants of the pairs in contact.
     pub store: PairStore,
-    /// For each particle, `inc_start[k]..inc_start[k + 1]` indexes `incident`.
-    pub inc_start: Vec<u32>,
-    /// Incident pairs of each particle, sorted by the partner's global id:
-    /// `pair << 1 | side` (side 1 when the particle is body j).
-    pub incident: Vec<u32>,
+    /// Particle `k` is in `pair_start[k + 1] - pair_start[k]` listed pairs
+    /// (prefix sums).
+    pub pair_start: Vec<u32>,
     /// Wall candidates sorted by (particle storage index, surface).
     pub walls: Vec<WallCandidate>,
     /// For each particle, its slice of `walls`.
@@ -71,18 +64,22 @@ impl NeighborList {
         }
     }
 
-    /// True if some particle or non-invariant wall surface moved more than
-    /// half the skin since the last build, or nothing was built yet.
-    pub fn needs_rebuild(&self, p: &Particles, walls: &WallSet) -> bool {
-        if self.x_build.len() != p.len() || self.angle_build.len() != walls.surfaces.len() {
+    /// Positions at the last build (empty before the first), for the
+    /// drift to measure displacements against
+    /// ([`crate::integrate::kick_drift`]).
+    pub fn build_positions(&self) -> &[DVec3] {
+        &self.x_build
+    }
+
+    /// True if nothing was built yet for `n` particles, or some particle
+    /// moved more than half the skin since the last build (`moved2`: the
+    /// largest squared displacement, m^2), or a non-invariant wall surface
+    /// did.
+    pub fn needs_rebuild(&self, moved2: f64, n: usize, walls: &WallSet) -> bool {
+        if self.x_build.len() != n || self.angle_build.len() != walls.surfaces.len() {
             return true;
         }
-        let half2 = 0.25 * self.skin * self.skin;
-        if p.x
-            .iter()
-            .zip(&self.x_build)
-            .any(|(a, b)| (*a - *b).length_squared() > half2)
-        {
+        if moved2 > 0.25 * self.skin * self.skin {
             return true;
         }
         walls
@@ -94,65 +91,98 @@ impl NeighborList {
 
     /// Rebuilds both lists, carrying every history over by key.
     pub fn build(&mut self, p: &Particles, walls: &WallSet) {
-        let old = self.store.started_by_key();
+        let keys = self.store.started_keys();
         let old_walls: HashMap<u64, History> = self
             .walls
             .iter()
             .filter(|c| c.hist.started)
             .map(|c| (wall_key(c.id, c.surface), c.hist))
             .collect();
-        self.build_lists(p, walls, &old, &old_walls);
+        self.build_lists(p, walls, &keys, None, &old_walls);
     }
 
-    /// Builds both lists; `old` are pair histories sorted by key.
+    /// Builds both lists. `old` are the keys of the pair histories to carry
+    /// over, sorted, each with the index of its history: a slot of the
+    /// store (`loaded` is `None`; the kept slots are permuted in place, with
+    /// their constants) or an index into `loaded` (from a checkpoint).
+    ///
+    /// The pair search and the wall queries run on the current rayon pool
+    /// (a build comes every hundred steps or so and takes milliseconds, so
+    /// the pool's wake-up does not matter here); the lists come out the
+    /// same on any thread count: pairs sorted by key (keys are unique),
+    /// wall candidates by particle, then surface.
     fn build_lists(
         &mut self,
         p: &Particles,
         walls: &WallSet,
-        old: &[(u64, History)],
+        old: &[(u64, u32)],
+        loaded: Option<&[History]>,
         old_walls: &HashMap<u64, History>,
     ) {
         let n = p.len();
+        // pieces of work for the pool: enough to balance, few enough to be cheap
+        let chunk = n.div_ceil(8 * rayon::current_num_threads()).max(256);
 
         // particle pairs
         let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
         let grid = CellGrid::build(&p.x, 2.0 * rmax + self.skin);
-        let mut found: Vec<(u64, [u32; 2])> = Vec::new();
-        for i in 0..n {
-            let (xi, ri) = (p.x[i], p.radius[i]);
-            grid.for_each_near(xi, |j| {
-                let j = j as usize;
-                if j <= i {
-                    return;
+        let skin = self.skin;
+        let mut found: Vec<(u64, [u32; 2])> = (0..n.div_ceil(chunk))
+            .into_par_iter()
+            .flat_map_iter(|c| {
+                let mut out = Vec::new();
+                for i in c * chunk..((c + 1) * chunk).min(n) {
+                    let (xi, ri) = (p.x[i], p.radius[i]);
+                    grid.for_each_near(xi, |j| {
+                        let j = j as usize;
+                        if j <= i {
+                            return;
+                        }
+                        let reach = ri + p.radius[j] + skin;
+                        if (p.x[j] - xi).length_squared() < reach * reach {
+                            let (a, b) = if p.id[i] < p.id[j] { (i, j) } else { (j, i) };
+                            out.push((pair_key(p.id[a], p.id[b]), [a as u32, b as u32]));
+                        }
+                    });
                 }
-                let reach = ri + p.radius[j] + self.skin;
-                if (p.x[j] - xi).length_squared() < reach * reach {
-                    let (a, b) = if p.id[i] < p.id[j] { (i, j) } else { (j, i) };
-                    found.push((pair_key(p.id[a], p.id[b]), [a as u32, b as u32]));
-                }
-            });
-        }
+                out
+            })
+            .collect();
         drop(grid);
-        found.sort_unstable_by_key(|e| e.0);
+        found.par_sort_unstable_by_key(|e| e.0);
         self.pairs.clear();
         self.pairs.extend(found.iter().map(|e| e.1));
         self.slot.clear();
         self.slot.resize(found.len(), NO_SLOT);
         // carry the histories over by a merge of the two key-sorted lists;
         // the live slots come out packed in key order
-        self.store.clear();
+        let mut kept = Vec::with_capacity(old.len());
         let mut old = old.iter().peekable();
-        for (k, &(key, [a, b])) in found.iter().enumerate() {
+        for (k, &(key, _)) in found.iter().enumerate() {
             while old.next_if(|o| o.0 < key).is_some() {}
             if let Some(&(_, h)) = old.next_if(|o| o.0 == key) {
-                self.slot[k] =
-                    self.store
-                        .push(key, h, pair_const((&p.radius, &p.mass, &p.inertia), a, b));
+                self.slot[k] = kept.len() as u32;
+                kept.push(h);
+            }
+        }
+        match loaded {
+            None => {
+                self.store.permute(&kept);
+            }
+            Some(hist) => {
+                self.store.clear();
+                for (&(key, [a, b]), &s) in found.iter().zip(&self.slot) {
+                    if s != NO_SLOT {
+                        let h = hist[kept[s as usize] as usize];
+                        let pc = pair_const((&p.radius, &p.mass, &p.inertia), a, b);
+                        self.store.push(key, h, pc);
+                    }
+                }
             }
         }
         drop(found);
 
-        // incidence, sorted by partner id
+        // listed pairs per particle (the force pass's cost model)
         let mut count = vec![0u32; n + 1];
         for pr in &self.pairs {
             count[pr[0] as usize + 1] += 1;
@@ -161,50 +191,43 @@ impl NeighborList {
         for k in 0..n {
             count[k + 1] += count[k];
         }
-        let mut fill = count.clone();
-        self.incident = vec![0; 2 * self.pairs.len()];
-        for (k, pr) in self.pairs.iter().enumerate() {
-            for (side, &me) in pr.iter().enumerate() {
-                let me = me as usize;
-                self.incident[fill[me] as usize] = ((k as u32) << 1) | side as u32;
-                fill[me] += 1;
-            }
-        }
-        let pairs = &self.pairs;
-        for k in 0..n {
-            let seg = &mut self.incident[count[k] as usize..count[k + 1] as usize];
-            seg.sort_unstable_by_key(|&e| {
-                let pr = pairs[(e >> 1) as usize];
-                p.id[pr[1 - (e & 1) as usize] as usize]
-            });
-        }
-        self.inc_start = count;
+        self.pair_start = count;
 
         // wall candidates
-        self.walls.clear();
-        self.wall_start = vec![0; n + 1];
-        for k in 0..n {
-            for (s, surf) in walls.surfaces.iter().enumerate() {
-                if surf.active && surf.shape.hit(p.x[k], p.radius[k], self.skin).is_some() {
-                    let hist = old_walls
-                        .get(&wall_key(p.id[k], s as u32))
-                        .copied()
-                        .unwrap_or_default();
-                    self.walls.push(WallCandidate {
-                        particle: k as u32,
-                        id: p.id[k],
-                        surface: s as u32,
-                        hist,
-                        touching: false,
-                        force: DVec3::ZERO,
-                        torque: DVec3::ZERO,
-                    });
+        let cands: Vec<(u32, u32)> = (0..n.div_ceil(chunk))
+            .into_par_iter()
+            .flat_map_iter(|c| {
+                let mut out = Vec::new();
+                for k in c * chunk..((c + 1) * chunk).min(n) {
+                    for (s, surf) in walls.surfaces.iter().enumerate() {
+                        if surf.active && surf.shape.hit(p.x[k], p.radius[k], skin).is_some() {
+                            out.push((k as u32, s as u32));
+                        }
+                    }
                 }
-            }
-            self.wall_start[k + 1] = self.walls.len() as u32;
+                out
+            })
+            .collect();
+        self.walls.clear();
+        self.wall_start.clear();
+        self.wall_start.resize(n + 1, 0);
+        for &(k, s) in &cands {
+            let id = p.id[k as usize];
+            let hist = old_walls.get(&wall_key(id, s)).copied().unwrap_or_default();
+            self.walls.push(WallCandidate {
+                particle: k,
+                id,
+                surface: s,
+                hist,
+            });
+            self.wall_start[k as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.wall_start[k + 1] += self.wall_start[k];
         }
 
-        self.x_build = p.x.clone();
+        self.x_build.clear();
+        self.x_build.extend_from_slice(&p.x);
         self.angle_build = walls.surfaces.iter().map(|s| s.angle).collect();
         self.builds += 1;
     }
@@ -225,10 +248,13 @@ impl NeighborList {
         pair_hist: &[(u64, History)],
         wall_hist: &[(u64, History)],
     ) {
-        let mut pairs = pair_hist.to_vec();
-        pairs.sort_by_key(|e| e.0);
+        let mut keys: Vec<(u64, u32)> = (pair_hist.iter().enumerate())
+            .map(|(k, e)| (e.0, k as u32))
+            .collect();
+        keys.sort_unstable();
+        let hist: Vec<History> = pair_hist.iter().map(|e| e.1).collect();
         let old_walls: HashMap<u64, History> = wall_hist.iter().copied().collect();
-        self.build_lists(p, walls, &pairs, &old_walls);
+        self.build_lists(p, walls, &keys, Some(&hist), &old_walls);
     }
 
     /// The started histories by key, sorted: `(pairs, wall contacts)`, for checkpoints.
@@ -252,8 +278,7 @@ impl NeighborList {
         b(&self.pairs)
             + b(&self.slot)
             + self.store.bytes()
-            + b(&self.inc_start)
-            + b(&self.incident)
+            + b(&self.pair_start)
             + b(&self.walls)
             + b(&self.wall_start)
             + b(&self.x_build)

@@ -95,17 +95,52 @@ impl PairStore {
     /// Keeps only the slots `order` names, in that order: new slot `j` is
     /// old slot `order[j]`. Returns, per old slot, its new index
     /// ([`NO_SLOT`] for those dropped).
+    ///
+    /// In place (cycle by cycle, every slot moved once): at a list build the
+    /// store is most of the memory the step touches, and new arrays would be
+    /// fresh pages for the kernel to fault in and zero.
+    ///
+    /// # Panics
+    /// If `order` names a slot twice or one out of range.
     pub fn permute(&mut self, order: &[u32]) -> Vec<u32> {
-        let mut new_of = vec![NO_SLOT; self.key.len()];
+        let n = self.key.len();
+        let m = order.len();
+        let mut new_of = vec![NO_SLOT; n];
         for (j, &s) in order.iter().enumerate() {
+            assert!(new_of[s as usize] == NO_SLOT, "slot {s} named twice");
             new_of[s as usize] = j as u32;
         }
-        let pick = |s: &u32| *s as usize;
-        self.key = order.iter().map(|s| self.key[pick(s)]).collect();
-        self.hist = order.iter().map(|s| self.hist[pick(s)]).collect();
-        self.pconst = order.iter().map(|s| self.pconst[pick(s)]).collect();
+        // the dropped slots go after the kept ones, then are cut off
+        let mut dest = new_of.clone();
+        for (next, d) in (m as u32..).zip(dest.iter_mut().filter(|d| **d == NO_SLOT)) {
+            *d = next;
+        }
+        for s in 0..n {
+            // what sits at `s` belongs at `dest[s]`: swap it there, until
+            // `s` holds its own
+            while dest[s] as usize != s {
+                let d = dest[s] as usize;
+                self.key.swap(s, d);
+                self.hist.swap(s, d);
+                self.pconst.swap(s, d);
+                dest.swap(s, d);
+            }
+        }
+        self.key.truncate(m);
+        self.hist.truncate(m);
+        self.pconst.truncate(m);
         self.free.clear();
         new_of
+    }
+
+    /// The keys of the started histories, sorted, each with its slot.
+    pub fn started_keys(&self) -> Vec<(u64, u32)> {
+        let mut out: Vec<(u64, u32)> = (self.key.iter().zip(&self.hist).enumerate())
+            .filter(|(_, (k, h))| **k != FREE_KEY && h.started)
+            .map(|(s, (k, _))| (*k, s as u32))
+            .collect();
+        out.sort_unstable();
+        out
     }
 
     /// The started histories by key, sorted by key.
@@ -183,5 +218,35 @@ mod tests {
         assert_eq!((s.live(), s.len()), (3, 3));
         // the free list went with the dropped slot: a new pair appends
         assert_eq!(s.acquire(20, pc()), 3);
+    }
+
+    #[test]
+    fn permute_in_place_matches_a_copy() {
+        // long cycles, fixed points and dropped slots mixed
+        let n = 1000u32;
+        let mut s = PairStore::default();
+        for key in 0..n as u64 {
+            let k = s.acquire(key, pc());
+            s.hist[k as usize].twist = key as f64;
+            s.pconst[k as usize].m_eff = key as f64;
+        }
+        let order: Vec<u32> = (0..n)
+            .map(|j| (j * 397 + 11) % n)
+            .filter(|s| s % 7 != 3)
+            .collect();
+        let copy = s.clone();
+        let new_of = s.permute(&order);
+        assert_eq!(s.len(), order.len());
+        for (j, &o) in order.iter().enumerate() {
+            let o = o as usize;
+            assert_eq!(s.key[j], copy.key[o]);
+            assert_eq!(s.hist[j], copy.hist[o]);
+            assert_eq!(s.pconst[j].m_eff, copy.pconst[o].m_eff);
+            assert_eq!(new_of[o], j as u32);
+        }
+        assert_eq!(
+            new_of.iter().filter(|&&j| j == NO_SLOT).count(),
+            (n as usize) - order.len()
+        );
     }
 }
