@@ -1,8 +1,8 @@
 //! Storage of the particle-pair contacts that touch: their histories and
 //! per-pair constants, one slot each.
 //!
-//! A listed pair costs 20 bytes (its two indices, a slot index and two
-//! incidence entries); only a pair in contact takes a slot (key, history,
+//! A listed pair costs 12 bytes (its two indices and a slot index); only
+//! a pair in contact takes a slot (key, history,
 //! constants: 184 bytes). Most listed pairs are not touching (the
 //! skin lists neighbours before they meet), so this keeps a 2-million
 //! particle box within memory. Slots are taken when a pair starts touching
