@@ -401,18 +401,6 @@ pub fn compute(
             });
         }
         match team {
-            Some(team) if nranges > threads => {
-                let mut work: Vec<_> = ranges
-                    .into_iter()
-                    .zip(&pass.lists)
-                    .zip(&mut pass.bufs)
-                    .map(Some)
-                    .collect();
-                team.share(&mut work, |w| {
-                    let ((rg, list), buf) = w.take().expect("one sweep per range");
-                    sweep(&shared, Some(list), rg, buf);
-                });
-            }
             Some(team) if threads > 1 => {
                 let mut work: Vec<_> = ranges
                     .into_iter()
@@ -421,12 +409,18 @@ pub fn compute(
                     .map(Some)
                     .collect();
                 let start = Instant::now();
-                team.each(&mut work, |w| {
-                    let ((rg, list), buf) = w.take().expect("one sweep per thread");
+                let one = |w: &mut Option<_>| {
+                    let ((rg, list), buf): ((Range, &Vec<u32>), &mut ThreadBuf) =
+                        w.take().expect("one sweep per range");
                     sweep(&shared, Some(list), rg, buf);
                     // from the dispatch: a late start counts against the thread
                     buf.busy += start.elapsed().as_secs_f64();
-                });
+                };
+                if nranges > threads {
+                    team.share(&mut work, one);
+                } else {
+                    team.each(&mut work, one);
+                }
             }
             _ => {
                 let rg = ranges.pop().expect("one range");
