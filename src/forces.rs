@@ -192,9 +192,9 @@ impl ForcePass {
             self.weights.push((acc - from) as f64);
             from = acc;
         }
-        let mut owner = vec![0u16; n];
+        let mut owner = vec![0u32; n];
         for t in 0..threads {
-            owner[self.bounds[t]..self.bounds[t + 1]].fill(t as u16);
+            owner[self.bounds[t]..self.bounds[t + 1]].fill(t as u32);
         }
         self.lists.resize_with(threads, Vec::new);
         for l in &mut self.lists {
@@ -269,10 +269,10 @@ impl ForcePass {
     }
 }
 
-/// Pair histories shared by the threads of a pass. Each slot is written by
-/// at most one thread, the owner of a pair inside its range, which is also
-/// the only thread that reads it; cross-range slots are only read during
-/// the pass.
+/// Pair histories shared by the sweeps of a pass. Each slot is written by
+/// at most one range's sweep, that of a pair inside the range, which is
+/// also the only sweep that reads it; cross-range slots are only read
+/// during the pass.
 #[derive(Clone, Copy)]
 struct Hist(*mut History);
 // SAFETY: see the type's invariant; the pointer outlives the pass.
@@ -597,7 +597,7 @@ impl Acc<'_, '_> {
             self.contacts += 1;
             self.ratio = self.ratio.max(ratio);
             if e & SIDE_J != 0 && slot != NO_SLOT {
-                // SAFETY: an in-range pair's slot is touched by this thread only
+                // SAFETY: an in-range pair's slot is touched by this range's sweep only
                 unsafe { *sh.hist.0.add(slot as usize) = h };
             } else {
                 self.buf.later(e, slot, h);
