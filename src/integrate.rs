@@ -16,8 +16,12 @@ use crate::state::Particles;
 use crate::team::Team;
 use glam::DVec3;
 
-/// Particles from which a pass is split over the team's threads.
-pub const PARALLEL_MIN: usize = 4096;
+/// Particles from which a pass is split over the team's threads. The
+/// drum and the ledge (1,600-1,700 particles) gain from the split on two
+/// threads (median 1.07x and 1.10x whole-run, six interleaved pairs of
+/// runs against 4096 here; docs/performance.md): a dispatch costs a few
+/// microseconds, half a pass of theirs about ten.
+pub const PARALLEL_MIN: usize = 1024;
 
 /// One thread's share of the particle arrays.
 struct Part<'a> {
