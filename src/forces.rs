@@ -41,37 +41,37 @@ pub const SHARE_MIN: usize = 16384;
 /// Ranges per thread for a large pass.
 pub const RANGES_PER_THREAD: usize = 4;
 
-/// Entry flag: the pair's body i (lower id) is in the thread's range; the
-/// thread owns the pair.
+/// Entry flag: the pair's body i (lower id) is in the sweep's range; the
+/// range owns the pair.
 const SIDE_I: u32 = 1 << 31;
-/// Entry flag: body j is in the thread's range.
+/// Entry flag: body j is in the sweep's range.
 const SIDE_J: u32 = 1 << 30;
 /// Entry bits holding the pair index.
 const INDEX: u32 = SIDE_J - 1;
 
-/// Scratch and per-thread work of the force pass, kept between steps so
-/// that a step allocates only the short list of per-thread slices.
+/// Scratch and per-range work of the force pass, kept between steps so
+/// that a step allocates only the short list of per-range slices.
 #[derive(Clone, Debug, Default)]
 pub struct ForcePass {
-    /// `NeighborList::builds`, thread count and particle count the
+    /// `NeighborList::builds`, range count and particle count the
     /// partition was made for.
     made_for: Option<(u64, usize, usize)>,
-    /// Thread `t` owns particles `bounds[t]..bounds[t + 1]`.
+    /// Range `r` holds particles `bounds[r]..bounds[r + 1]`.
     bounds: Vec<usize>,
-    /// Per thread, its pairs in key order with [`SIDE_I`] / [`SIDE_J`] flags.
+    /// Per range, its pairs in key order with [`SIDE_I`] / [`SIDE_J`] flags.
     lists: Vec<Vec<u32>>,
-    /// Per thread, what the pass leaves to do afterwards.
-    bufs: Vec<ThreadBuf>,
-    /// Per thread, the share of the cost model's total weight its range
-    /// gets at the next partition (equal at first, then from the measured
-    /// times).
+    /// Per range, what the pass leaves to do afterwards.
+    bufs: Vec<RangeBuf>,
+    /// Per range, the share of the cost model's total weight it gets at
+    /// the next partition (equal, or with one range per thread from the
+    /// measured times).
     shares: Vec<f64>,
-    /// Per thread, the cost model's weight of its range at the last partition.
+    /// Per range, its cost model weight at the last partition.
     weights: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Default)]
-struct ThreadBuf {
+struct RangeBuf {
     /// Pairs that started touching, with their first history.
     births: Vec<(u32, History)>,
     /// Pairs that stopped touching.
@@ -83,12 +83,12 @@ struct ThreadBuf {
     loads: Vec<(u32, DVec3, DVec3)>,
     contacts: usize,
     ratio: f64,
-    /// Seconds from the dispatch to the end of this thread's sweeps, summed
-    /// since the last partition.
+    /// Seconds from the dispatch to the end of this range's sweep, summed
+    /// since the last partition (timed with one range per thread only).
     busy: f64,
 }
 
-impl ThreadBuf {
+impl RangeBuf {
     /// Keeps a new history for after the pass: a pair that started touching,
     /// or a cross-range pair.
     #[cold]
@@ -127,28 +127,28 @@ impl ForcePass {
                 .sum::<usize>()
     }
 
-    /// Splits the particles into `threads` ranges (`balance`: re-balanced
-    /// from the measured times, one range per thread) and lists each
-    /// range's pairs; groups the store's slots by owning range.
-    fn partition(&mut self, nl: &mut NeighborList, coord: &[u32], threads: usize, balance: bool) {
+    /// Splits the particles into `ranges` ranges (`balance`: one range per
+    /// thread, re-balanced from the measured times) and lists each range's
+    /// pairs; groups the store's slots by owning range.
+    fn partition(&mut self, nl: &mut NeighborList, coord: &[u32], ranges: usize, balance: bool) {
         let n = coord.len();
-        let key = (nl.builds, threads, n);
+        let key = (nl.builds, ranges, n);
         if self.made_for == Some(key) {
             return;
         }
         assert!(nl.pairs.len() < INDEX as usize, "too many listed pairs");
-        self.bufs.resize_with(threads, ThreadBuf::default);
-        if balance && self.made_for.map(|(_, t, _)| t) == Some(threads) {
+        self.bufs.resize_with(ranges, RangeBuf::default);
+        if balance && self.made_for.map(|(_, t, _)| t) == Some(ranges) {
             self.rebalance();
         } else {
-            self.shares = vec![1.0 / threads as f64; threads];
+            self.shares = vec![1.0 / ranges as f64; ranges];
         }
         for b in &mut self.bufs {
             b.busy = 0.0;
         }
         self.made_for = Some(key);
         self.bounds.clear();
-        if threads == 1 {
+        if ranges == 1 {
             // one sweep over all pairs, no lists
             self.bounds.extend([0, n]);
             self.lists.clear();
@@ -167,7 +167,7 @@ impl ForcePass {
         // thread t's range ends where the running weight reaches the sum of
         // the shares up to t
         let mut cut = 0.0;
-        let cuts: Vec<f64> = self.shares[..threads - 1]
+        let cuts: Vec<f64> = self.shares[..ranges - 1]
             .iter()
             .map(|s| {
                 cut += s * total as f64;
@@ -180,23 +180,23 @@ impl ForcePass {
         let mut from = 0usize;
         for k in 0..n {
             let t = self.bounds.len();
-            if t < threads && acc as f64 >= cuts[t - 1] {
+            if t < ranges && acc as f64 >= cuts[t - 1] {
                 self.bounds.push(k);
                 self.weights.push((acc - from) as f64);
                 from = acc;
             }
             acc += weight(k);
         }
-        while self.bounds.len() <= threads {
+        while self.bounds.len() <= ranges {
             self.bounds.push(n);
             self.weights.push((acc - from) as f64);
             from = acc;
         }
         let mut owner = vec![0u32; n];
-        for t in 0..threads {
+        for t in 0..ranges {
             owner[self.bounds[t]..self.bounds[t + 1]].fill(t as u32);
         }
-        self.lists.resize_with(threads, Vec::new);
+        self.lists.resize_with(ranges, Vec::new);
         for l in &mut self.lists {
             l.clear();
         }
@@ -211,7 +211,7 @@ impl ForcePass {
             }
         }
         // The store comes packed in key order, which interleaves the
-        // threads (ids are not in storage order), so two threads would
+        // ranges (ids are not in storage order), so two ranges would
         // write histories into the same cache lines. Regrouped thread by
         // thread, each in its list order: the drum's two-thread pass about
         // 8 % faster (docs/performance.md).
@@ -230,9 +230,7 @@ impl ForcePass {
             *s = new_of[*s as usize];
         }
     }
-}
 
-impl ForcePass {
     /// Moves the shares toward equal finishing times: thread `t` did weight
     /// `W_t` in `T_t` seconds, so a range it finishes as fast as the others
     /// has weight in proportion to `W_t / T_t`. Half way there per
@@ -301,7 +299,7 @@ struct Shared<'a> {
     nslots: usize,
 }
 
-/// A thread's particles `lo..lo + f.len()` and their wall candidates.
+/// A range's particles `lo..lo + f.len()` and their wall candidates.
 struct Range<'a> {
     lo: usize,
     f: &'a mut [DVec3],
@@ -408,13 +406,15 @@ pub fn compute(
                     .zip(&mut pass.bufs)
                     .map(Some)
                     .collect();
-                let start = Instant::now();
+                let (start, timed) = (Instant::now(), nranges == threads);
                 let one = |w: &mut Option<_>| {
-                    let ((rg, list), buf): ((Range, &Vec<u32>), &mut ThreadBuf) =
+                    let ((rg, list), buf): ((Range, &Vec<u32>), &mut RangeBuf) =
                         w.take().expect("one sweep per range");
                     sweep(&shared, Some(list), rg, buf);
-                    // from the dispatch: a late start counts against the thread
-                    buf.busy += start.elapsed().as_secs_f64();
+                    if timed {
+                        // from the dispatch: a late start counts against the thread
+                        buf.busy += start.elapsed().as_secs_f64();
+                    }
                 };
                 if nranges > threads {
                     team.share(&mut work, one);
@@ -429,7 +429,7 @@ pub fn compute(
         }
     }
 
-    // serial epilogue, thread by thread (the slot each contact gets never
+    // serial epilogue, range by range (the slot each contact gets never
     // enters the physics; the wall loads add up in candidate order, as on
     // one thread)
     let store = &mut nl.store;
@@ -466,7 +466,7 @@ pub fn compute(
 
 /// One thread's part: its pairs in key order (`list`, or all pairs when
 /// `None`), then its particles' walls and gravity.
-fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut ThreadBuf) {
+fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut RangeBuf) {
     buf.births.clear();
     buf.deaths.clear();
     buf.deferred.clear();
@@ -573,13 +573,13 @@ fn pairs_of(sh: &Shared, entries: impl Iterator<Item = u32>, acc: &mut Acc) {
     }
 }
 
-/// A thread's force accumulators and buffer.
+/// A range's force accumulators and buffer.
 struct Acc<'a, 'b> {
     lo: usize,
     f: &'a mut [DVec3],
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
-    buf: &'b mut ThreadBuf,
+    buf: &'b mut RangeBuf,
     contacts: usize,
     ratio: f64,
 }
@@ -702,7 +702,7 @@ fn wall_contact(
     fsum: &mut DVec3,
     tsum: &mut DVec3,
     dt: f64,
-    buf: &mut ThreadBuf,
+    buf: &mut RangeBuf,
 ) -> Option<f64> {
     let surf = &walls.surfaces[c.surface as usize];
     let hit = if surf.active {
@@ -747,9 +747,9 @@ mod tests {
         };
         p.bufs = busy
             .iter()
-            .map(|&b| ThreadBuf {
+            .map(|&b| RangeBuf {
                 busy: b,
-                ..ThreadBuf::default()
+                ..RangeBuf::default()
             })
             .collect();
         p

@@ -57,6 +57,12 @@ struct Inner {
 unsafe impl Sync for Inner {}
 unsafe impl Send for Inner {}
 
+/// The items of one [`Team::each`] or [`Team::share`], shared with the
+/// workers: each index is dereferenced by one thread only.
+struct Items<T>(*mut T);
+// SAFETY: see the type's invariant; the items outlive the dispatch.
+unsafe impl<T: Send> Sync for Items<T> {}
+
 /// A team of `threads` threads: the caller and `threads - 1` workers.
 ///
 /// Not `Sync`: one thread at a time dispatches (a job cannot reach the
@@ -154,10 +160,7 @@ impl Team {
     /// (`items.len()` must not exceed [`Team::threads`]).
     pub fn each<T: Send>(&self, items: &mut [T], f: impl Fn(&mut T) + Sync) {
         assert!(items.len() <= self.threads(), "more items than threads");
-        struct Base<T>(*mut T);
-        // SAFETY: each index is dereferenced by one thread only
-        unsafe impl<T: Send> Sync for Base<T> {}
-        let (base, n) = (Base(items.as_mut_ptr()), items.len());
+        let (base, n) = (Items(items.as_mut_ptr()), items.len());
         let base = &base;
         self.run(&|t| {
             if t < n {
@@ -171,10 +174,7 @@ impl Team {
     /// items out in order to whichever thread is free (any number of
     /// items): a thread slowed by something else takes fewer.
     pub fn share<T: Send>(&self, items: &mut [T], f: impl Fn(&mut T) + Sync) {
-        struct Base<T>(*mut T);
-        // SAFETY: each index is handed out once, below
-        unsafe impl<T: Send> Sync for Base<T> {}
-        let (base, n) = (Base(items.as_mut_ptr()), items.len());
+        let (base, n) = (Items(items.as_mut_ptr()), items.len());
         let (base, next) = (&base, AtomicUsize::new(0));
         self.run(&|_| {
             loop {

@@ -83,7 +83,7 @@ pub struct BenchRow {
     /// State bytes per particle (particle arrays + its share of lists and histories).
     pub bytes_per_particle: f64,
     /// [`clock_probe`] around the timed window (mean of before and after),
-    /// billions of dependent multiply-add steps per second.
+    /// billions of dependent shift-xor-multiply steps per second.
     pub clock_probe_gops: f64,
 }
 

@@ -96,9 +96,8 @@ impl PairStore {
     /// old slot `order[j]`. Returns, per old slot, its new index
     /// ([`NO_SLOT`] for those dropped).
     ///
-    /// In place (cycle by cycle, every slot moved once): at a list build the
-    /// store is most of the memory the step touches, and new arrays would be
-    /// fresh pages for the kernel to fault in and zero.
+    /// In place (cycle by cycle, every slot moved once): the store is most
+    /// of a large case's memory, and this needs no second copy of it.
     ///
     /// # Panics
     /// If `order` names a slot twice or one out of range.
@@ -145,15 +144,9 @@ impl PairStore {
 
     /// The started histories by key, sorted by key.
     pub fn started_by_key(&self) -> Vec<(u64, History)> {
-        let mut out: Vec<(u64, History)> = self
-            .key
-            .iter()
-            .zip(&self.hist)
-            .filter(|(k, h)| **k != FREE_KEY && h.started)
-            .map(|(k, h)| (*k, *h))
-            .collect();
-        out.sort_unstable_by_key(|e| e.0);
-        out
+        (self.started_keys().into_iter())
+            .map(|(k, s)| (k, self.hist[s as usize]))
+            .collect()
     }
 
     /// Bytes held (capacity).
