@@ -310,3 +310,68 @@ fn same_seed_same_bits_any_thread_count() {
     }
     assert_eq!(series[0], series[1]);
 }
+
+#[test]
+fn bench_writes_lammps_data_of_its_prepared_state_and_keeps_existing_files() {
+    let dir = tmpdir("lammps-data");
+    let out = dir.join("data");
+    let d = out.to_str().unwrap();
+    // the bench's drum case with 40 particles: prepared to t = 0.6 s in a second
+    let args = [
+        "bench",
+        "--case",
+        "drum",
+        "--set",
+        "particles.0.count=40",
+        "--lammps-data",
+        d,
+    ];
+    let o = scree(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = out.join("drum.data");
+    assert!(stderr(&o).contains("-var halflen 0.1"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\n40 atoms\n"), "{text}");
+    let range = |axis: &str| -> (f64, f64) {
+        let l = text
+            .lines()
+            .find(|l| l.ends_with(&format!("{axis}lo {axis}hi")));
+        let v: Vec<f64> = l
+            .unwrap()
+            .split_whitespace()
+            .take(2)
+            .map(|t| t.parse().unwrap())
+            .collect();
+        (v[0], v[1])
+    };
+    let (bx, by, bz) = (range("x"), range("y"), range("z"));
+    // the box takes in the drum shell (radius 0.1485 m, length 0.2 m)
+    assert!(bx.0 < -0.1485 && bx.1 > 0.1485 && bz.0 < -0.1485 && bz.1 > 0.1485);
+    assert!(by.0 < -0.1 && by.1 > 0.1);
+    let atoms: Vec<Vec<f64>> = text
+        .lines()
+        .skip_while(|l| *l != "Atoms # sphere")
+        .skip(2)
+        .take_while(|l| !l.is_empty())
+        .map(|l| l.split_whitespace().map(|t| t.parse().unwrap()).collect())
+        .collect();
+    let mut ids: Vec<u32> = atoms.iter().map(|a| a[0] as u32).collect();
+    ids.sort();
+    assert_eq!(ids, (1..=40).collect::<Vec<_>>());
+    for a in &atoms {
+        let (dia, rho, x, y, z) = (a[2], a[3], a[4], a[5], a[6]);
+        assert!((0.012..=0.016).contains(&dia), "diameter {dia}");
+        assert!((rho / 4500.0 - 1.0).abs() < 1e-12, "density {rho}");
+        // settled inside the drum: within the shell, below the axis
+        assert!(
+            x.hypot(z) < 0.1485 - 0.5 * dia + 1e-3 && y.abs() < 0.1,
+            "{a:?}"
+        );
+        assert!(z < 0.0, "{a:?}");
+    }
+    // a second export refuses, names the file, and leaves it as it was
+    let o = scree(&args);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("drum.data exists"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+}

@@ -234,6 +234,67 @@ pub fn prepare(
     Ok(replicate(prep.sim, case.copies))
 }
 
+/// Writes the prepared starting state of `case` as `dir/CASE.data`, a
+/// LAMMPS data file (never replacing a file there), and returns what was
+/// written with the LAMMPS command for the drum cases.
+fn export_lammps(
+    case: &Case,
+    dir: &Path,
+    threads: usize,
+    sets: &[String],
+) -> Result<String, String> {
+    use crate::output::{atomic::AtomicFile, lammps};
+    let path = dir.join(format!("{}.data", case.name));
+    if path.exists() {
+        return Err(format!(
+            "{} exists; it is kept: remove it or name another directory",
+            path.display()
+        ));
+    }
+    let sim = prepare(case, Path::new("."), threads, sets)?;
+    let p = &sim.particles;
+    // the box takes in the walls (as drawn for ParaView) and a margin of two
+    // diameters, so that no sphere touching a wall is outside it
+    let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
+    let (plo, phi) = lammps::bounds(p.x.iter().copied(), 0.0);
+    let meshes = sim.walls.meshes((phi - plo).max_element().max(1e-3));
+    let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
+    let (lo, hi) = lammps::bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
+    let title = format!(
+        "scree bench case {}: {} prepared to t = {} s (step {}), SI units; LAMMPS id = scree id + 1",
+        case.name,
+        case.file,
+        sim.time(),
+        sim.step
+    );
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let write = || -> std::io::Result<()> {
+        let f = AtomicFile::create(&path)?;
+        lammps::write_data(f, p, &title, lo, hi)?.commit()
+    };
+    write().map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut msg = format!(
+        "wrote {} ({} particles at t = {} s)",
+        path.display(),
+        p.len(),
+        sim.time()
+    );
+    // bench/lammps/drum.in: a drum on the y axis through the origin
+    let first = sim.walls.walls.first().and_then(|w| w.shapes.first());
+    if let Some(crate::walls::Shape::Cylinder(c)) = first
+        && c.center == DVec3::ZERO
+        && c.axis.y.abs() == 1.0
+    {
+        msg += &format!(
+            "\n  LAMMPS: lmp -in bench/lammps/drum.in -var data {} -var radius {} -var halflen {}",
+            path.display(),
+            c.radius,
+            c.half_length
+        );
+    }
+    Ok(msg)
+}
+
 /// How fast this core runs right now on a chain of dependent 64-bit
 /// shift-xor-multiply steps, in billions of steps per second (each step
 /// needs the one before, and two cannot be folded into one as affine
@@ -320,6 +381,16 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
             );
             return 2;
         };
+        if let Some(dir) = &a.lammps_data {
+            match export_lammps(case, dir, max_threads, &a.set) {
+                Ok(msg) => eprintln!("{msg}"),
+                Err(e) => {
+                    eprintln!("error: --lammps-data {}: {e}", dir.display());
+                    return 1;
+                }
+            }
+            continue;
+        }
         if !a.json {
             eprintln!(
                 "preparing `{}` (from {}, to t = {} s)...",
@@ -359,6 +430,9 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 }
             }
         }
+    }
+    if a.lammps_data.is_some() {
+        return 0;
     }
     if a.json {
         println!(

@@ -58,6 +58,11 @@ pub struct BenchArgs {
     /// results; only integration runs in parallel), for comparison.
     #[arg(long)]
     pub serial_forces: bool,
+    /// Write each case's prepared starting state as a LAMMPS data file
+    /// `DIR/CASE.data` (atom_style sphere, SI) instead of timing, for a
+    /// side-by-side run with bench/lammps/drum.in. Existing files are kept.
+    #[arg(long, value_name = "DIR")]
+    pub lammps_data: Option<PathBuf>,
 }
 
 /// Options shared by the commands that read a scenario.

@@ -13,6 +13,7 @@
 //! atomically, so a viewer or script may read the directory during a run.
 
 pub mod atomic;
+pub mod lammps;
 pub mod pvd;
 pub mod series;
 pub mod summary;
