@@ -23,6 +23,13 @@
 //! the step's thread team ([`crate::team`]) per step, no atomics, no
 //! per-pair result buffer. On one thread the same sweep runs over all
 //! pairs. Which range a particle falls in never changes a bit.
+//!
+//! **Near lists.** Between their builds a sweep walks only the entries of
+//! its list that were closer than a near skin (a fraction of the Verlet
+//! skin) or held a history when it last walked the whole list, until a
+//! particle has moved half the near skin ([`ForcePass`]'s `near_mode`):
+//! the pairs that can touch, in list order, so the same bits with fewer
+//! distance tests.
 
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
@@ -40,6 +47,9 @@ use std::time::Instant;
 pub const SHARE_MIN: usize = 16384;
 /// Ranges per thread for a large pass.
 pub const RANGES_PER_THREAD: usize = 4;
+/// Default near skin as a fraction of the Verlet skin
+/// (`Simulation::near_fraction`).
+pub const NEAR_FRACTION: f64 = 0.1;
 
 /// Entry flag: the pair's body i (lower id) is in the sweep's range; the
 /// range owns the pair.
@@ -68,6 +78,13 @@ pub struct ForcePass {
     shares: Vec<f64>,
     /// Per range, its cost model weight at the last partition.
     weights: Vec<f64>,
+    /// Positions (m) at the last build of the near lists.
+    near_from: Vec<DVec3>,
+    /// The ranges' near lists were built since the last partition.
+    near_valid: bool,
+    /// Listed pairs whose distance the last pass tested (entries walked,
+    /// a cross-range pair counting twice).
+    tested: usize,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -81,6 +98,9 @@ struct RangeBuf {
     /// Loads of the range's wall contacts in candidate order: wall index,
     /// force (N) and torque (N m) on the wall.
     loads: Vec<(u32, DVec3, DVec3)>,
+    /// The range's near list: the entries of its pairs closer than the
+    /// near skin, or holding a history, at the last near build (list order).
+    near: Vec<u32>,
     contacts: usize,
     ratio: f64,
     /// Seconds from the dispatch to the end of this range's sweep, summed
@@ -115,6 +135,7 @@ impl ForcePass {
             .iter()
             .map(|l| l.capacity() * size_of::<u32>())
             .sum::<usize>()
+            + self.near_from.capacity() * size_of::<DVec3>()
             + self.bounds.capacity() * size_of::<usize>()
             + self
                 .bufs
@@ -123,8 +144,14 @@ impl ForcePass {
                     (b.births.capacity() + b.deferred.capacity()) * size_of::<(u32, History)>()
                         + b.deaths.capacity() * size_of::<u32>()
                         + b.loads.capacity() * size_of::<(u32, DVec3, DVec3)>()
+                        + b.near.capacity() * size_of::<u32>()
                 })
                 .sum::<usize>()
+    }
+
+    /// Listed pairs whose distance the last pass tested.
+    pub fn tested(&self) -> usize {
+        self.tested
     }
 
     /// Splits the particles into `ranges` ranges (`balance`: one range per
@@ -147,6 +174,7 @@ impl ForcePass {
             b.busy = 0.0;
         }
         self.made_for = Some(key);
+        self.near_valid = false;
         self.bounds.clear();
         if ranges == 1 {
             // one sweep over all pairs, no lists
@@ -229,6 +257,36 @@ impl ForcePass {
         for s in nl.slot.iter_mut().filter(|s| **s != NO_SLOT) {
             *s = new_of[*s as usize];
         }
+    }
+
+    /// What the sweeps do with their near lists this step: keep using them
+    /// while no particle has moved half the near skin `near_skin` (m) since
+    /// they were built, else build them anew (off for a skin of zero or
+    /// one not below the Verlet skin).
+    ///
+    /// A pair left out had a gap of at least `near_skin` at the build, so
+    /// it cannot touch before one of its bodies has moved half of that: the
+    /// near list holds every pair that can touch, in list order, and the
+    /// sweep over it evaluates the same contacts in the same order as a
+    /// sweep over the whole list (same bits), with fewer distance tests.
+    fn near_mode(&mut self, x: &[DVec3], near_skin: f64) -> Near {
+        if near_skin.is_nan() || near_skin <= 0.0 {
+            return Near::Off;
+        }
+        // 0.49: a margin for the rounding of the distances
+        let limit = (0.49 * near_skin) * (0.49 * near_skin);
+        let valid = self.near_valid
+            && self.near_from.len() == x.len()
+            && x.iter()
+                .zip(&self.near_from)
+                .all(|(a, b)| (*a - *b).length_squared() < limit);
+        if valid {
+            return Near::Use;
+        }
+        self.near_from.clear();
+        self.near_from.extend_from_slice(x);
+        self.near_valid = true;
+        Near::Build(near_skin)
     }
 
     /// Moves the shares toward equal finishing times: thread `t` did weight
@@ -317,6 +375,18 @@ struct Batch {
     dist2: [f64; LANES],
 }
 
+/// A sweep's use of its near list ([`ForcePass::near_mode`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Near {
+    /// Walk the whole list.
+    Off,
+    /// Walk the whole list and keep the pairs closer than this gap (m),
+    /// and those holding a history, as the near list.
+    Build(f64),
+    /// Walk the near list.
+    Use,
+}
+
 /// Evaluates all contact forces, and the total force (N) and torque (N m)
 /// on each wall into `wall_load` (indexed like `WallSet::walls`); returns
 /// (contacts, largest overlap ratio).
@@ -327,7 +397,7 @@ pub fn compute(
     (tp, tw): (&PairTable, &PairTable),
     (dt, gravity): (f64, DVec3),
     batched: bool,
-    (team, share_min): (Option<&Team>, usize),
+    (team, share_min, near_fraction): (Option<&Team>, usize, f64),
     p: &mut Particles,
     nl: &mut NeighborList,
     walls: &WallSet,
@@ -344,6 +414,18 @@ pub fn compute(
         threads
     };
     pass.partition(nl, &p.coordination, ranges, ranges == threads);
+    let near_skin = if near_fraction < 1.0 {
+        nl.skin * near_fraction
+    } else {
+        0.0
+    };
+    let near = pass.near_mode(&p.x, near_skin);
+    pass.tested = match near {
+        Near::Use if ranges == 1 => pass.bufs[0].near.len(),
+        Near::Use => pass.bufs.iter().map(|b| b.near.len()).sum(),
+        _ if ranges == 1 => nl.pairs.len(),
+        _ => pass.lists.iter().map(Vec::len).sum(),
+    };
     let Particles {
         id,
         x,
@@ -410,7 +492,7 @@ pub fn compute(
                 let one = |w: &mut Option<_>| {
                     let ((rg, list), buf): ((Range, &Vec<u32>), &mut RangeBuf) =
                         w.take().expect("one sweep per range");
-                    sweep(&shared, Some(list), rg, buf);
+                    sweep(&shared, Some(list), near, rg, buf);
                     if timed {
                         // from the dispatch: a late start counts against the thread
                         buf.busy += start.elapsed().as_secs_f64();
@@ -424,7 +506,7 @@ pub fn compute(
             }
             _ => {
                 let rg = ranges.pop().expect("one range");
-                sweep(&shared, None, rg, &mut pass.bufs[0]);
+                sweep(&shared, None, near, rg, &mut pass.bufs[0]);
             }
         }
     }
@@ -466,7 +548,7 @@ pub fn compute(
 
 /// One thread's part: its pairs in key order (`list`, or all pairs when
 /// `None`), then its particles' walls and gravity.
-fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut RangeBuf) {
+fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
     buf.births.clear();
     buf.deaths.clear();
     buf.deferred.clear();
@@ -490,13 +572,28 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut RangeBuf) {
         contacts: 0,
         ratio: 0.0,
     };
-    match list {
-        Some(list) => pairs_of(sh, list.iter().copied(), &mut acc),
-        None => {
+    let mut kept = std::mem::take(&mut acc.buf.near);
+    match (near, list) {
+        (Near::Use, _) => {
+            pairs_of::<false>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
+        }
+        (Near::Off, Some(list)) => {
+            pairs_of::<false>(sh, list.iter().copied(), (0.0, &mut kept), &mut acc)
+        }
+        (Near::Build(gap), Some(list)) => {
+            kept.clear();
+            pairs_of::<true>(sh, list.iter().copied(), (gap, &mut kept), &mut acc)
+        }
+        (mode, None) => {
             let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
-            pairs_of(sh, all, &mut acc)
+            kept.clear();
+            match mode {
+                Near::Build(gap) => pairs_of::<true>(sh, all, (gap, &mut kept), &mut acc),
+                _ => pairs_of::<false>(sh, all, (0.0, &mut kept), &mut acc),
+            }
         }
     }
+    acc.buf.near = kept;
 
     let Acc {
         f,
@@ -531,9 +628,16 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, rg: Range, buf: &mut RangeBuf) {
 }
 
 /// The pairs of `entries` (key order): touching ones are evaluated in
-/// batches and added in order, the others forget their history.
+/// batches and added in order, the others forget their history. With
+/// `BUILD`, the entries closer than `gap` (m) or holding a history are
+/// pushed to `near`.
 #[inline(always)]
-fn pairs_of(sh: &Shared, entries: impl Iterator<Item = u32>, acc: &mut Acc) {
+fn pairs_of<const BUILD: bool>(
+    sh: &Shared,
+    entries: impl Iterator<Item = u32>,
+    (gap, near): (f64, &mut Vec<u32>),
+    acc: &mut Acc,
+) {
     let mut q = Batch {
         entry: [0; LANES],
         ab: [(0, 0); LANES],
@@ -551,6 +655,9 @@ fn pairs_of(sh: &Shared, entries: impl Iterator<Item = u32>, acc: &mut Acc) {
         let reach = sh.r[a] + sh.r[b];
         let dist2 = d.length_squared();
         let touching = dist2 < reach * reach;
+        if BUILD && (dist2 < (reach + gap) * (reach + gap) || s != NO_SLOT) {
+            near.push(e);
+        }
         // out of contact: the history is forgotten (rare, so one branch on
         // all three conditions)
         if !touching & (s != NO_SLOT) & (e & SIDE_I != 0) {
@@ -753,6 +860,31 @@ mod tests {
             })
             .collect();
         p
+    }
+
+    #[test]
+    fn near_lists_are_kept_until_a_particle_moves_half_the_near_skin() {
+        let mut p = ForcePass::default();
+        let mut x = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0)];
+        let skin = 1e-3;
+        assert_eq!(p.near_mode(&x, 0.0), Near::Off);
+        assert_eq!(p.near_mode(&x, f64::NAN), Near::Off);
+        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
+        assert_eq!(p.near_mode(&x, skin), Near::Use);
+        // either particle, just under 0.49 of the skin: kept; at it: built
+        for k in [0, 1] {
+            x[k].y += 0.4899 * skin;
+            assert_eq!(p.near_mode(&x, skin), Near::Use, "particle {k}");
+            x[k].y += 0.001 * skin;
+            assert_eq!(p.near_mode(&x, skin), Near::Build(skin), "particle {k}");
+            // measured from the new build
+            assert_eq!(p.near_mode(&x, skin), Near::Use, "particle {k}");
+        }
+        // a new partition (list build) or particle count: built
+        p.near_valid = false;
+        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
+        x.push(DVec3::ONE);
+        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
     }
 
     #[test]

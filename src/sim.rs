@@ -87,6 +87,11 @@ pub struct Simulation {
     /// thread, handed out dynamically ([`forces::SHARE_MIN`] by default;
     /// the same bits either way).
     pub share_min: usize,
+    /// Near skin as a fraction of the Verlet skin ([`forces::NEAR_FRACTION`]
+    /// by default): between near-list builds the force pass tests only the
+    /// listed pairs that were closer than it (the same bits; 0 or 1 and
+    /// above: every listed pair every step).
+    pub near_fraction: f64,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
     /// Worker threads of the step's parallel regions, made when a region
@@ -149,6 +154,7 @@ impl Simulation {
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             batch_pairs: true,
             share_min: forces::SHARE_MIN,
+            near_fraction: forces::NEAR_FRACTION,
             pass: ForcePass::default(),
             team: TeamSlot::default(),
         }
@@ -229,7 +235,7 @@ impl Simulation {
             (&tp, &tw),
             (self.params.dt, self.params.gravity),
             self.batch_pairs,
-            (team, self.share_min),
+            (team, self.share_min, self.near_fraction),
             &mut self.particles,
             &mut self.nl,
             &self.walls,
@@ -275,6 +281,13 @@ impl Simulation {
             }
         }
         e
+    }
+
+    /// Listed pairs whose distance the last force pass tested (all listed
+    /// pairs, or those of the near lists; a pair across two threads'
+    /// ranges counts twice).
+    pub fn pairs_tested(&self) -> usize {
+        self.pass.tested()
     }
 
     /// Bytes held by the particle arrays, lists, histories and buffers.

@@ -16,8 +16,11 @@ use scree::sim::{SimParams, Simulation};
 type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 6]>);
 
 fn run(threads: usize) -> Outcome {
-    run_with(threads, ContactLaw::default(), true, 5000, usize::MAX)
+    run_with(threads, ContactLaw::default(), true, 5000, usize::MAX, NEAR).0
 }
+
+/// The default near fraction (`Simulation::near_fraction`).
+const NEAR: f64 = scree::forces::NEAR_FRACTION;
 
 /// The bits of the total force and torque on each wall.
 fn wall_bits(sim: &Simulation) -> Vec<[u64; 6]> {
@@ -35,7 +38,8 @@ fn run_with(
     batch: bool,
     steps: usize,
     share_min: usize,
-) -> Outcome {
+    near: f64,
+) -> (Outcome, f64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -62,15 +66,20 @@ fn run_with(
         sim.parallel_min_pairs = 0;
         sim.batch_pairs = batch;
         sim.share_min = share_min;
+        sim.near_fraction = near;
+        let (mut tested, mut listed) = (0, 0);
         for _ in 0..steps {
             sim.step();
+            tested += sim.pairs_tested();
+            listed += sim.nl.pairs.len();
         }
-        (
+        let outcome = (
             state_bits(&sim),
             sim.contacts,
             sim.nl.builds,
             wall_bits(&sim),
-        )
+        );
+        (outcome, tested as f64 / listed as f64)
     })
 }
 
@@ -101,7 +110,7 @@ fn one_and_two_threads_agree_bit_for_bit() {
 fn ranges_handed_out_dynamically_agree_bit_for_bit() {
     let (s1, c1, b1, w1) = run(1);
     for threads in [2, 3] {
-        let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0);
+        let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0, NEAR).0;
         assert_eq!((c1, b1), (c, b), "{threads} threads");
         assert_eq!(w1, w, "wall loads, {threads} threads");
         if let Some(msg) = first_mismatch(&s1, &s) {
@@ -128,12 +137,36 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
             twisting,
             ..ContactLaw::default()
         };
-        let (a, ca, _, _) = run_with(1, law, true, 5000, usize::MAX);
-        let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX);
+        let (a, ca, _, _) = run_with(1, law, true, 5000, usize::MAX, NEAR).0;
+        let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX, NEAR).0;
         assert!(ca > 300, "too few contacts ({ca})");
         assert_eq!(ca, cb);
         if let Some(msg) = first_mismatch(&a, &b) {
             panic!("packed vs scalar kernel, {law:?}: {msg}");
+        }
+    }
+}
+
+/// Near lists (between their builds only the listed pairs that were
+/// closer than a fraction of the skin are tested) against testing every
+/// listed pair every step: identical bits on 1, 2 and 3 threads, with the
+/// default near skin and with one so thin that the lists are rebuilt
+/// almost every step. Tolerance: zero.
+#[test]
+fn near_lists_change_no_bit() {
+    let law = ContactLaw::default();
+    let ((s0, c0, b0, w0), all) = run_with(1, law, true, 5000, usize::MAX, 0.0);
+    assert_eq!(all, 1.0, "near lists off: every listed pair tested");
+    for (threads, near) in [(1, NEAR), (1, 0.05), (2, NEAR), (3, 0.05)] {
+        let ((s, c, b, w), tested) = run_with(threads, law, true, 5000, usize::MAX, near);
+        println!("{threads} threads, near fraction {near}: {tested:.3} of the listed pairs tested");
+        // the lists are in use: fewer pairs tested (on more threads a
+        // cross-range pair counts twice against once in the list)
+        assert!(tested < 0.9, "{threads} threads, near {near}: {tested}");
+        assert_eq!((c0, b0), (c, b), "{threads} threads, near {near}");
+        assert_eq!(w0, w, "wall loads, {threads} threads, near {near}");
+        if let Some(msg) = first_mismatch(&s0, &s) {
+            panic!("near lists off vs {near} on {threads} threads: {msg}");
         }
     }
 }

@@ -78,6 +78,8 @@ pub struct BenchRow {
     pub contacts_mean: f64,
     /// Listed pairs (contacts plus skin candidates), mean over the window.
     pub pairs_listed_mean: f64,
+    /// Listed pairs whose distance was tested per step (the near lists).
+    pub pairs_tested_mean: f64,
     pub rebuilds_per_1000_steps: f64,
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
@@ -332,6 +334,7 @@ pub fn measure(
     let builds0 = sim.nl.builds;
     let mut contacts = 0u64;
     let mut listed = 0u64;
+    let mut tested = 0u64;
     let t0 = Instant::now();
     let c0 = cpu_seconds();
     pool.install(|| {
@@ -339,6 +342,7 @@ pub fn measure(
             sim.step();
             contacts += sim.contacts as u64;
             listed += sim.nl.pairs.len() as u64;
+            tested += sim.pairs_tested() as u64;
         }
     });
     let wall = t0.elapsed().as_secs_f64();
@@ -357,6 +361,7 @@ pub fn measure(
         ns_per_contact: wall * 1e9 / contacts.max(1) as f64,
         contacts_mean: contacts as f64 / steps as f64,
         pairs_listed_mean: listed as f64 / steps as f64,
+        pairs_tested_mean: tested as f64 / steps as f64,
         rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
@@ -407,6 +412,9 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                     if a.serial_forces {
                         s.parallel_min_pairs = usize::MAX;
                     }
+                    if let Some(f) = a.near_fraction {
+                        s.near_fraction = f;
+                    }
                     s
                 }
                 Err(e) => {
@@ -441,12 +449,12 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
         );
     } else {
         println!(
-            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
+            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | pairs listed / tested | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &rows {
             println!(
-                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.1} | {:.1} | {:.0} | {:.3} |",
+                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.0} / {:.0} | {:.1} | {:.1} | {:.0} | {:.3} |",
                 r.case,
                 r.threads,
                 r.particles,
@@ -455,6 +463,8 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 r.particle_steps_per_cpu_second,
                 r.ns_per_contact,
                 r.contacts_mean,
+                r.pairs_listed_mean,
+                r.pairs_tested_mean,
                 r.rebuilds_per_1000_steps,
                 r.peak_rss_bytes as f64 / 1e6,
                 r.bytes_per_particle,

@@ -58,6 +58,10 @@ pub struct BenchArgs {
     /// results; only integration runs in parallel), for comparison.
     #[arg(long)]
     pub serial_forces: bool,
+    /// Near skin as a fraction of the Verlet skin (default 0.1; 0 tests
+    /// every listed pair every step; same results), for comparison.
+    #[arg(long, value_name = "F")]
+    pub near_fraction: Option<f64>,
     /// Write each case's prepared starting state as a LAMMPS data file
     /// `DIR/CASE.data` (atom_style sphere, SI) instead of timing, for a
     /// side-by-side run with bench/lammps/drum.in. Existing files are kept.
