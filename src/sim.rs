@@ -107,7 +107,8 @@ fn team_of(slot: &mut TeamSlot, wanted: bool) -> Option<&Team> {
 }
 
 impl Simulation {
-    /// Sets up the lists and evaluates the initial forces.
+    /// Sets up the lists and evaluates the initial forces; with a
+    /// `reorder_interval`, re-orders the particles in cell order first.
     pub fn new(
         params: SimParams,
         law: ContactLaw,
@@ -123,7 +124,14 @@ impl Simulation {
             ..Default::default()
         };
         let mut sim = Self::assemble(params, law, pp, wp, particles, walls, 0, last);
-        sim.nl.build(&sim.particles, &sim.walls);
+        if params.reorder_interval > 0 {
+            // start in cell order, not in that of the insertion (random in
+            // space: a thread's range would hold particles from everywhere
+            // until the first periodic re-ordering); it builds the lists
+            sim.reorder();
+        } else {
+            sim.nl.build(&sim.particles, &sim.walls);
+        }
         sim.compute_forces();
         sim
     }

@@ -94,3 +94,24 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
         b.contacts
     );
 }
+
+/// With periodic re-ordering on, a new simulation starts in cell order
+/// (re-ordering it again keeps every particle in place); with it off, the
+/// order given is kept (the lattice's, which re-ordering changes).
+#[test]
+fn new_simulation_starts_in_cell_order_when_reordering_is_on() {
+    let ids = |s: &Simulation| s.particles.id.clone();
+    let mut on = frictional_run(1e-3, 1000);
+    let before = ids(&on);
+    on.reorder();
+    assert_eq!(ids(&on), before, "not in cell order at the start");
+    let mut off = frictional_run(1e-3, 0);
+    let given = ids(&off);
+    assert_eq!(
+        given,
+        (0..150).collect::<Vec<u32>>(),
+        "insertion order kept"
+    );
+    off.reorder();
+    assert_ne!(ids(&off), given, "the lattice order is not cell order");
+}

@@ -177,9 +177,14 @@ fn replicate(sim: Simulation, copies: usize) -> Simulation {
     out
 }
 
+/// Changed whenever the same scenario prepares to a different state
+/// (2: runs start in cell order), so that no stale cached state is timed.
+const PREPARATION: u32 = 2;
+
 /// Prepares a case's starting state, or reads it from the cache
 /// (`target/bench-cache/`, a scree checkpoint keyed by the scenario text,
-/// the overrides, the preparation time and the scree version).
+/// the overrides, the preparation time, the scree version and
+/// [`PREPARATION`]).
 pub fn prepare(
     case: &Case,
     root: &Path,
@@ -188,11 +193,12 @@ pub fn prepare(
 ) -> Result<Simulation, String> {
     let loaded = Loaded::from_file(&root.join(case.file), sets).map_err(|e| e.to_string())?;
     let key = format!(
-        "{}|{}|{}|{}",
+        "{}|{}|{}|{}|{}",
         loaded.text,
         sets.join("|"),
         case.prepare_until,
-        env!("CARGO_PKG_VERSION")
+        env!("CARGO_PKG_VERSION"),
+        PREPARATION
     );
     let cache = root.join("target/bench-cache").join(format!(
         "{}-{:016x}.bin",
