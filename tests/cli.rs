@@ -375,3 +375,14 @@ fn bench_writes_lammps_data_of_its_prepared_state_and_keeps_existing_files() {
     assert!(stderr(&o).contains("drum.data exists"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
 }
+
+#[test]
+fn bench_refuses_a_negative_near_fraction() {
+    for bad in ["-0.1", "NaN", "inf"] {
+        let arg = format!("--near-fraction={bad}");
+        let o = scree(&["bench", "--case", "drum", &arg]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("--near-fraction") && e.contains(">= 0"), "{e}");
+    }
+}

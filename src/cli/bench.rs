@@ -381,6 +381,12 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
     } else {
         a.case.iter().map(String::as_str).collect()
     };
+    if let Some(f) = a.near_fraction
+        && !(f.is_finite() && f >= 0.0)
+    {
+        eprintln!("error: --near-fraction {f}: must be a number >= 0 (0: near lists off)");
+        return 2;
+    }
     let mut rows = Vec::new();
     let max_threads = a.threads.iter().copied().max().unwrap_or(1);
     for name in names {
