@@ -13,7 +13,11 @@ command -v lmp >/dev/null || { echo "error: lmp not found; install LAMMPS (Debia
 command -v mpirun >/dev/null || { echo "error: mpirun not found (Debian: apt-get install lammps brings it)" >&2; exit 2; }
 cargo build --release --quiet
 work=$(mktemp -d)
-./target/release/scree bench --case drum --case long-drum --lammps-data "$work"
+./target/release/scree bench --case drum --case long-drum --lammps-data "$work" 2> "$work/export.txt"
+cat "$work/export.txt" >&2
+# the long drum's half length, as the export states it for its LAMMPS command
+halflen=$(sed -n 's|.*long-drum.data .*-var halflen \([0-9.e+-]*\).*|\1|p' "$work/export.txt")
+[ -n "$halflen" ] || { echo "error: no LAMMPS command for the long drum in the export" >&2; exit 1; }
 mpi=(mpirun -np 2)
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
 for r in $(seq "$rounds"); do
@@ -21,7 +25,7 @@ for r in $(seq "$rounds"); do
   ./target/release/scree bench --case drum --case long-drum --threads 1,2 --json > "$work/scree_$r.json" 2>/dev/null
   lmp -in bench/lammps/drum.in -log "$work/drum_1_$r.log" -var data "$work/drum.data" > /dev/null
   "${mpi[@]}" lmp -in bench/lammps/drum.in -log "$work/drum_2_$r.log" -var data "$work/drum.data" > /dev/null
-  long=(-var data "$work/long-drum.data" -var halflen 3.0 -var warm 100)
+  long=(-var data "$work/long-drum.data" -var halflen "$halflen" -var warm 100)
   lmp -in bench/lammps/drum.in -log "$work/long-drum_1_$r.log" "${long[@]}" -var steps 300 > /dev/null
   "${mpi[@]}" lmp -in bench/lammps/drum.in -log "$work/long-drum_2_$r.log" "${long[@]}" -var steps 500 > /dev/null
 done

@@ -261,8 +261,7 @@ impl ForcePass {
 
     /// What the sweeps do with their near lists this step: keep using them
     /// while no particle has moved half the near skin `near_skin` (m) since
-    /// they were built, else build them anew (off for a skin of zero or
-    /// one not below the Verlet skin).
+    /// they were built, else build them anew (off for a skin not above 0).
     ///
     /// A pair left out had a gap of at least `near_skin` at the build, so
     /// it cannot touch before one of its bodies has moved half of that: the
@@ -421,7 +420,6 @@ pub fn compute(
     };
     let near = pass.near_mode(&p.x, near_skin);
     pass.tested = match near {
-        Near::Use if ranges == 1 => pass.bufs[0].near.len(),
         Near::Use => pass.bufs.iter().map(|b| b.near.len()).sum(),
         _ if ranges == 1 => nl.pairs.len(),
         _ => pass.lists.iter().map(Vec::len).sum(),
@@ -546,8 +544,9 @@ pub fn compute(
     (contacts, ratio)
 }
 
-/// One thread's part: its pairs in key order (`list`, or all pairs when
-/// `None`), then its particles' walls and gravity.
+/// One range's part: its pairs in key order (`list`, or all pairs when
+/// `None`; its near list when `near` says so), then its particles' walls
+/// and gravity.
 fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
     buf.births.clear();
     buf.deaths.clear();
@@ -577,20 +576,10 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         (Near::Use, _) => {
             pairs_of::<false>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
         }
-        (Near::Off, Some(list)) => {
-            pairs_of::<false>(sh, list.iter().copied(), (0.0, &mut kept), &mut acc)
-        }
-        (Near::Build(gap), Some(list)) => {
-            kept.clear();
-            pairs_of::<true>(sh, list.iter().copied(), (gap, &mut kept), &mut acc)
-        }
-        (mode, None) => {
+        (_, Some(list)) => walk(sh, list.iter().copied(), near, &mut kept, &mut acc),
+        (_, None) => {
             let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
-            kept.clear();
-            match mode {
-                Near::Build(gap) => pairs_of::<true>(sh, all, (gap, &mut kept), &mut acc),
-                _ => pairs_of::<false>(sh, all, (0.0, &mut kept), &mut acc),
-            }
+            walk(sh, all, near, &mut kept, &mut acc)
         }
     }
     acc.buf.near = kept;
@@ -625,6 +614,24 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
     }
     buf.contacts = contacts;
     buf.ratio = ratio;
+}
+
+/// The whole list `entries`, building the near list `kept` anew if `near`
+/// says so.
+#[inline(always)]
+fn walk(
+    sh: &Shared,
+    entries: impl Iterator<Item = u32>,
+    near: Near,
+    kept: &mut Vec<u32>,
+    acc: &mut Acc,
+) {
+    if let Near::Build(gap) = near {
+        kept.clear();
+        pairs_of::<true>(sh, entries, (gap, kept), acc)
+    } else {
+        pairs_of::<false>(sh, entries, (0.0, kept), acc)
+    }
 }
 
 /// The pairs of `entries` (key order): touching ones are evaluated in
