@@ -154,6 +154,13 @@ impl ForcePass {
         self.tested
     }
 
+    /// Positions (m) at the last build of the near lists (empty: none
+    /// built), for the drift to measure the displacements from
+    /// ([`crate::integrate::kick_drift`]).
+    pub fn near_positions(&self) -> &[DVec3] {
+        &self.near_from
+    }
+
     /// Splits the particles into `ranges` ranges (`balance`: one range per
     /// thread, re-balanced from the measured times) and lists each range's
     /// pairs; groups the store's slots by owning range.
@@ -268,7 +275,11 @@ impl ForcePass {
     /// near list holds every pair that can touch, in list order, and the
     /// sweep over it evaluates the same contacts in the same order as a
     /// sweep over the whole list (same bits), with fewer distance tests.
-    fn near_mode(&mut self, x: &[DVec3], near_skin: f64) -> Near {
+    ///
+    /// `moved2` is the largest squared displacement (m^2) from
+    /// [`ForcePass::near_positions`] if the drift measured it; else the
+    /// positions are scanned here.
+    fn near_mode(&mut self, x: &[DVec3], near_skin: f64, moved2: Option<f64>) -> Near {
         if near_skin.is_nan() || near_skin <= 0.0 {
             return Near::Off;
         }
@@ -276,9 +287,12 @@ impl ForcePass {
         let limit = (0.49 * near_skin) * (0.49 * near_skin);
         let valid = self.near_valid
             && self.near_from.len() == x.len()
-            && x.iter()
-                .zip(&self.near_from)
-                .all(|(a, b)| (*a - *b).length_squared() < limit);
+            && match moved2 {
+                Some(m) => m < limit,
+                None => {
+                    (x.iter().zip(&self.near_from)).all(|(a, b)| (*a - *b).length_squared() < limit)
+                }
+            };
         if valid {
             return Near::Use;
         }
@@ -386,6 +400,22 @@ enum Near {
     Use,
 }
 
+/// How one force pass runs: none of it changes a bit of the result.
+#[derive(Clone, Copy, Debug)]
+pub struct PassOptions<'t> {
+    /// The threads to split it over (`None`: the calling thread).
+    pub team: Option<&'t Team>,
+    /// Evaluate pairs with the packed kernel where the law allows it.
+    pub batched: bool,
+    /// Particles from which the pass is cut into several ranges per thread.
+    pub share_min: usize,
+    /// Near skin as a fraction of the Verlet skin (0: no near lists).
+    pub near_fraction: f64,
+    /// Largest squared displacement (m^2) since the near lists were built,
+    /// if the drift measured it ([`ForcePass::near_positions`]).
+    pub near_moved2: Option<f64>,
+}
+
 /// Evaluates all contact forces, and the total force (N) and torque (N m)
 /// on each wall into `wall_load` (indexed like `WallSet::walls`); returns
 /// (contacts, largest overlap ratio).
@@ -395,13 +425,19 @@ pub fn compute(
     law: ContactLaw,
     (tp, tw): (&PairTable, &PairTable),
     (dt, gravity): (f64, DVec3),
-    batched: bool,
-    (team, share_min, near_fraction): (Option<&Team>, usize, f64),
+    opt: PassOptions,
     p: &mut Particles,
     nl: &mut NeighborList,
     walls: &WallSet,
     wall_load: (&mut [DVec3], &mut [DVec3]),
 ) -> (usize, f64) {
+    let PassOptions {
+        team,
+        batched,
+        share_min,
+        near_fraction,
+        near_moved2,
+    } = opt;
     let threads = team.map_or(1, Team::threads);
     // large cases: more ranges than threads, handed out to whichever thread
     // is free (one slowed by the machine takes fewer); small ones: one range
@@ -418,7 +454,7 @@ pub fn compute(
     } else {
         0.0
     };
-    let near = pass.near_mode(&p.x, near_skin);
+    let near = pass.near_mode(&p.x, near_skin, near_moved2);
     pass.tested = match near {
         Near::Use => pass.bufs.iter().map(|b| b.near.len()).sum(),
         _ if ranges == 1 => nl.pairs.len(),
@@ -874,24 +910,34 @@ mod tests {
         let mut p = ForcePass::default();
         let mut x = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0)];
         let skin = 1e-3;
-        assert_eq!(p.near_mode(&x, 0.0), Near::Off);
-        assert_eq!(p.near_mode(&x, f64::NAN), Near::Off);
-        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
-        assert_eq!(p.near_mode(&x, skin), Near::Use);
+        assert_eq!(p.near_mode(&x, 0.0, None), Near::Off);
+        assert_eq!(p.near_mode(&x, f64::NAN, None), Near::Off);
+        assert_eq!(p.near_mode(&x, skin, None), Near::Build(skin));
+        assert_eq!(p.near_mode(&x, skin, None), Near::Use);
+        assert_eq!(p.near_positions(), &x[..]);
         // either particle, just under 0.49 of the skin: kept; at it: built
         for k in [0, 1] {
             x[k].y += 0.4899 * skin;
-            assert_eq!(p.near_mode(&x, skin), Near::Use, "particle {k}");
+            assert_eq!(p.near_mode(&x, skin, None), Near::Use, "particle {k}");
             x[k].y += 0.001 * skin;
-            assert_eq!(p.near_mode(&x, skin), Near::Build(skin), "particle {k}");
+            assert_eq!(
+                p.near_mode(&x, skin, None),
+                Near::Build(skin),
+                "particle {k}"
+            );
             // measured from the new build
-            assert_eq!(p.near_mode(&x, skin), Near::Use, "particle {k}");
+            assert_eq!(p.near_mode(&x, skin, None), Near::Use, "particle {k}");
         }
-        // a new partition (list build) or particle count: built
+        // the drift's measure, when given, decides instead of a scan
+        let at = (0.49 * skin) * (0.49 * skin);
+        assert_eq!(p.near_mode(&x, skin, Some(at * 0.999)), Near::Use);
+        assert_eq!(p.near_mode(&x, skin, Some(at)), Near::Build(skin));
+        // a new partition (list build) or particle count: built, whatever
+        // the measure says
         p.near_valid = false;
-        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
+        assert_eq!(p.near_mode(&x, skin, Some(0.0)), Near::Build(skin));
         x.push(DVec3::ONE);
-        assert_eq!(p.near_mode(&x, skin), Near::Build(skin));
+        assert_eq!(p.near_mode(&x, skin, Some(0.0)), Near::Build(skin));
     }
 
     #[test]

@@ -9,8 +9,9 @@
 //! particle's update is independent, so the split cannot change a bit.
 //!
 //! The drift also measures how far the particles moved since the last
-//! neighbour-list build (the Verlet rebuild test), while it has the
-//! positions in hand: the test is then no separate pass over the state.
+//! neighbour-list build (the Verlet rebuild test) and since the last build
+//! of the force pass's near lists, while it has the positions in hand: the
+//! tests are then no separate passes over the state.
 
 use crate::state::Particles;
 use crate::team::Team;
@@ -34,8 +35,12 @@ struct Part<'a> {
     inertia: &'a [f64],
     /// Positions at the last list build (empty: not measured).
     since: &'a [DVec3],
-    /// Largest squared displacement from `since` after the drift (m^2).
-    moved2: f64,
+    /// Positions at the last near-list build (empty: not measured; only
+    /// measured with `since`).
+    near: &'a [DVec3],
+    /// Largest squared displacements from `since` and `near` after the
+    /// drift (m^2).
+    moved2: [f64; 2],
 }
 
 impl<'a> Part<'a> {
@@ -48,11 +53,8 @@ impl<'a> Part<'a> {
         let (t0, t1) = self.t.split_at(k);
         let (m0, m1) = self.mass.split_at(k);
         let (i0, i1) = self.inertia.split_at(k);
-        let (s0, s1) = if self.since.is_empty() {
-            (self.since, self.since)
-        } else {
-            self.since.split_at(k)
-        };
+        let split = |a: &'a [DVec3]| if a.is_empty() { (a, a) } else { a.split_at(k) };
+        let ((s0, s1), (n0, n1)) = (split(self.since), split(self.near));
         let head = Part {
             x: x0,
             v: v0,
@@ -62,7 +64,8 @@ impl<'a> Part<'a> {
             mass: m0,
             inertia: i0,
             since: s0,
-            moved2: 0.0,
+            near: n0,
+            moved2: [0.0; 2],
         };
         let tail = Part {
             x: x1,
@@ -73,42 +76,36 @@ impl<'a> Part<'a> {
             mass: m1,
             inertia: i1,
             since: s1,
-            moved2: 0.0,
+            near: n1,
+            moved2: [0.0; 2],
         };
         (head, tail)
     }
 
     /// `v += f/m h`, `w += t/I h`, then `x += v dt` if `dt` is given
-    /// (and the largest squared displacement from `since` into `moved2`).
+    /// (and the largest squared displacements from `since` and `near`
+    /// into `moved2`).
     #[inline]
     fn pass(&mut self, h: f64, dt: Option<f64>) {
-        let it = self
-            .v
-            .iter_mut()
-            .zip(self.w.iter_mut())
-            .zip(self.f.iter().zip(self.t.iter()))
-            .zip(self.mass.iter().zip(self.inertia.iter()));
+        let (since, near) = (self.since, self.near);
         match dt {
-            Some(dt) if !self.since.is_empty() => {
-                let mut moved2 = 0.0f64;
-                for (((((v, w), (f, t)), (m, i)), x), x0) in
-                    it.zip(self.x.iter_mut()).zip(self.since)
-                {
-                    *v += *f * (h / m);
-                    *w += *t * (h / i);
-                    *x += *v * dt;
-                    moved2 = moved2.max((*x - *x0).length_squared());
-                }
-                self.moved2 = moved2;
+            Some(dt) if !since.is_empty() && !near.is_empty() => {
+                self.drift::<true, true>(h, dt, since.iter(), near.iter())
+            }
+            Some(dt) if !since.is_empty() => {
+                self.drift::<true, false>(h, dt, since.iter(), std::iter::repeat(&DVec3::ZERO))
             }
             Some(dt) => {
-                for ((((v, w), (f, t)), (m, i)), x) in it.zip(self.x.iter_mut()) {
-                    *v += *f * (h / m);
-                    *w += *t * (h / i);
-                    *x += *v * dt;
-                }
+                let none = || std::iter::repeat(&DVec3::ZERO);
+                self.drift::<false, false>(h, dt, none(), none())
             }
             None => {
+                let it = self
+                    .v
+                    .iter_mut()
+                    .zip(self.w.iter_mut())
+                    .zip(self.f.iter().zip(self.t.iter()))
+                    .zip(self.mass.iter().zip(self.inertia.iter()));
                 for (((v, w), (f, t)), (m, i)) in it {
                     *v += *f * (h / m);
                     *w += *t * (h / i);
@@ -116,11 +113,56 @@ impl<'a> Part<'a> {
             }
         }
     }
+
+    /// The kick and drift, measuring the displacements from `since` (with
+    /// `S`) and `near` (with `N`).
+    #[inline(always)]
+    fn drift<'s, const S: bool, const N: bool>(
+        &mut self,
+        h: f64,
+        dt: f64,
+        since: impl Iterator<Item = &'s DVec3>,
+        near: impl Iterator<Item = &'s DVec3>,
+    ) {
+        let it = self
+            .v
+            .iter_mut()
+            .zip(self.w.iter_mut())
+            .zip(self.f.iter().zip(self.t.iter()))
+            .zip(self.mass.iter().zip(self.inertia.iter()))
+            .zip(self.x.iter_mut())
+            .zip(since.zip(near));
+        // `if d > m` is one max instruction, where `f64::max` (which must
+        // handle a NaN `m`) puts a compare and a blend on the loop-carried
+        // chain; the same value either way (`m` starts at 0, a NaN `d` is
+        // skipped by both)
+        let (mut m0, mut m1) = (0.0f64, 0.0f64);
+        for (((((v, w), (f, t)), (m, i)), x), (x0, x1)) in it {
+            *v += *f * (h / m);
+            *w += *t * (h / i);
+            *x += *v * dt;
+            if S {
+                let d = (*x - *x0).length_squared();
+                m0 = if d > m0 { d } else { m0 };
+            }
+            if N {
+                let d = (*x - *x1).length_squared();
+                m1 = if d > m1 { d } else { m1 };
+            }
+        }
+        self.moved2 = [m0, m1];
+    }
 }
 
-/// Runs the pass; returns the largest squared displacement from `since`
-/// (0 when `since` is empty).
-fn run(p: &mut Particles, h: f64, dt: Option<f64>, since: &[DVec3], team: Option<&Team>) -> f64 {
+/// Runs the pass; returns the largest squared displacements from `since`
+/// and `near` (0 when not measured).
+fn run(
+    p: &mut Particles,
+    h: f64,
+    dt: Option<f64>,
+    (since, near): (&[DVec3], &[DVec3]),
+    team: Option<&Team>,
+) -> [f64; 2] {
     let Particles {
         x,
         v,
@@ -140,7 +182,8 @@ fn run(p: &mut Particles, h: f64, dt: Option<f64>, since: &[DVec3], team: Option
         mass,
         inertia,
         since,
-        moved2: 0.0,
+        near,
+        moved2: [0.0; 2],
     };
     let Some(team) = team.filter(|_| whole.v.len() >= PARALLEL_MIN) else {
         let mut whole = whole;
@@ -157,23 +200,41 @@ fn run(p: &mut Particles, h: f64, dt: Option<f64>, since: &[DVec3], team: Option
         rest = tail;
     }
     team.each(&mut parts, |part| part.pass(h, dt));
-    // a maximum: the same whichever part found it
-    parts.iter().map(|part| part.moved2).fold(0.0, f64::max)
+    // maxima: the same whichever part found them
+    let max = |j: usize| parts.iter().map(|part| part.moved2[j]).fold(0.0, f64::max);
+    [max(0), max(1)]
 }
 
 /// `v += f/m h`, `w += t/I h`.
 pub fn kick(p: &mut Particles, h: f64, team: Option<&Team>) {
-    run(p, h, None, &[], team);
+    run(p, h, None, (&[], &[]), team);
 }
 
 /// The first half of a step: `kick(h)` then `x += v dt`, in one pass.
 /// Returns the largest squared displacement (m^2) of a particle from its
-/// position in `since` (the positions at the last list build). Unless
-/// `since` holds one position per particle (nothing built yet, particles
-/// added since), nothing is measured and it returns 0.
-pub fn kick_drift(p: &mut Particles, h: f64, dt: f64, since: &[DVec3], team: Option<&Team>) -> f64 {
-    let since = if since.len() == p.len() { since } else { &[] };
-    run(p, h, Some(dt), since, team)
+/// position in `since` (the positions at the last list build), and, if
+/// measured, from its position in `near` (the positions at the last build
+/// of the force pass's near lists). Unless `since` holds one position per
+/// particle (nothing built yet, particles added since), nothing is
+/// measured and it returns `(0, None)`; the second is measured only if
+/// `near` holds one position per particle too.
+pub fn kick_drift(
+    p: &mut Particles,
+    h: f64,
+    dt: f64,
+    since: &[DVec3],
+    near: &[DVec3],
+    team: Option<&Team>,
+) -> (f64, Option<f64>) {
+    let n = p.len();
+    let since = if since.len() == n { since } else { &[] };
+    let near = if near.len() == n && !since.is_empty() {
+        near
+    } else {
+        &[]
+    };
+    let [m0, m1] = run(p, h, Some(dt), (since, near), team);
+    (m0, (!near.is_empty()).then_some(m1))
 }
 
 #[cfg(test)]
@@ -201,9 +262,16 @@ mod tests {
             let team = Team::new(threads);
             let (mut serial, mut split) = (bed(n), bed(n));
             let since = bed(n).x;
-            let m_serial = kick_drift(&mut serial, 5e-6, 1e-5, &since, None);
-            let m_split = kick_drift(&mut split, 5e-6, 1e-5, &since, Some(&team));
-            assert_eq!(m_serial.to_bits(), m_split.to_bits(), "{threads} threads");
+            let near: Vec<DVec3> = since.iter().map(|x| *x * 0.999).collect();
+            let m_serial = kick_drift(&mut serial, 5e-6, 1e-5, &since, &near, None);
+            let m_split = kick_drift(&mut split, 5e-6, 1e-5, &since, &near, Some(&team));
+            assert_eq!(
+                m_serial.0.to_bits(),
+                m_split.0.to_bits(),
+                "{threads} threads"
+            );
+            let bits = |m: (f64, Option<f64>)| m.1.map(f64::to_bits);
+            assert_eq!(bits(m_serial), bits(m_split), "{threads} threads");
             kick(&mut serial, 5e-6, None);
             kick(&mut split, 5e-6, Some(&team));
             assert_eq!(serial, split, "{threads} threads");
@@ -224,15 +292,34 @@ mod tests {
             }
             p.v[far] = DVec3::new(0.0, 0.0, -40.0);
             let mut q = p.clone();
-            let m = kick_drift(&mut p, 0.0, 1e-3, &since, Some(&team));
-            let expect = (0..n)
-                .map(|k| (since[k] + q.v[k] * 1e-3 - since[k]).length_squared())
-                .fold(0.0, f64::max);
+            // the near positions a little off the build's, for one particle
+            let mut near = since.clone();
+            let odd = (far + n / 3) % n;
+            near[odd] += DVec3::new(0.0, 0.5, 0.0);
+            let (m, m_near) = kick_drift(&mut p, 0.0, 1e-3, &since, &near, Some(&team));
+            let moved = |from: &[DVec3]| {
+                (0..n)
+                    .map(|k| (since[k] + q.v[k] * 1e-3 - from[k]).length_squared())
+                    .fold(0.0, f64::max)
+            };
+            let (expect, expect_near) = (moved(&since), moved(&near));
             assert!((m - expect).abs() <= 1e-12 * expect, "{m} vs {expect}");
             assert!((m - 0.04f64.powi(2)).abs() < 1e-6, "{m}");
+            let m_near = m_near.expect("near measured");
+            assert!((m_near - expect_near).abs() <= 1e-12 * expect_near);
+            assert!(
+                m_near > 0.2,
+                "{m_near}: the shifted particle's 0.5 m counts"
+            );
             // without one position per particle: not measured
-            assert_eq!(kick_drift(&mut q, 0.0, 1e-3, &[], None), 0.0);
-            assert_eq!(kick_drift(&mut q, 0.0, 1e-3, &since[1..], None), 0.0);
+            assert_eq!(kick_drift(&mut q, 0.0, 1e-3, &[], &near, None), (0.0, None));
+            let short = kick_drift(&mut q, 0.0, 1e-3, &since[1..], &near, None);
+            assert_eq!(short, (0.0, None));
+            assert!(
+                kick_drift(&mut q, 0.0, 1e-3, &since, &near[1..], None)
+                    .1
+                    .is_none()
+            );
         }
     }
 }

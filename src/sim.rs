@@ -94,6 +94,9 @@ pub struct Simulation {
     pub near_fraction: f64,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
+    /// Largest squared displacement (m^2) from the near lists' positions,
+    /// measured by the last drift, for the next force pass.
+    near_moved2: Option<f64>,
     /// Worker threads of the step's parallel regions, made when a region
     /// is first big enough to split, as many as the current rayon pool has.
     team: TeamSlot,
@@ -164,6 +167,7 @@ impl Simulation {
             share_min: forces::SHARE_MIN,
             near_fraction: forces::NEAR_FRACTION,
             pass: ForcePass::default(),
+            near_moved2: None,
             team: TeamSlot::default(),
         }
     }
@@ -181,13 +185,15 @@ impl Simulation {
     pub fn step(&mut self) {
         let dt = self.params.dt;
         let split = self.particles.len() >= integrate::PARALLEL_MIN;
-        let moved2 = integrate::kick_drift(
+        let (moved2, near_moved2) = integrate::kick_drift(
             &mut self.particles,
             0.5 * dt,
             dt,
             self.nl.build_positions(),
+            self.pass.near_positions(),
             team_of(&mut self.team, split),
         );
+        self.near_moved2 = near_moved2;
         self.step += 1;
         self.walls.update(self.time());
         let ri = self.params.reorder_interval;
@@ -242,8 +248,15 @@ impl Simulation {
             self.law,
             (&tp, &tw),
             (self.params.dt, self.params.gravity),
-            self.batch_pairs,
-            (team, self.share_min, self.near_fraction),
+            forces::PassOptions {
+                team,
+                batched: self.batch_pairs,
+                share_min: self.share_min,
+                near_fraction: self.near_fraction,
+                // measured by this step's drift, if any (taken: a later
+                // call without a drift scans)
+                near_moved2: self.near_moved2.take(),
+            },
             &mut self.particles,
             &mut self.nl,
             &self.walls,
