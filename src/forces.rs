@@ -27,7 +27,8 @@
 //! **Near lists.** Between their builds a sweep walks only the entries of
 //! its list that were closer than a near skin (a fraction of the Verlet
 //! skin) or held a history when it last walked the whole list, until a
-//! particle has moved half the near skin ([`ForcePass`]'s `near_mode`):
+//! particle has moved half the near skin ([`ForcePass`]'s `near_mode`;
+//! the drift measures the displacements, [`PassOptions::near_moved2`]):
 //! the pairs that can touch, in list order, so the same bits with fewer
 //! distance tests.
 
