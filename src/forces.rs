@@ -279,7 +279,9 @@ impl ForcePass {
     ///
     /// `moved2` is the largest squared displacement (m^2) from
     /// [`ForcePass::near_positions`] if the drift measured it; else the
-    /// positions are scanned here.
+    /// positions are scanned here. (The two differ only for a NaN
+    /// position, which the scan counts as moved and the drift's maximum
+    /// skips; a run stops on it at its next blow-up check either way.)
     fn near_mode(&mut self, x: &[DVec3], near_skin: f64, moved2: Option<f64>) -> Near {
         if near_skin.is_nan() || near_skin <= 0.0 {
             return Near::Off;
@@ -401,7 +403,8 @@ enum Near {
     Use,
 }
 
-/// How one force pass runs: none of it changes a bit of the result.
+/// How one force pass runs. No choice here changes a bit of the result;
+/// `near_moved2` must be what the drift measured (or `None`).
 #[derive(Clone, Copy, Debug)]
 pub struct PassOptions<'t> {
     /// The threads to split it over (`None`: the calling thread).
