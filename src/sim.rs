@@ -94,9 +94,6 @@ pub struct Simulation {
     pub near_fraction: f64,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
-    /// Largest squared displacement (m^2) from the near lists' positions,
-    /// measured by the last drift, for the next force pass.
-    near_moved2: Option<f64>,
     /// Worker threads of the step's parallel regions, made when a region
     /// is first big enough to split, as many as the current rayon pool has.
     team: TeamSlot,
@@ -167,7 +164,6 @@ impl Simulation {
             share_min: forces::SHARE_MIN,
             near_fraction: forces::NEAR_FRACTION,
             pass: ForcePass::default(),
-            near_moved2: None,
             team: TeamSlot::default(),
         }
     }
@@ -193,7 +189,6 @@ impl Simulation {
             self.pass.near_positions(),
             team_of(&mut self.team, split),
         );
-        self.near_moved2 = near_moved2;
         self.step += 1;
         self.walls.update(self.time());
         let ri = self.params.reorder_interval;
@@ -206,7 +201,7 @@ impl Simulation {
         {
             self.nl.build(&self.particles, &self.walls);
         }
-        self.compute_forces();
+        self.force_pass(near_moved2);
         integrate::kick(
             &mut self.particles,
             0.5 * dt,
@@ -239,6 +234,13 @@ impl Simulation {
     /// See [`crate::forces`]: every particle adds the same numbers in the
     /// same order on any thread count, so the result has the same bits.
     pub fn compute_forces(&mut self) {
+        self.force_pass(None);
+    }
+
+    /// [`Self::compute_forces`], given the largest squared displacement
+    /// (m^2) from the near lists' positions if this step's drift measured
+    /// it (`None`: the force pass scans the positions).
+    fn force_pass(&mut self, near_moved2: Option<f64>) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
         let split = self.nl.pairs.len() >= self.parallel_min_pairs;
@@ -253,9 +255,7 @@ impl Simulation {
                 batched: self.batch_pairs,
                 share_min: self.share_min,
                 near_fraction: self.near_fraction,
-                // measured by this step's drift, if any (taken: a later
-                // call without a drift scans)
-                near_moved2: self.near_moved2.take(),
+                near_moved2,
             },
             &mut self.particles,
             &mut self.nl,
