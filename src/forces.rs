@@ -86,6 +86,9 @@ pub struct ForcePass {
     /// Listed pairs whose distance the last pass tested (entries walked,
     /// a cross-range pair counting twice).
     tested: usize,
+    /// Kicked velocities (m/s) and angular velocities (rad/s), swapped with
+    /// the particles' after a pass that kicks ([`PassOptions::kick`]).
+    kicked: (Vec<DVec3>, Vec<DVec3>),
 }
 
 #[derive(Clone, Debug, Default)]
@@ -136,7 +139,8 @@ impl ForcePass {
             .iter()
             .map(|l| l.capacity() * size_of::<u32>())
             .sum::<usize>()
-            + self.near_from.capacity() * size_of::<DVec3>()
+            + (self.near_from.capacity() + self.kicked.0.capacity() + self.kicked.1.capacity())
+                * size_of::<DVec3>()
             + self.bounds.capacity() * size_of::<usize>()
             + self
                 .bufs
@@ -359,6 +363,8 @@ struct Shared<'a> {
     walls: &'a WallSet,
     dt: f64,
     gravity: DVec3,
+    /// The closing kick's `h` (s), if the pass kicks.
+    kick: Option<f64>,
     batched: bool,
     x: &'a [DVec3],
     v: &'a [DVec3],
@@ -380,6 +386,9 @@ struct Range<'a> {
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
     cands: &'a mut [WallCandidate],
+    /// Kicked velocities and angular velocities of the range's particles
+    /// (empty unless the pass kicks).
+    kicked: (&'a mut [DVec3], &'a mut [DVec3]),
 }
 
 /// Touching pairs waiting for their batch, in list order.
@@ -418,6 +427,13 @@ pub struct PassOptions<'t> {
     /// Largest squared displacement (m^2) since the near lists were built,
     /// if the drift measured it ([`ForcePass::near_positions`]).
     pub near_moved2: Option<f64>,
+    /// Ends the pass with the step's closing kick `v += f/m h`,
+    /// `w += t/I h` for this `h` (s): each range kicks its particles once
+    /// their forces are complete, into scratch arrays that replace the
+    /// particles' after the pass (other ranges read the old velocities
+    /// until then). The same operations as [`crate::integrate::kick`], so
+    /// the same bits, without a pass and a dispatch of its own.
+    pub kick: Option<f64>,
 }
 
 /// Evaluates all contact forces, and the total force (N) and torque (N m)
@@ -441,6 +457,7 @@ pub fn compute(
         share_min,
         near_fraction,
         near_moved2,
+        kick,
     } = opt;
     let threads = team.map_or(1, Team::threads);
     // large cases: more ranges than threads, handed out to whichever thread
@@ -464,6 +481,15 @@ pub fn compute(
         _ if ranges == 1 => nl.pairs.len(),
         _ => pass.lists.iter().map(Vec::len).sum(),
     };
+    let n = p.len();
+    let (kv, kw) = &mut pass.kicked;
+    let kicked = if kick.is_some() {
+        kv.resize(n, DVec3::ZERO);
+        kw.resize(n, DVec3::ZERO);
+        (&mut kv[..], &mut kw[..])
+    } else {
+        (&mut [][..], &mut [][..])
+    };
     let Particles {
         id,
         x,
@@ -485,6 +511,7 @@ pub fn compute(
             walls,
             dt,
             gravity,
+            kick,
             batched: batched && batch::supports(law),
             x,
             v,
@@ -502,20 +529,25 @@ pub fn compute(
         let mut ranges = Vec::with_capacity(nranges);
         let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
         let mut cands = &mut nl.walls[..];
+        let (mut kv, mut kw) = kicked;
         for k in 0..nranges {
             let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
             let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
+            let nk = if kick.is_some() { hi - lo } else { 0 };
             let (f0, f1) = std::mem::take(&mut f).split_at_mut(hi - lo);
             let (t0, t1) = std::mem::take(&mut t).split_at_mut(hi - lo);
             let (c0, c1) = std::mem::take(&mut coord).split_at_mut(hi - lo);
             let (w0, w1) = std::mem::take(&mut cands).split_at_mut(nw);
-            (f, t, coord, cands) = (f1, t1, c1, w1);
+            let (kv0, kv1) = std::mem::take(&mut kv).split_at_mut(nk);
+            let (kw0, kw1) = std::mem::take(&mut kw).split_at_mut(nk);
+            (f, t, coord, cands, kv, kw) = (f1, t1, c1, w1, kv1, kw1);
             ranges.push(Range {
                 lo,
                 f: f0,
                 t: t0,
                 coord: c0,
                 cands: w0,
+                kicked: (kv0, kw0),
             });
         }
         match team {
@@ -581,12 +613,16 @@ pub fn compute(
             nl.slot[k as usize] = s;
         }
     }
+    if kick.is_some() {
+        std::mem::swap(v, &mut pass.kicked.0);
+        std::mem::swap(w, &mut pass.kicked.1);
+    }
     (contacts, ratio)
 }
 
 /// One range's part: its pairs in key order (`list`, or all pairs when
 /// `None`; its near list when `near` says so), then its particles' walls
-/// and gravity.
+/// and gravity, then (if the pass kicks) their closing kick.
 fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
     buf.births.clear();
     buf.deaths.clear();
@@ -601,6 +637,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         t,
         coord,
         cands,
+        kicked: (kv, kw),
     } = rg;
     let mut acc = Acc {
         lo,
@@ -634,23 +671,62 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         mut ratio,
         ..
     } = acc;
-    let mut cands = cands.iter_mut().peekable();
-    for (off, ((fk, tk), ck)) in f
-        .iter_mut()
-        .zip(t.iter_mut())
-        .zip(coord.iter_mut())
-        .enumerate()
-    {
-        let k = lo + off;
-        while let Some(c) = cands.next_if(|c| c.particle as usize == k) {
-            let body = (sh.x[k], sh.v[k], sh.w[k], sh.r[k], sh.m[k], sh.inertia[k]);
-            if let Some(r) = wall_contact(sh.law, sh.tw, sh.walls, body, c, fk, tk, sh.dt, buf) {
-                *ck += 1;
-                contacts += 1;
-                ratio = ratio.max(r);
+    // wall contacts in candidate order (by particle, then surface): the
+    // touching ones in batches, each added to its particle in that order,
+    // then gravity
+    let mut wq = WallBatch {
+        g: [Geometry::default(); LANES],
+        at: [(0, 0); LANES],
+        h: [History::default(); LANES],
+        load: [WallLoad::default(); LANES],
+    };
+    let mut nq = 0;
+    let mut sums = WallSums {
+        f: &mut *f,
+        t: &mut *t,
+        coord: &mut *coord,
+        lo,
+        buf: &mut *buf,
+    };
+    for ci in 0..cands.len() {
+        let c = &mut cands[ci];
+        let k = c.particle as usize;
+        let body = (sh.x[k], sh.v[k], sh.w[k], sh.r[k], sh.m[k], sh.inertia[k]);
+        let Some((g, load)) = wall_touch(sh.walls, body, c) else {
+            continue;
+        };
+        contacts += 1;
+        ratio = ratio.max(g.overlap / g.radius_i);
+        (wq.g[nq], wq.at[nq], wq.h[nq], wq.load[nq]) = (g, (k, ci), c.hist, load);
+        nq += 1;
+        if nq == LANES {
+            let out = batch::evaluate_walls(sh.law, sh.tw, &wq.g, &mut wq.h, sh.dt);
+            for (l, o) in out.iter().enumerate() {
+                sums.add(&wq, l, o, cands);
             }
+            nq = 0;
+        } else if !sh.batched {
+            wall_one(sh, &mut wq, 0, &mut sums, cands);
+            nq = 0;
         }
-        *fk += sh.gravity * sh.m[k];
+    }
+    for l in 0..nq {
+        wall_one(sh, &mut wq, l, &mut sums, cands);
+    }
+    let n = f.len();
+    for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
+        *fk += sh.gravity * *m;
+    }
+    if let Some(h) = sh.kick {
+        // the particles' forces are complete: the closing kick, in the
+        // operations of `integrate::kick`
+        let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
+        let body = (sh.v[lo..lo + n].iter().zip(&sh.w[lo..lo + n]))
+            .zip(sh.m[lo..lo + n].iter().zip(&sh.inertia[lo..lo + n]));
+        for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
+            *kv = *v + *f * (h / m);
+            *kw = *w + *t * (h / i);
+        }
     }
     buf.contacts = contacts;
     buf.ratio = ratio;
@@ -695,11 +771,22 @@ fn pairs_of<const BUILD: bool>(
     let mut np = 0;
     for e in entries {
         let k = (e & INDEX) as usize;
-        let [a, b] = sh.pairs[k];
+        debug_assert!(k < sh.pairs.len() && k < sh.slot.len());
+        // SAFETY: entries index the pair list (`ForcePass::partition`)
+        let ([a, b], s) = unsafe { (*sh.pairs.get_unchecked(k), *sh.slot.get_unchecked(k)) };
         let (a, b) = (a as usize, b as usize);
-        let s = sh.slot[k];
-        let d = sh.x[b] - sh.x[a];
-        let reach = sh.r[a] + sh.r[b];
+        debug_assert!(a < sh.x.len() && b < sh.x.len() && sh.r.len() == sh.x.len());
+        // SAFETY: the list holds storage indices of particles (`NeighborList::build`)
+        let (xa, xb, ra, rb) = unsafe {
+            (
+                *sh.x.get_unchecked(a),
+                *sh.x.get_unchecked(b),
+                *sh.r.get_unchecked(a),
+                *sh.r.get_unchecked(b),
+            )
+        };
+        let d = xb - xa;
+        let reach = ra + rb;
         let dist2 = d.length_squared();
         let touching = dist2 < reach * reach;
         if BUILD && (dist2 < (reach + gap) * (reach + gap) || s != NO_SLOT) {
@@ -798,7 +885,9 @@ fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
     acc.finish(sh, q, l, h, &o, ratio);
 }
 
-#[inline(always)]
+// not inlined: the distance tests' loop keeps its values in registers
+// (4 % fewer instructions per ledge step, cachegrind)
+#[inline(never)]
 fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
     let mut h = [History::default(); LANES];
     let mut pc = [PairConst::default(); LANES];
@@ -842,22 +931,72 @@ fn pair_geometry(
     (g, overlap / r[a].min(r[b]))
 }
 
-/// Evaluates one wall candidate of a particle, adding its force and torque
-/// to `fsum`, `tsum` and the wall's load to `buf`; returns overlap / radius
-/// when in contact.
+/// Touching wall contacts waiting for their batch, in candidate order.
+struct WallBatch {
+    g: [Geometry; LANES],
+    /// Storage index of the particle and index of the candidate in the range.
+    at: [(usize, usize); LANES],
+    h: [History; LANES],
+    load: [WallLoad; LANES],
+}
+
+/// What a wall contact's load on its wall needs besides the law's output.
+#[derive(Clone, Copy, Debug, Default)]
+struct WallLoad {
+    wall: u32,
+    /// Contact point relative to the wall's torque reference point (m).
+    lever: DVec3,
+}
+
+/// Where a range's wall contacts add up.
+struct WallSums<'a> {
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    coord: &'a mut [u32],
+    lo: usize,
+    buf: &'a mut RangeBuf,
+}
+
+impl WallSums<'_> {
+    /// Adds lane `l`'s output to its particle, keeps its history in the
+    /// candidate and lists the load on the wall.
+    #[inline(always)]
+    fn add(&mut self, q: &WallBatch, l: usize, o: &ContactOut, cands: &mut [WallCandidate]) {
+        let ((k, ci), g) = (q.at[l], &q.g[l]);
+        let i = k - self.lo;
+        self.f[i] += o.force_i;
+        self.t[i] += o.torque_i;
+        self.coord[i] += 1;
+        cands[ci].hist = q.h[l];
+        // torque on the wall about its reference point: the contact force at p
+        // plus the pseudo-torques (rolling, twisting) the law puts on body j
+        let f_t = o.force_i - o.force_i.dot(g.n) * g.n;
+        let torque = q.load[l].lever.cross(-o.force_i) + o.torque_j + g.r_j.cross(f_t);
+        self.buf.loads.push((q.load[l].wall, -o.force_i, torque));
+    }
+}
+
+/// Lane `l` through the scalar law.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn wall_contact(
-    law: ContactLaw,
-    tw: &PairTable,
+fn wall_one(
+    sh: &Shared,
+    q: &mut WallBatch,
+    l: usize,
+    sums: &mut WallSums,
+    cands: &mut [WallCandidate],
+) {
+    let o = contact::evaluate_with::<false>(sh.law, sh.tw, &q.g[l], &mut q.h[l], sh.dt);
+    sums.add(q, l, &o, cands);
+}
+
+/// The geometry of a particle's wall candidate and what its load needs, if
+/// it touches; else forgets the candidate's history.
+#[inline(always)]
+fn wall_touch(
     walls: &WallSet,
     (x, v, w, radius, mass, inertia): (DVec3, DVec3, DVec3, f64, f64, f64),
     c: &mut WallCandidate,
-    fsum: &mut DVec3,
-    tsum: &mut DVec3,
-    dt: f64,
-    buf: &mut RangeBuf,
-) -> Option<f64> {
+) -> Option<(Geometry, WallLoad)> {
     let surf = &walls.surfaces[c.surface as usize];
     let hit = if surf.active {
         surf.shape.hit(x, radius, 0.0)
@@ -874,18 +1013,14 @@ fn wall_contact(
     let omega = walls.omega[surf.wall as usize];
     let r_j = hit.p - wall.lever_origin(hit.p);
     let g = Geometry::wall(hit.n, hit.overlap, radius, mass, inertia, v, w, r_j, omega);
-    let o = contact::evaluate_with::<false>(law, tw, &g, &mut c.hist, dt);
-    *fsum += o.force_i;
-    *tsum += o.torque_i;
-    // torque on the wall about its reference point: the contact force at p
-    // plus the pseudo-torques (rolling, twisting) the law puts on body j
     let origin = wall
         .rotation
         .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
-    let f_t = o.force_i - o.force_i.dot(hit.n) * hit.n;
-    let torque = (hit.p - origin).cross(-o.force_i) + o.torque_j + r_j.cross(f_t);
-    buf.loads.push((surf.wall, -o.force_i, torque));
-    Some(hit.overlap / radius)
+    let load = WallLoad {
+        wall: surf.wall,
+        lever: hit.p - origin,
+    };
+    Some((g, load))
 }
 
 #[cfg(test)]

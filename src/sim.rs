@@ -201,12 +201,8 @@ impl Simulation {
         {
             self.nl.build(&self.particles, &self.walls);
         }
-        self.force_pass(near_moved2);
-        integrate::kick(
-            &mut self.particles,
-            0.5 * dt,
-            team_of(&mut self.team, split),
-        );
+        // the closing kick(dt/2) within the force pass
+        self.force_pass(near_moved2, Some(0.5 * dt));
     }
 
     /// Re-orders particle storage in cell order (ties by id), the bed's
@@ -234,13 +230,14 @@ impl Simulation {
     /// See [`crate::forces`]: every particle adds the same numbers in the
     /// same order on any thread count, so the result has the same bits.
     pub fn compute_forces(&mut self) {
-        self.force_pass(None);
+        self.force_pass(None, None);
     }
 
     /// [`Self::compute_forces`], given the largest squared displacement
     /// (m^2) from the near lists' positions if this step's drift measured
-    /// it (`None`: the force pass scans the positions).
-    fn force_pass(&mut self, near_moved2: Option<f64>) {
+    /// it (`None`: the force pass scans the positions), then the kick
+    /// `v += f/m h`, `w += t/I h` if `kick` gives `h` (s).
+    fn force_pass(&mut self, near_moved2: Option<f64>, kick: Option<f64>) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
         let split = self.nl.pairs.len() >= self.parallel_min_pairs;
@@ -256,6 +253,7 @@ impl Simulation {
                 share_min: self.share_min,
                 near_fraction: self.near_fraction,
                 near_moved2,
+                kick,
             },
             &mut self.particles,
             &mut self.nl,

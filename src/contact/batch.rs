@@ -1,4 +1,5 @@
-//! The particle-pair kernel for [`LANES`] contacts at once.
+//! The contact kernel for [`LANES`] contacts at once: particle pairs
+//! ([`evaluate_touching`]) and wall contacts ([`evaluate_walls`]).
 //!
 //! One contact of the full model is a single long dependency chain (three
 //! square roots, divisions, the limit tests), so a scalar loop leaves most
@@ -6,8 +7,9 @@
 //! lane, written so that the compiler emits packed AVX instructions and the
 //! chains of [`LANES`] contacts run side by side.
 //!
-//! It is the same law as [`super::evaluate_with`] with `PAIR = true` and the
-//! linear (Hooke) normal model, operation for operation: the same
+//! It is the same law as [`super::evaluate_with`] with the linear (Hooke)
+//! normal model, `PAIR = true` for pairs and `PAIR = false` (the general
+//! branch vectors) for walls, operation for operation: the same
 //! association of every sum and product, and a branch where the scalar
 //! code branches becomes a per-lane select of values computed either way.
 //! IEEE arithmetic is exact per lane, so the results have the same bits
@@ -252,6 +254,9 @@ fn project(v: V, n: V) -> V {
 #[derive(Clone, Copy)]
 struct Inputs {
     n: V,
+    /// Branch vectors, read by the general (wall) form only.
+    r_i: V,
+    r_j: V,
     overlap: L,
     radius_i: L,
     radius_j: L,
@@ -278,6 +283,8 @@ pub fn evaluate_pairs(
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
     let inp = Inputs {
         n: V::gather(|k| g[k].n),
+        r_i: V::ZERO,
+        r_j: V::ZERO,
         overlap: lanes(&|k| g[k].overlap),
         radius_i: lanes(&|k| g[k].radius_i),
         radius_j: lanes(&|k| g[k].radius_j),
@@ -289,7 +296,38 @@ pub fn evaluate_pairs(
         w_i: V::gather(|k| g[k].w_i),
         w_j: V::gather(|k| g[k].w_j),
     };
-    kernel(law, t, &inp, h, dt)
+    kernel::<true>(law, t, &inp, h, dt)
+}
+
+/// Evaluates [`LANES`] touching wall contacts (geometries from
+/// [`Geometry::wall`]) and advances their histories: the same bits as
+/// [`super::evaluate_with::<false>`] on each. `law` must satisfy
+/// [`supports`].
+#[inline(always)]
+pub fn evaluate_walls(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &[Geometry; LANES],
+    h: &mut [History; LANES],
+    dt: f64,
+) -> [ContactOut; LANES] {
+    let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
+    let inp = Inputs {
+        n: V::gather(|k| g[k].n),
+        r_i: V::gather(|k| g[k].r_i),
+        r_j: V::gather(|k| g[k].r_j),
+        overlap: lanes(&|k| g[k].overlap),
+        radius_i: lanes(&|k| g[k].radius_i),
+        radius_j: lanes(&|k| g[k].radius_j),
+        r_roll: lanes(&|k| g[k].r_roll),
+        sqrt_m_eff: lanes(&|k| g[k].sqrt_m_eff),
+        sqrt_i_twist: lanes(&|k| g[k].sqrt_i_twist),
+        v_i: V::gather(|k| g[k].v_i),
+        v_j: V::gather(|k| g[k].v_j),
+        w_i: V::gather(|k| g[k].w_i),
+        w_j: V::gather(|k| g[k].w_j),
+    };
+    kernel::<false>(law, t, &inp, h, dt)
 }
 
 /// [`evaluate_pairs`] straight from the particle arrays (velocity, angular
@@ -319,6 +357,8 @@ pub fn evaluate_touching(
     let inv = L::splat(1.0) / dist;
     let inp = Inputs {
         n: V::gather(|k| d[k]).scale(inv),
+        r_i: V::ZERO,
+        r_j: V::ZERO,
         overlap,
         radius_i,
         radius_j,
@@ -331,11 +371,12 @@ pub fn evaluate_touching(
         w_j: V::gather(|k| w[pairs[k].1]),
     };
     let ratio = L(overlap.0 / radius_i.0.min(radius_j.0)).to_array();
-    (kernel(law, t, &inp, h, dt), ratio)
+    (kernel::<true>(law, t, &inp, h, dt), ratio)
 }
 
+/// The law on [`LANES`] contacts; `PAIR` as in [`super::evaluate_with`].
 #[inline(always)]
-fn kernel(
+fn kernel<const PAIR: bool>(
     law: ContactLaw,
     t: &PairTable,
     inp: &Inputs,
@@ -347,6 +388,8 @@ fn kernel(
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
     let Inputs {
         n,
+        r_i,
+        r_j,
         overlap,
         radius_i,
         radius_j,
@@ -379,7 +422,11 @@ fn kernel(
 
     // contact-point velocity, normal damping (eqs. 26-27)
     let rw = w_i.scale(radius_i) + w_j.scale(radius_j);
-    let v_c = (v_i - v_j) + rw.cross(n);
+    let v_c = if PAIR {
+        (v_i - v_j) + rw.cross(n)
+    } else {
+        (v_i + w_i.cross(r_i)) - (v_j + w_j.cross(r_j))
+    };
     let v_n = v_c.dot(n);
     let damp = nu_n * v_n;
     let damp = match law.damping {
@@ -401,9 +448,12 @@ fn kernel(
     f_t = slip.select3(f_lim, f_t);
     s = slip.select3((-f_lim).div(k_tan), s);
     force_i = force_i + f_t;
-    let q = n.cross(f_t);
-    let mut torque_i = q.scale(radius_i);
-    let mut torque_j = q.scale(radius_j);
+    let (mut torque_i, mut torque_j) = if PAIR {
+        let q = n.cross(f_t);
+        (q.scale(radius_i), q.scale(radius_j))
+    } else {
+        (r_i.cross(f_t), r_j.cross(-f_t))
+    };
 
     // rolling: EPSD (eqs. 9-16) with the bending kinematics of eq. 4-8
     let mut b_new = V::gather(|k| h[k].b);
@@ -411,10 +461,20 @@ fn kernel(
     let mut ab_prev = V::gather(|k| h[k].ab_prev);
     if law.rolling == Rolling::Epsd {
         let limit = L::splat(c.mu_r) * r_roll * fn_el;
-        let vb = match law.bending {
-            Bending::Rsr => rw.cross(n),
-            Bending::Ssr => (w_i.scale(radius_i) - w_j.scale(radius_j)).cross(n),
-            Bending::Objective => (w_i - w_j).cross(n).scale(r_roll),
+        let vb = if PAIR {
+            match law.bending {
+                Bending::Rsr => rw.cross(n),
+                Bending::Ssr => (w_i.scale(radius_i) - w_j.scale(radius_j)).cross(n),
+                Bending::Objective => (w_i - w_j).cross(n).scale(r_roll),
+            }
+        } else {
+            // bending::bending_velocity
+            let v = match law.bending {
+                Bending::Rsr => w_i.cross(r_i) - w_j.cross(r_j),
+                Bending::Ssr => w_i.cross(r_i) + w_j.cross(r_j),
+                Bending::Objective => (w_i - w_j).cross(n).scale(r_roll),
+            };
+            project(v, n)
         };
         let vp = started.select3(vb_prev, vb);
         let ap = started.select3(ab_prev, V::ZERO);
@@ -437,11 +497,23 @@ fn kernel(
         let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
         f_b = roll.select3(f_lim, f_b);
         b_new = roll.select3((-f_lim).div(k_r), b_new);
-        let q = n.cross(f_b);
-        let (ti, tj) = match law.bending {
-            Bending::Rsr => (q.scale(radius_i), q.scale(radius_j)),
-            Bending::Ssr => (q.scale(radius_i), q.scale(-radius_j)),
-            Bending::Objective => (q.scale(r_roll), q.scale(-r_roll)),
+        let (ti, tj) = if PAIR {
+            let q = n.cross(f_b);
+            match law.bending {
+                Bending::Rsr => (q.scale(radius_i), q.scale(radius_j)),
+                Bending::Ssr => (q.scale(radius_i), q.scale(-radius_j)),
+                Bending::Objective => (q.scale(r_roll), q.scale(-r_roll)),
+            }
+        } else {
+            // bending::bending_torques
+            match law.bending {
+                Bending::Rsr => (r_i.cross(f_b), -r_j.cross(f_b)),
+                Bending::Ssr => (r_i.cross(f_b), r_j.cross(f_b)),
+                Bending::Objective => {
+                    let t = n.scale(r_roll).cross(f_b);
+                    (t, -t)
+                }
+            }
         };
         torque_i = torque_i + ti;
         torque_j = torque_j + tj;
@@ -565,6 +637,31 @@ mod tests {
         (g, h)
     }
 
+    /// A random wall contact (a static or a rotating wall, its lever arm
+    /// off the normal) and its history.
+    fn wall_contact(rng: &mut ChaCha8Rng) -> (Geometry, History) {
+        let (pair, h) = contact(rng);
+        let r = pair.radius_i;
+        let m = 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+        let vs = pair.v_i.length().max(1e-6);
+        let omega = match rng.random_range(0..3) {
+            0 => DVec3::ZERO,
+            _ => vec3(rng, vs * 50.0),
+        };
+        let g = Geometry::wall(
+            pair.n,
+            pair.overlap,
+            r,
+            m,
+            0.4 * m * r * r,
+            pair.v_i,
+            pair.w_i,
+            vec3(rng, 0.5),
+            omega,
+        );
+        (g, h)
+    }
+
     fn coeffs(rng: &mut ChaCha8Rng) -> PairCoeffs {
         let mut c = PairCoeffs::hooke(
             10f64.powf(rng.random_range(3.0..6.0)),
@@ -599,6 +696,61 @@ mod tests {
         );
         v.push(h.started as u64);
         v
+    }
+
+    #[test]
+    fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut engaged = [0usize; 3];
+        for round in 0..3000 {
+            let law = ContactLaw {
+                normal: NormalModel::Hooke,
+                damping: [Damping::Rd, Damping::Nrd][round % 2],
+                rolling: [Rolling::Epsd, Rolling::None][(round / 2) % 5 / 4],
+                bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 3) % 3],
+                twisting: round % 7 != 0,
+            };
+            let t = PairTable::new(&coeffs(&mut rng));
+            let dt = [1e-6, 1e-5][round % 2];
+            let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| wall_contact(&mut rng)).collect();
+            let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
+            let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
+            let out = evaluate_walls(law, &t, &g, &mut hb, dt);
+            for k in 0..LANES {
+                let mut hs = cs[k].1;
+                let o = evaluate_with::<false>(law, &t, &g[k], &mut hs, dt);
+                assert_eq!(
+                    bits(&out[k], &hb[k]),
+                    bits(&o, &hs),
+                    "round {round} lane {k} {law:?}\nbatch {:?} {:?}\nscalar {o:?} {hs:?}",
+                    out[k],
+                    hb[k]
+                );
+                let fn_el = o.fn_elastic;
+                let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
+                if f_t.length() >= t.c.mu_s * fn_el * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
+                    engaged[0] += 1;
+                }
+                let kt = t.c.kt.unwrap_or(t.c.ks * g[k].r_roll * g[k].r_roll);
+                if law.twisting
+                    && (hs.twist * kt).abs() >= t.c.mu_t * g[k].r_roll * fn_el * (1.0 - 1e-12)
+                {
+                    engaged[1] += 1;
+                }
+                if law.rolling == Rolling::Epsd
+                    && t.c.kr.unwrap_or(t.c.ks) * hs.b.length() * g[k].radius_i
+                        >= t.c.mu_r * g[k].r_roll * fn_el * 0.999
+                    && hs.b.length() > 0.0
+                {
+                    engaged[2] += 1;
+                }
+            }
+        }
+        // every limit taken in a fair share of the contacts
+        assert!(
+            engaged.iter().all(|&e| e > 300),
+            "limits engaged: {engaged:?}"
+        );
     }
 
     #[test]
