@@ -89,6 +89,13 @@ pub struct ForcePass {
     /// Kicked velocities (m/s) and angular velocities (rad/s), swapped with
     /// the particles' after a pass that kicks ([`PassOptions::kick`]).
     kicked: (Vec<DVec3>, Vec<DVec3>),
+    /// The next step's drift done ahead ([`PassOptions::drift`]): positions
+    /// (m), velocities (m/s), angular velocities (rad/s), for
+    /// [`ForcePass::take_drift`].
+    ahead: (Vec<DVec3>, Vec<DVec3>, Vec<DVec3>),
+    /// What that drift measured (as [`crate::integrate::kick_drift`]
+    /// returns it), while it waits to be taken.
+    ahead_moved2: Option<(f64, Option<f64>)>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -107,6 +114,9 @@ struct RangeBuf {
     near: Vec<u32>,
     contacts: usize,
     ratio: f64,
+    /// Largest squared displacements (m^2) of the range's particles after
+    /// the drift ahead, from the list build's and the near lists' positions.
+    moved2: [f64; 2],
     /// Seconds from the dispatch to the end of this range's sweep, summed
     /// since the last partition (timed with one range per thread only).
     busy: f64,
@@ -139,7 +149,12 @@ impl ForcePass {
             .iter()
             .map(|l| l.capacity() * size_of::<u32>())
             .sum::<usize>()
-            + (self.near_from.capacity() + self.kicked.0.capacity() + self.kicked.1.capacity())
+            + (self.near_from.capacity()
+                + self.kicked.0.capacity()
+                + self.kicked.1.capacity()
+                + self.ahead.0.capacity()
+                + self.ahead.1.capacity()
+                + self.ahead.2.capacity())
                 * size_of::<DVec3>()
             + self.bounds.capacity() * size_of::<usize>()
             + self
@@ -164,6 +179,23 @@ impl ForcePass {
     /// ([`crate::integrate::kick_drift`]).
     pub fn near_positions(&self) -> &[DVec3] {
         &self.near_from
+    }
+
+    /// Forgets the drift the last pass did ahead.
+    pub fn drop_drift(&mut self) {
+        self.ahead_moved2 = None;
+    }
+
+    /// Puts the drift that the last pass did ahead ([`PassOptions::drift`])
+    /// into the particles' positions and velocities and returns what it
+    /// measured, as [`crate::integrate::kick_drift`] would have; `None` (and
+    /// nothing changed) if there is none.
+    pub fn take_drift(&mut self, p: &mut Particles) -> Option<(f64, Option<f64>)> {
+        let moved2 = self.ahead_moved2.take()?;
+        std::mem::swap(&mut p.x, &mut self.ahead.0);
+        std::mem::swap(&mut p.v, &mut self.ahead.1);
+        std::mem::swap(&mut p.w, &mut self.ahead.2);
+        Some(moved2)
     }
 
     /// Splits the particles into `ranges` ranges (`balance`: one range per
@@ -365,6 +397,12 @@ struct Shared<'a> {
     gravity: DVec3,
     /// The closing kick's `h` (s), if the pass kicks.
     kick: Option<f64>,
+    /// The next step's `dt` (s), if the pass drifts ahead.
+    drift: Option<f64>,
+    /// Positions to measure the drift ahead from: the list build's and
+    /// the near lists' (each empty: not measured).
+    since: &'a [DVec3],
+    near_from: &'a [DVec3],
     batched: bool,
     x: &'a [DVec3],
     v: &'a [DVec3],
@@ -389,6 +427,9 @@ struct Range<'a> {
     /// Kicked velocities and angular velocities of the range's particles
     /// (empty unless the pass kicks).
     kicked: (&'a mut [DVec3], &'a mut [DVec3]),
+    /// The range's positions, velocities and angular velocities after the
+    /// drift ahead (empty unless the pass drifts ahead).
+    ahead: (&'a mut [DVec3], &'a mut [DVec3], &'a mut [DVec3]),
 }
 
 /// Touching pairs waiting for their batch, in list order.
@@ -434,6 +475,14 @@ pub struct PassOptions<'t> {
     /// until then). The same operations as [`crate::integrate::kick`], so
     /// the same bits, without a pass and a dispatch of its own.
     pub kick: Option<f64>,
+    /// With `kick`, also the next step's opening kick and drift
+    /// (`v += f/m h`, `w += t/I h`, `x += v dt` for this `dt`, s), done
+    /// ahead in scratch arrays together with its displacement measures
+    /// (those of [`crate::integrate::kick_drift`], from the list build's
+    /// positions `since` and the near lists'); the particles keep this
+    /// step's state until [`ForcePass::take_drift`]. The same operations,
+    /// so the same bits, with one pass and dispatch per step fewer.
+    pub drift: Option<f64>,
 }
 
 /// Evaluates all contact forces, and the total force (N) and torque (N m)
@@ -458,6 +507,7 @@ pub fn compute(
         near_fraction,
         near_moved2,
         kick,
+        drift,
     } = opt;
     let threads = team.map_or(1, Team::threads);
     // large cases: more ranges than threads, handed out to whichever thread
@@ -482,6 +532,7 @@ pub fn compute(
         _ => pass.lists.iter().map(Vec::len).sum(),
     };
     let n = p.len();
+    let drift = drift.filter(|_| kick.is_some());
     let (kv, kw) = &mut pass.kicked;
     let kicked = if kick.is_some() {
         kv.resize(n, DVec3::ZERO);
@@ -489,6 +540,26 @@ pub fn compute(
         (&mut kv[..], &mut kw[..])
     } else {
         (&mut [][..], &mut [][..])
+    };
+    pass.ahead_moved2 = None;
+    let (xa, va, wa) = &mut pass.ahead;
+    let ahead = if drift.is_some() {
+        xa.resize(n, DVec3::ZERO);
+        va.resize(n, DVec3::ZERO);
+        wa.resize(n, DVec3::ZERO);
+        (&mut xa[..], &mut va[..], &mut wa[..])
+    } else {
+        (&mut [][..], &mut [][..], &mut [][..])
+    };
+    // measured as `integrate::kick_drift` measures: from the build's
+    // positions if there is one per particle, from the near lists' too if so
+    let since = match &nl.x_build {
+        xb if xb.len() == n => &xb[..],
+        _ => &[][..],
+    };
+    let near_from = match &pass.near_from {
+        xn if xn.len() == n && !since.is_empty() => &xn[..],
+        _ => &[][..],
     };
     let Particles {
         id,
@@ -512,6 +583,9 @@ pub fn compute(
             dt,
             gravity,
             kick,
+            drift,
+            since,
+            near_from,
             batched: batched && batch::supports(law),
             x,
             v,
@@ -530,6 +604,7 @@ pub fn compute(
         let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
         let mut cands = &mut nl.walls[..];
         let (mut kv, mut kw) = kicked;
+        let (mut xa, mut va, mut wa) = ahead;
         for k in 0..nranges {
             let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
             let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
@@ -540,7 +615,12 @@ pub fn compute(
             let (w0, w1) = std::mem::take(&mut cands).split_at_mut(nw);
             let (kv0, kv1) = std::mem::take(&mut kv).split_at_mut(nk);
             let (kw0, kw1) = std::mem::take(&mut kw).split_at_mut(nk);
+            let na = if drift.is_some() { hi - lo } else { 0 };
+            let (xa0, xa1) = std::mem::take(&mut xa).split_at_mut(na);
+            let (va0, va1) = std::mem::take(&mut va).split_at_mut(na);
+            let (wa0, wa1) = std::mem::take(&mut wa).split_at_mut(na);
             (f, t, coord, cands, kv, kw) = (f1, t1, c1, w1, kv1, kw1);
+            (xa, va, wa) = (xa1, va1, wa1);
             ranges.push(Range {
                 lo,
                 f: f0,
@@ -548,6 +628,7 @@ pub fn compute(
                 coord: c0,
                 cands: w0,
                 kicked: (kv0, kw0),
+                ahead: (xa0, va0, wa0),
             });
         }
         match team {
@@ -617,6 +698,16 @@ pub fn compute(
         std::mem::swap(v, &mut pass.kicked.0);
         std::mem::swap(w, &mut pass.kicked.1);
     }
+    if drift.is_some() {
+        // the largest over the ranges: the same whichever range found it
+        let (mut m0, mut m1) = (0.0f64, 0.0f64);
+        for b in pass.bufs.iter().take(ranges) {
+            m0 = if b.moved2[0] > m0 { b.moved2[0] } else { m0 };
+            m1 = if b.moved2[1] > m1 { b.moved2[1] } else { m1 };
+        }
+        let near_measured = pass.near_from.len() == n && nl.x_build.len() == n;
+        pass.ahead_moved2 = Some((m0, near_measured.then_some(m1)));
+    }
     (contacts, ratio)
 }
 
@@ -638,6 +729,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         coord,
         cands,
         kicked: (kv, kw),
+        ahead,
     } = rg;
     let mut acc = Acc {
         lo,
@@ -727,6 +819,9 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
             *kv = *v + *f * (h / m);
             *kw = *w + *t * (h / i);
         }
+        if let Some(dt) = sh.drift {
+            buf.moved2 = drift_ahead(sh, lo, (h, dt), (f, t), (kv, kw), ahead);
+        }
     }
     buf.contacts = contacts;
     buf.ratio = ratio;
@@ -748,6 +843,40 @@ fn walk(
     } else {
         pairs_of::<false>(sh, entries, (0.0, kept), acc)
     }
+}
+
+/// The next step's opening kick and drift of the range's particles from
+/// lo, in the operations of `integrate::kick_drift` (the same forces, the
+/// kicked velocities), into `ahead`; returns the largest squared
+/// displacements from `sh.since` and `sh.near_from` (0 where not measured).
+fn drift_ahead(
+    sh: &Shared,
+    lo: usize,
+    (h, dt): (f64, f64),
+    (f, t): (&[DVec3], &[DVec3]),
+    (kv, kw): (&[DVec3], &[DVec3]),
+    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+) -> [f64; 2] {
+    let n = f.len();
+    let (s_on, n_on) = (!sh.since.is_empty(), !sh.near_from.is_empty());
+    let (mut m0, mut m1) = (0.0f64, 0.0f64);
+    for off in 0..n {
+        let k = lo + off;
+        let v = kv[off] + f[off] * (h / sh.m[k]);
+        let w = kw[off] + t[off] * (h / sh.inertia[k]);
+        let x = sh.x[k] + v * dt;
+        (xa[off], va[off], wa[off]) = (x, v, w);
+        // as the drift: `if d > m` skips a NaN like the drift's maximum
+        if s_on {
+            let d = (x - sh.since[k]).length_squared();
+            m0 = if d > m0 { d } else { m0 };
+        }
+        if n_on {
+            let d = (x - sh.near_from[k]).length_squared();
+            m1 = if d > m1 { d } else { m1 };
+        }
+    }
+    [m0, m1]
 }
 
 /// The pairs of `entries` (key order): touching ones are evaluated in

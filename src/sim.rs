@@ -179,30 +179,60 @@ impl Simulation {
 
     /// Advances one time step.
     pub fn step(&mut self) {
+        self.steps_while(1, |_| true);
+    }
+
+    /// Up to `max` steps, calling `after` with the state after each; stops
+    /// early when it returns false. Returns the steps done.
+    ///
+    /// The same bits as as many [`Self::step`]s with `after` between them,
+    /// in fewer passes: the force pass of a step that another follows also
+    /// does that step's opening kick and drift, ahead, in scratch arrays
+    /// ([`forces::PassOptions::drift`]); `after` sees this step's state
+    /// (it cannot change it), and the drift ahead is dropped if it stops.
+    pub fn steps_while(&mut self, max: u64, mut after: impl FnMut(&Simulation) -> bool) -> u64 {
         let dt = self.params.dt;
         let split = self.particles.len() >= integrate::PARALLEL_MIN;
-        let (moved2, near_moved2) = integrate::kick_drift(
-            &mut self.particles,
-            0.5 * dt,
-            dt,
-            self.nl.build_positions(),
-            self.pass.near_positions(),
-            team_of(&mut self.team, split),
-        );
-        self.step += 1;
-        self.walls.update(self.time());
-        let ri = self.params.reorder_interval;
-        if ri > 0 && self.step.is_multiple_of(ri) {
-            // re-ordering builds the lists
-            self.reorder();
-        } else if self
-            .nl
-            .needs_rebuild(moved2, self.particles.len(), &self.walls)
-        {
-            self.nl.build(&self.particles, &self.walls);
+        let mut ahead = None;
+        let mut done = 0;
+        while done < max {
+            let (moved2, near_moved2) = match ahead.take() {
+                Some(m) => m,
+                None => integrate::kick_drift(
+                    &mut self.particles,
+                    0.5 * dt,
+                    dt,
+                    self.nl.build_positions(),
+                    self.pass.near_positions(),
+                    team_of(&mut self.team, split),
+                ),
+            };
+            self.step += 1;
+            self.walls.update(self.time());
+            let ri = self.params.reorder_interval;
+            if ri > 0 && self.step.is_multiple_of(ri) {
+                // re-ordering builds the lists
+                self.reorder();
+            } else if self
+                .nl
+                .needs_rebuild(moved2, self.particles.len(), &self.walls)
+            {
+                self.nl.build(&self.particles, &self.walls);
+            }
+            done += 1;
+            // the closing kick(dt/2) within the force pass, and the next
+            // step's kick and drift if there is one
+            let next = (done < max).then_some(dt);
+            self.force_pass(near_moved2, Some(0.5 * dt), next);
+            if !after(self) {
+                self.pass.drop_drift();
+                break;
+            }
+            if next.is_some() {
+                ahead = self.pass.take_drift(&mut self.particles);
+            }
         }
-        // the closing kick(dt/2) within the force pass
-        self.force_pass(near_moved2, Some(0.5 * dt));
+        done
     }
 
     /// Re-orders particle storage in cell order (ties by id), the bed's
@@ -230,14 +260,15 @@ impl Simulation {
     /// See [`crate::forces`]: every particle adds the same numbers in the
     /// same order on any thread count, so the result has the same bits.
     pub fn compute_forces(&mut self) {
-        self.force_pass(None, None);
+        self.force_pass(None, None, None);
     }
 
     /// [`Self::compute_forces`], given the largest squared displacement
     /// (m^2) from the near lists' positions if this step's drift measured
     /// it (`None`: the force pass scans the positions), then the kick
-    /// `v += f/m h`, `w += t/I h` if `kick` gives `h` (s).
-    fn force_pass(&mut self, near_moved2: Option<f64>, kick: Option<f64>) {
+    /// `v += f/m h`, `w += t/I h` if `kick` gives `h` (s), then the next
+    /// step's kick and drift ahead if `drift` gives its `dt` (s).
+    fn force_pass(&mut self, near_moved2: Option<f64>, kick: Option<f64>, drift: Option<f64>) {
         let tp = PairTable::new(&self.pp);
         let tw = PairTable::new(&self.wp);
         let split = self.nl.pairs.len() >= self.parallel_min_pairs;
@@ -254,6 +285,7 @@ impl Simulation {
                 near_fraction: self.near_fraction,
                 near_moved2,
                 kick,
+                drift,
             },
             &mut self.particles,
             &mut self.nl,

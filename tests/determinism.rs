@@ -16,7 +16,16 @@ use scree::sim::{SimParams, Simulation};
 type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 6]>);
 
 fn run(threads: usize) -> Outcome {
-    run_with(threads, ContactLaw::default(), true, 5000, usize::MAX, NEAR).0
+    run_with(
+        threads,
+        ContactLaw::default(),
+        true,
+        5000,
+        usize::MAX,
+        NEAR,
+        0,
+    )
+    .0
 }
 
 /// The default near fraction (`Simulation::near_fraction`).
@@ -39,6 +48,7 @@ fn run_with(
     steps: usize,
     share_min: usize,
     near: f64,
+    chunk: usize,
 ) -> (Outcome, f64) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -68,10 +78,24 @@ fn run_with(
         sim.share_min = share_min;
         sim.near_fraction = near;
         let (mut tested, mut listed) = (0, 0);
-        for _ in 0..steps {
-            sim.step();
-            tested += sim.pairs_tested();
-            listed += sim.nl.pairs.len();
+        if chunk == 0 {
+            for _ in 0..steps {
+                sim.step();
+                tested += sim.pairs_tested();
+                listed += sim.nl.pairs.len();
+            }
+        } else {
+            // spans of `chunk` steps, each also stopped early by its callback
+            // every 97 steps (the drift done ahead is then dropped)
+            let mut done = 0;
+            while done < steps {
+                let span = (steps - done).min(chunk) as u64;
+                done += sim.steps_while(span, |s| {
+                    tested += s.pairs_tested();
+                    listed += s.nl.pairs.len();
+                    !s.step.is_multiple_of(97)
+                }) as usize;
+            }
         }
         let outcome = (
             state_bits(&sim),
@@ -110,7 +134,7 @@ fn one_and_two_threads_agree_bit_for_bit() {
 fn ranges_handed_out_dynamically_agree_bit_for_bit() {
     let (s1, c1, b1, w1) = run(1);
     for threads in [2, 3] {
-        let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0, NEAR).0;
+        let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0, NEAR, 0).0;
         assert_eq!((c1, b1), (c, b), "{threads} threads");
         assert_eq!(w1, w, "wall loads, {threads} threads");
         if let Some(msg) = first_mismatch(&s1, &s) {
@@ -137,8 +161,8 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
             twisting,
             ..ContactLaw::default()
         };
-        let (a, ca, _, _) = run_with(1, law, true, 5000, usize::MAX, NEAR).0;
-        let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX, NEAR).0;
+        let (a, ca, _, _) = run_with(1, law, true, 5000, usize::MAX, NEAR, 0).0;
+        let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX, NEAR, 0).0;
         assert!(ca > 300, "too few contacts ({ca})");
         assert_eq!(ca, cb);
         if let Some(msg) = first_mismatch(&a, &b) {
@@ -155,10 +179,10 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
 #[test]
 fn near_lists_change_no_bit() {
     let law = ContactLaw::default();
-    let ((s0, c0, b0, w0), all) = run_with(1, law, true, 5000, usize::MAX, 0.0);
+    let ((s0, c0, b0, w0), all) = run_with(1, law, true, 5000, usize::MAX, 0.0, 0);
     assert_eq!(all, 1.0, "near lists off: every listed pair tested");
     for (threads, near) in [(1, NEAR), (1, 0.05), (2, NEAR), (3, 0.05)] {
-        let ((s, c, b, w), tested) = run_with(threads, law, true, 5000, usize::MAX, near);
+        let ((s, c, b, w), tested) = run_with(threads, law, true, 5000, usize::MAX, near, 0);
         println!("{threads} threads, near fraction {near}: {tested:.3} of the listed pairs tested");
         // the lists are in use: fewer pairs tested (on more threads a
         // cross-range pair counts twice against once in the list)
@@ -168,5 +192,29 @@ fn near_lists_change_no_bit() {
         if let Some(msg) = first_mismatch(&s0, &s) {
             panic!("near lists off vs {near} on {threads} threads: {msg}");
         }
+    }
+}
+
+/// Steps run as spans (`Simulation::steps_while`: each force pass also
+/// drifts the next step ahead) against single steps, on 1 and 2 threads:
+/// identical bits, the same list builds.
+#[test]
+fn spans_of_steps_agree_with_single_steps_bit_for_bit() {
+    let (s1, c1, b1, w1) = run(1);
+    for threads in [1, 2] {
+        let (s, c, b, w) = run_with(
+            threads,
+            ContactLaw::default(),
+            true,
+            5000,
+            usize::MAX,
+            NEAR,
+            64,
+        )
+        .0;
+        assert_eq!(c, c1, "contacts, {threads} threads in spans");
+        assert_eq!(b, b1, "list builds, {threads} threads in spans");
+        assert!(s == s1, "state bits differ, {threads} threads in spans");
+        assert!(w == w1, "wall load bits differ, {threads} threads in spans");
     }
 }

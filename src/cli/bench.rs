@@ -344,12 +344,12 @@ pub fn measure(
     let t0 = Instant::now();
     let c0 = cpu_seconds();
     pool.install(|| {
-        for _ in 0..steps {
-            sim.step();
+        sim.steps_while(steps, |sim| {
             contacts += sim.contacts as u64;
             listed += sim.nl.pairs.len() as u64;
             tested += sim.pairs_tested() as u64;
-        }
+            true
+        });
     });
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds() - c0;

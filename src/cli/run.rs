@@ -154,39 +154,55 @@ pub fn advance_with(
     }
     let mut since = Instant::now();
     let scan = ctl.scan_interval.max(1);
-    while sim.step < plan.total_steps {
-        sim.step();
+    let mut stop = None;
+    // one span of steps (each force pass drifts the next step ahead, the
+    // same bits as single steps), the outputs and checks after every step
+    sim.steps_while(plan.total_steps.saturating_sub(sim.step), |sim| {
         let s = sim.step;
-        let series_now = s.is_multiple_of(plan.series_every) || s == plan.total_steps;
-        let frame_now =
-            (plan.frame_every > 0 && s.is_multiple_of(plan.frame_every)) || s == plan.total_steps;
-        let full = s.is_multiple_of(scan) || series_now || frame_now;
-        check(sim, ctl, &mut mon, full, series_now).map_err(|m| blow_up(sim, out, ctl, &mon, m))?;
-        if series_now {
-            out.write_series_row(sim).map_err(err)?;
+        let after = (|| {
+            let series_now = s.is_multiple_of(plan.series_every) || s == plan.total_steps;
+            let frame_now = (plan.frame_every > 0 && s.is_multiple_of(plan.frame_every))
+                || s == plan.total_steps;
+            let full = s.is_multiple_of(scan) || series_now || frame_now;
+            check(sim, ctl, &mut mon, full, series_now)
+                .map_err(|m| blow_up(sim, out, ctl, &mon, m))?;
+            if series_now {
+                out.write_series_row(sim).map_err(err)?;
+            }
+            if frame_now {
+                out.write_frame(sim).map_err(err)?;
+                mon.last_frame_step = Some(s);
+            }
+            if s.is_multiple_of(64) {
+                progress(sim);
+            }
+            let by_step = ctl.checkpoint_every > 0 && s.is_multiple_of(ctl.checkpoint_every);
+            let by_wall = ctl.checkpoint_wall > 0.0
+                && s.is_multiple_of(64)
+                && since.elapsed().as_secs_f64() >= ctl.checkpoint_wall;
+            let signal = ctl
+                .stop
+                .as_ref()
+                .map_or(0, |f| f.load(Ordering::Relaxed) as i32);
+            if by_step || by_wall || signal != 0 || s == plan.total_steps {
+                write_checkpoint(sim, out, ctl)?;
+                since = Instant::now();
+            }
+            if signal != 0 {
+                return Ok(Some(Outcome::Interrupted { signal }));
+            }
+            Ok(None)
+        })();
+        match after {
+            Ok(None) => true,
+            done => {
+                stop = done.transpose();
+                false
+            }
         }
-        if frame_now {
-            out.write_frame(sim).map_err(err)?;
-            mon.last_frame_step = Some(s);
-        }
-        if s.is_multiple_of(64) {
-            progress(sim);
-        }
-        let by_step = ctl.checkpoint_every > 0 && s.is_multiple_of(ctl.checkpoint_every);
-        let by_wall = ctl.checkpoint_wall > 0.0
-            && s.is_multiple_of(64)
-            && since.elapsed().as_secs_f64() >= ctl.checkpoint_wall;
-        let signal = ctl
-            .stop
-            .as_ref()
-            .map_or(0, |f| f.load(Ordering::Relaxed) as i32);
-        if by_step || by_wall || signal != 0 || s == plan.total_steps {
-            write_checkpoint(sim, out, ctl)?;
-            since = Instant::now();
-        }
-        if signal != 0 {
-            return Ok(Outcome::Interrupted { signal });
-        }
+    });
+    if let Some(done) = stop {
+        return done;
     }
     if let Some(dir) = &ctl.checkpoint_dir
         && sim.step == plan.total_steps

@@ -49,7 +49,7 @@ pub struct NeighborList {
     /// For each particle, its slice of `walls`.
     pub wall_start: Vec<u32>,
     /// Positions at the last build.
-    x_build: Vec<DVec3>,
+    pub(crate) x_build: Vec<DVec3>,
     /// Wall angles at the last build.
     angle_build: Vec<f64>,
     /// Number of builds so far.
