@@ -1,6 +1,9 @@
 //! The force pass of a step: every touching particle pair (the packed
 //! kernel, [`LANES`] at a time), then per particle its wall contacts in
-//! surface order, then gravity.
+//! surface order (touching ones through the packed kernel too), then
+//! gravity; then, if asked ([`PassOptions::kick`], [`PassOptions::drift`]),
+//! the step's closing kick and the next step's opening kick and drift of
+//! each range's particles, whose forces are complete by then.
 //!
 //! **Summation order.** Each particle adds its pair contributions in the
 //! order of the pair list, which is sorted by pair key, so a particle sees
@@ -857,22 +860,77 @@ fn drift_ahead(
     (kv, kw): (&[DVec3], &[DVec3]),
     (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
 ) -> [f64; 2] {
-    let n = f.len();
-    let (s_on, n_on) = (!sh.since.is_empty(), !sh.near_from.is_empty());
+    let hi = lo + f.len();
+    let (since, near) = (
+        sh.since.get(lo..hi).unwrap_or_default(),
+        sh.near_from.get(lo..hi).unwrap_or_default(),
+    );
+    match (since.is_empty(), near.is_empty()) {
+        (false, false) => {
+            let (s, n) = (since.iter(), near.iter());
+            ahead::<true, true>(sh, lo, (h, dt), (f, t), (kv, kw), (xa, va, wa), s, n)
+        }
+        (false, true) => {
+            let none = std::iter::repeat(&DVec3::ZERO);
+            ahead::<true, false>(
+                sh,
+                lo,
+                (h, dt),
+                (f, t),
+                (kv, kw),
+                (xa, va, wa),
+                since.iter(),
+                none,
+            )
+        }
+        _ => {
+            let none = || std::iter::repeat(&DVec3::ZERO);
+            ahead::<false, false>(
+                sh,
+                lo,
+                (h, dt),
+                (f, t),
+                (kv, kw),
+                (xa, va, wa),
+                none(),
+                none(),
+            )
+        }
+    }
+}
+
+/// [`drift_ahead`], measuring from `since` with `S` and `near` with `N`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn ahead<'s, const S: bool, const N: bool>(
+    sh: &Shared,
+    lo: usize,
+    (h, dt): (f64, f64),
+    (f, t): (&[DVec3], &[DVec3]),
+    (kv, kw): (&[DVec3], &[DVec3]),
+    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+    since: impl Iterator<Item = &'s DVec3>,
+    near: impl Iterator<Item = &'s DVec3>,
+) -> [f64; 2] {
+    let hi = lo + f.len();
+    let body = (sh.x[lo..hi].iter().zip(&sh.m[lo..hi])).zip(&sh.inertia[lo..hi]);
+    let it = (f.iter().zip(t)).zip(kv.iter().zip(kw));
+    let out = (xa.iter_mut().zip(va.iter_mut())).zip(wa.iter_mut());
     let (mut m0, mut m1) = (0.0f64, 0.0f64);
-    for off in 0..n {
-        let k = lo + off;
-        let v = kv[off] + f[off] * (h / sh.m[k]);
-        let w = kw[off] + t[off] * (h / sh.inertia[k]);
-        let x = sh.x[k] + v * dt;
-        (xa[off], va[off], wa[off]) = (x, v, w);
+    for ((((((f, t), (kv, kw)), ((x, m), i)), ((xa, va), wa)), x0), x1) in
+        it.zip(body).zip(out).zip(since).zip(near)
+    {
+        let v = *kv + *f * (h / m);
+        let w = *kw + *t * (h / i);
+        let x = *x + v * dt;
+        (*xa, *va, *wa) = (x, v, w);
         // as the drift: `if d > m` skips a NaN like the drift's maximum
-        if s_on {
-            let d = (x - sh.since[k]).length_squared();
+        if S {
+            let d = (x - *x0).length_squared();
             m0 = if d > m0 { d } else { m0 };
         }
-        if n_on {
-            let d = (x - sh.near_from[k]).length_squared();
+        if N {
+            let d = (x - *x1).length_squared();
             m1 = if d > m1 { d } else { m1 };
         }
     }

@@ -2,7 +2,9 @@
 //!
 //! The force pass ([`crate::forces`]) adds every particle's contributions in
 //! a fixed order (partners by global id, then walls, then gravity), so the
-//! result does not depend on the thread count.
+//! result does not depend on the thread count. It also does the step's
+//! closing kick, and in a span of steps ([`Simulation::steps_while`]) the
+//! next step's opening kick and drift: one parallel region per step.
 
 use crate::contact::{self, ContactLaw, History, PairCoeffs, PairTable};
 use crate::forces::{self, ForcePass};
