@@ -189,7 +189,7 @@ impl Simulation {
     ///
     /// The same bits as as many [`Self::step`]s with `after` between them,
     /// in fewer passes: the force pass of a step that another follows also
-    /// does that step's opening kick and drift, ahead, in scratch arrays
+    /// does the next step's opening kick and drift, ahead, in scratch arrays
     /// ([`forces::PassOptions::drift`]); `after` sees this step's state
     /// (it cannot change it), and the drift ahead is dropped if it stops.
     pub fn steps_while(&mut self, max: u64, mut after: impl FnMut(&Simulation) -> bool) -> u64 {
