@@ -795,7 +795,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         (wq.g[nq], wq.at[nq], wq.h[nq], wq.load[nq]) = (g, (k, ci), c.hist, load);
         nq += 1;
         if nq == LANES {
-            let out = batch::evaluate_walls(sh.law, sh.tw, &wq.g, &mut wq.h, sh.dt);
+            let out = batch::evaluate::<false>(sh.law, sh.tw, &wq.g, &mut wq.h, sh.dt);
             for (l, o) in out.iter().enumerate() {
                 sums.add(&wq, l, o, cands);
             }
@@ -861,80 +861,73 @@ fn drift_ahead(
     (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
 ) -> [f64; 2] {
     let hi = lo + f.len();
-    let (since, near) = (
-        sh.since.get(lo..hi).unwrap_or_default(),
-        sh.near_from.get(lo..hi).unwrap_or_default(),
-    );
-    match (since.is_empty(), near.is_empty()) {
-        (false, false) => {
-            let (s, n) = (since.iter(), near.iter());
-            ahead::<true, true>(sh, lo, (h, dt), (f, t), (kv, kw), (xa, va, wa), s, n)
-        }
-        (false, true) => {
-            let none = std::iter::repeat(&DVec3::ZERO);
-            ahead::<true, false>(
-                sh,
-                lo,
-                (h, dt),
-                (f, t),
-                (kv, kw),
-                (xa, va, wa),
-                since.iter(),
-                none,
-            )
-        }
-        _ => {
-            let none = || std::iter::repeat(&DVec3::ZERO);
-            ahead::<false, false>(
-                sh,
-                lo,
-                (h, dt),
-                (f, t),
-                (kv, kw),
-                (xa, va, wa),
-                none(),
-                none(),
-            )
-        }
+    fn measured(from: &[DVec3], r: std::ops::Range<usize>) -> Option<&[DVec3]> {
+        from.get(r).filter(|s| !s.is_empty())
+    }
+    let a = Ahead {
+        x: &sh.x[lo..hi],
+        m: &sh.m[lo..hi],
+        inertia: &sh.inertia[lo..hi],
+        h,
+        dt,
+        f,
+        t,
+        kicked: (kv, kw),
+    };
+    let out = (xa, va, wa);
+    // a slice not measured from is passed as the positions (never read)
+    match (measured(sh.since, lo..hi), measured(sh.near_from, lo..hi)) {
+        (Some(s), Some(n)) => a.run::<true, true>(s, n, out),
+        (Some(s), None) => a.run::<true, false>(s, a.x, out),
+        _ => a.run::<false, false>(a.x, a.x, out),
     }
 }
 
-/// [`drift_ahead`], measuring from `since` with `S` and `near` with `N`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn ahead<'s, const S: bool, const N: bool>(
-    sh: &Shared,
-    lo: usize,
-    (h, dt): (f64, f64),
-    (f, t): (&[DVec3], &[DVec3]),
-    (kv, kw): (&[DVec3], &[DVec3]),
-    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
-    since: impl Iterator<Item = &'s DVec3>,
-    near: impl Iterator<Item = &'s DVec3>,
-) -> [f64; 2] {
-    let hi = lo + f.len();
-    let body = (sh.x[lo..hi].iter().zip(&sh.m[lo..hi])).zip(&sh.inertia[lo..hi]);
-    let it = (f.iter().zip(t)).zip(kv.iter().zip(kw));
-    let out = (xa.iter_mut().zip(va.iter_mut())).zip(wa.iter_mut());
-    let (mut m0, mut m1) = (0.0f64, 0.0f64);
-    for ((((((f, t), (kv, kw)), ((x, m), i)), ((xa, va), wa)), x0), x1) in
-        it.zip(body).zip(out).zip(since).zip(near)
-    {
-        let v = *kv + *f * (h / m);
-        let w = *kw + *t * (h / i);
-        let x = *x + v * dt;
-        (*xa, *va, *wa) = (x, v, w);
-        // as the drift: `if d > m` skips a NaN like the drift's maximum
-        if S {
-            let d = (x - *x0).length_squared();
-            m0 = if d > m0 { d } else { m0 };
+/// A range's inputs to [`drift_ahead`].
+struct Ahead<'a> {
+    x: &'a [DVec3],
+    m: &'a [f64],
+    inertia: &'a [f64],
+    h: f64,
+    dt: f64,
+    f: &'a [DVec3],
+    t: &'a [DVec3],
+    kicked: (&'a [DVec3], &'a [DVec3]),
+}
+
+impl Ahead<'_> {
+    /// Measuring from `since` with `S` and `near` with `N`.
+    #[inline(always)]
+    fn run<const S: bool, const N: bool>(
+        &self,
+        since: &[DVec3],
+        near: &[DVec3],
+        (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+    ) -> [f64; 2] {
+        let (h, dt) = (self.h, self.dt);
+        let body = (self.x.iter().zip(self.m)).zip(self.inertia);
+        let it = (self.f.iter().zip(self.t)).zip(self.kicked.0.iter().zip(self.kicked.1));
+        let out = (xa.iter_mut().zip(va.iter_mut())).zip(wa.iter_mut());
+        let (mut m0, mut m1) = (0.0f64, 0.0f64);
+        for ((((((f, t), (kv, kw)), ((x, m), i)), ((xa, va), wa)), x0), x1) in
+            it.zip(body).zip(out).zip(since).zip(near)
+        {
+            let v = *kv + *f * (h / m);
+            let w = *kw + *t * (h / i);
+            let x = *x + v * dt;
+            (*xa, *va, *wa) = (x, v, w);
+            // as the drift: `if d > m` skips a NaN like the drift's maximum
+            if S {
+                let d = (x - *x0).length_squared();
+                m0 = if d > m0 { d } else { m0 };
+            }
+            if N {
+                let d = (x - *x1).length_squared();
+                m1 = if d > m1 { d } else { m1 };
+            }
         }
-        if N {
-            let d = (x - *x1).length_squared();
-            m1 = if d > m1 { d } else { m1 };
-        }
+        [m0, m1]
     }
-    [m0, m1]
 }
 
 /// The pairs of `entries` (key order): touching ones are evaluated in

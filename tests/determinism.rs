@@ -16,16 +16,13 @@ use scree::sim::{SimParams, Simulation};
 type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 6]>);
 
 fn run(threads: usize) -> Outcome {
-    run_with(
-        threads,
-        ContactLaw::default(),
-        true,
-        5000,
-        usize::MAX,
-        NEAR,
-        0,
-    )
-    .0
+    run_in(threads, 0)
+}
+
+/// [`run`] in spans of `chunk` steps (0: single steps).
+fn run_in(threads: usize, chunk: usize) -> Outcome {
+    let law = ContactLaw::default();
+    run_with(threads, law, true, 5000, usize::MAX, NEAR, chunk).0
 }
 
 /// The default near fraction (`Simulation::near_fraction`).
@@ -202,16 +199,7 @@ fn near_lists_change_no_bit() {
 fn spans_of_steps_agree_with_single_steps_bit_for_bit() {
     let (s1, c1, b1, w1) = run(1);
     for threads in [1, 2] {
-        let (s, c, b, w) = run_with(
-            threads,
-            ContactLaw::default(),
-            true,
-            5000,
-            usize::MAX,
-            NEAR,
-            64,
-        )
-        .0;
+        let (s, c, b, w) = run_in(threads, 64);
         assert_eq!(c, c1, "contacts, {threads} threads in spans");
         assert_eq!(b, b1, "list builds, {threads} threads in spans");
         assert!(s == s1, "state bits differ, {threads} threads in spans");

@@ -1,5 +1,6 @@
 //! The contact kernel for [`LANES`] contacts at once: particle pairs
-//! ([`evaluate_touching`]) and wall contacts ([`evaluate_walls`]).
+//! ([`evaluate_touching`]) and wall contacts ([`evaluate`] with `PAIR =
+//! false`).
 //!
 //! One contact of the full model is a single long dependency chain (three
 //! square roots, divisions, the limit tests), so a scalar loop leaves most
@@ -30,7 +31,7 @@ use wide::f64x8;
 /// Contacts per batch.
 pub const LANES: usize = 8;
 
-/// True if [`evaluate_pairs`] implements `law` (else use the scalar kernel).
+/// True if [`evaluate`] implements `law` (else use the scalar kernel).
 pub fn supports(law: ContactLaw) -> bool {
     law.normal == NormalModel::Hooke && matches!(law.rolling, Rolling::Epsd | Rolling::None)
 }
@@ -269,53 +270,35 @@ struct Inputs {
     w_j: V,
 }
 
-/// Evaluates [`LANES`] touching particle pairs and advances their
-/// histories: the same bits as [`super::evaluate_with::<true>`] on each.
-/// `law` must satisfy [`supports`].
-#[inline(always)]
-pub fn evaluate_pairs(
-    law: ContactLaw,
-    t: &PairTable,
-    g: &[Geometry; LANES],
-    h: &mut [History; LANES],
-    dt: f64,
-) -> [ContactOut; LANES] {
-    let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
-    let inp = Inputs {
-        n: V::gather(|k| g[k].n),
-        r_i: V::ZERO,
-        r_j: V::ZERO,
-        overlap: lanes(&|k| g[k].overlap),
-        radius_i: lanes(&|k| g[k].radius_i),
-        radius_j: lanes(&|k| g[k].radius_j),
-        r_roll: lanes(&|k| g[k].r_roll),
-        sqrt_m_eff: lanes(&|k| g[k].sqrt_m_eff),
-        sqrt_i_twist: lanes(&|k| g[k].sqrt_i_twist),
-        v_i: V::gather(|k| g[k].v_i),
-        v_j: V::gather(|k| g[k].v_j),
-        w_i: V::gather(|k| g[k].w_i),
-        w_j: V::gather(|k| g[k].w_j),
-    };
-    kernel::<true>(law, t, &inp, h, dt)
-}
-
-/// Evaluates [`LANES`] touching wall contacts (geometries from
-/// [`Geometry::wall`]) and advances their histories: the same bits as
-/// [`super::evaluate_with::<false>`] on each. `law` must satisfy
+/// Evaluates [`LANES`] touching contacts and advances their histories:
+/// the same bits as [`super::evaluate_with::<PAIR>`] on each. Particle
+/// pairs (`PAIR`, geometries from [`Geometry::particles_with`]) or wall
+/// contacts (geometries from [`Geometry::wall`]); `law` must satisfy
 /// [`supports`].
 #[inline(always)]
-pub fn evaluate_walls(
+pub fn evaluate<const PAIR: bool>(
     law: ContactLaw,
     t: &PairTable,
     g: &[Geometry; LANES],
     h: &mut [History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
+    kernel::<PAIR>(law, t, &inputs_of::<PAIR>(g), h, dt)
+}
+
+/// The lanes of `g`; the branch vectors only for the general form.
+#[inline(always)]
+fn inputs_of<const PAIR: bool>(g: &[Geometry; LANES]) -> Inputs {
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
-    let inp = Inputs {
+    let (r_i, r_j) = if PAIR {
+        (V::ZERO, V::ZERO)
+    } else {
+        (V::gather(|k| g[k].r_i), V::gather(|k| g[k].r_j))
+    };
+    Inputs {
         n: V::gather(|k| g[k].n),
-        r_i: V::gather(|k| g[k].r_i),
-        r_j: V::gather(|k| g[k].r_j),
+        r_i,
+        r_j,
         overlap: lanes(&|k| g[k].overlap),
         radius_i: lanes(&|k| g[k].radius_i),
         radius_j: lanes(&|k| g[k].radius_j),
@@ -326,11 +309,10 @@ pub fn evaluate_walls(
         v_j: V::gather(|k| g[k].v_j),
         w_i: V::gather(|k| g[k].w_i),
         w_j: V::gather(|k| g[k].w_j),
-    };
-    kernel::<false>(law, t, &inp, h, dt)
+    }
 }
 
-/// [`evaluate_pairs`] straight from the particle arrays (velocity, angular
+/// [`evaluate`] for pairs straight from the particle arrays (velocity, angular
 /// velocity, radius): `pairs` are storage indices `(a, b)` with centre
 /// offset `d = x_b - x_a` and its squared length `dist2`, `pc` their
 /// constants. The geometry is built in lanes too, as
@@ -698,64 +680,25 @@ mod tests {
         v
     }
 
-    #[test]
-    fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
-        let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let mut engaged = [0usize; 3];
-        for round in 0..3000 {
-            let law = ContactLaw {
-                normal: NormalModel::Hooke,
-                damping: [Damping::Rd, Damping::Nrd][round % 2],
-                rolling: [Rolling::Epsd, Rolling::None][(round / 2) % 5 / 4],
-                bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 3) % 3],
-                twisting: round % 7 != 0,
-            };
-            let t = PairTable::new(&coeffs(&mut rng));
-            let dt = [1e-6, 1e-5][round % 2];
-            let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| wall_contact(&mut rng)).collect();
-            let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
-            let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
-            let out = evaluate_walls(law, &t, &g, &mut hb, dt);
-            for k in 0..LANES {
-                let mut hs = cs[k].1;
-                let o = evaluate_with::<false>(law, &t, &g[k], &mut hs, dt);
-                assert_eq!(
-                    bits(&out[k], &hb[k]),
-                    bits(&o, &hs),
-                    "round {round} lane {k} {law:?}\nbatch {:?} {:?}\nscalar {o:?} {hs:?}",
-                    out[k],
-                    hb[k]
-                );
-                let fn_el = o.fn_elastic;
-                let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
-                if f_t.length() >= t.c.mu_s * fn_el * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
-                    engaged[0] += 1;
-                }
-                let kt = t.c.kt.unwrap_or(t.c.ks * g[k].r_roll * g[k].r_roll);
-                if law.twisting
-                    && (hs.twist * kt).abs() >= t.c.mu_t * g[k].r_roll * fn_el * (1.0 - 1e-12)
-                {
-                    engaged[1] += 1;
-                }
-                if law.rolling == Rolling::Epsd
-                    && t.c.kr.unwrap_or(t.c.ks) * hs.b.length() * g[k].radius_i
-                        >= t.c.mu_r * g[k].r_roll * fn_el * 0.999
-                    && hs.b.length() > 0.0
-                {
-                    engaged[2] += 1;
-                }
-            }
-        }
-        // every limit taken in a fair share of the contacts
-        assert!(
-            engaged.iter().all(|&e| e > 300),
-            "limits engaged: {engaged:?}"
-        );
-    }
+    /// [`evaluate`] for pairs or for walls.
+    type Packed = fn(
+        ContactLaw,
+        &PairTable,
+        &[Geometry; LANES],
+        &mut [History; LANES],
+        f64,
+    ) -> [ContactOut; LANES];
 
-    #[test]
-    fn same_bits_as_the_scalar_kernel_in_every_branch() {
-        let mut rng = ChaCha8Rng::seed_from_u64(7);
+    /// The packed kernel `batch` against the scalar law (`PAIR` as the
+    /// contacts `make` builds) over 3,000 batches of random contacts in
+    /// every law: the same bits in every lane, and each limit (sliding,
+    /// twisting, rolling) engaged in a fair share of them.
+    fn same_bits_in_every_branch<const PAIR: bool>(
+        seed: u64,
+        make: fn(&mut ChaCha8Rng) -> (Geometry, History),
+        batch: Packed,
+    ) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut engaged = [0usize; 3];
         for round in 0..3000 {
             let law = ContactLaw {
@@ -768,13 +711,13 @@ mod tests {
             assert!(supports(law));
             let t = PairTable::new(&coeffs(&mut rng));
             let dt = [1e-6, 1e-5][round % 2];
-            let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| contact(&mut rng)).collect();
+            let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| make(&mut rng)).collect();
             let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
             let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
-            let out = evaluate_pairs(law, &t, &g, &mut hb, dt);
+            let out = batch(law, &t, &g, &mut hb, dt);
             for k in 0..LANES {
                 let mut hs = cs[k].1;
-                let o = evaluate_with::<true>(law, &t, &g[k], &mut hs, dt);
+                let o = evaluate_with::<PAIR>(law, &t, &g[k], &mut hs, dt);
                 assert_eq!(
                     bits(&out[k], &hb[k]),
                     bits(&o, &hs),
@@ -813,5 +756,15 @@ mod tests {
             engaged.iter().all(|&e| e > 300),
             "limits engaged: {engaged:?}"
         );
+    }
+
+    #[test]
+    fn same_bits_as_the_scalar_kernel_in_every_branch() {
+        same_bits_in_every_branch::<true>(7, contact, evaluate::<true>);
+    }
+
+    #[test]
+    fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
+        same_bits_in_every_branch::<false>(11, wall_contact, evaluate::<false>);
     }
 }
