@@ -38,6 +38,7 @@
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, ContactOut, Geometry, History, PairConst, PairTable};
+use crate::integrate;
 use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate, pair_const};
 use crate::state::Particles;
 use crate::team::Team;
@@ -554,16 +555,9 @@ pub fn compute(
     } else {
         (&mut [][..], &mut [][..], &mut [][..])
     };
-    // measured as `integrate::kick_drift` measures: from the build's
-    // positions if there is one per particle, from the near lists' too if so
-    let since = match &nl.x_build {
-        xb if xb.len() == n => &xb[..],
-        _ => &[][..],
-    };
-    let near_from = match &pass.near_from {
-        xn if xn.len() == n && !since.is_empty() => &xn[..],
-        _ => &[][..],
-    };
+    // the drift ahead measures as `integrate::kick_drift` does
+    let (since, near_from) = integrate::measured_from(n, &nl.x_build, &pass.near_from);
+    let near_measured = !near_from.is_empty();
     let Particles {
         id,
         x,
@@ -705,10 +699,11 @@ pub fn compute(
         // the largest over the ranges: the same whichever range found it
         let (mut m0, mut m1) = (0.0f64, 0.0f64);
         for b in pass.bufs.iter().take(ranges) {
-            m0 = if b.moved2[0] > m0 { b.moved2[0] } else { m0 };
-            m1 = if b.moved2[1] > m1 { b.moved2[1] } else { m1 };
+            (m0, m1) = (
+                integrate::raised(m0, b.moved2[0]),
+                integrate::raised(m1, b.moved2[1]),
+            );
         }
-        let near_measured = pass.near_from.len() == n && nl.x_build.len() == n;
         pass.ahead_moved2 = Some((m0, near_measured.then_some(m1)));
     }
     (contacts, ratio)
@@ -813,17 +808,25 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         *fk += sh.gravity * *m;
     }
     if let Some(h) = sh.kick {
-        // the particles' forces are complete: the closing kick, in the
-        // operations of `integrate::kick`
+        // the particles' forces are complete: the closing kick
+        let hi = lo + n;
+        let (m, inertia) = (&sh.m[lo..hi], &sh.inertia[lo..hi]);
         let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
-        let body = (sh.v[lo..lo + n].iter().zip(&sh.w[lo..lo + n]))
-            .zip(sh.m[lo..lo + n].iter().zip(&sh.inertia[lo..lo + n]));
+        let body = (sh.v[lo..hi].iter().zip(&sh.w[lo..hi])).zip(m.iter().zip(inertia));
         for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
-            *kv = *v + *f * (h / m);
-            *kw = *w + *t * (h / i);
+            (*kv, *kw) = integrate::kicked((*v, *w), (*f, *t), (*m, *i), h);
         }
         if let Some(dt) = sh.drift {
-            buf.moved2 = drift_ahead(sh, lo, (h, dt), (f, t), (kv, kw), ahead);
+            // the next step's kick and drift, on copies of the kicked state
+            let (xa, va, wa) = ahead;
+            xa.copy_from_slice(&sh.x[lo..hi]);
+            va.copy_from_slice(kv);
+            wa.copy_from_slice(kw);
+            let measure = (sh.since.get(lo..hi), sh.near_from.get(lo..hi));
+            let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
+            let state = (xa, va, wa);
+            buf.moved2 =
+                integrate::kick_drift_slices(state, (f, t), (m, inertia), (h, dt), measure);
         }
     }
     buf.contacts = contacts;
@@ -845,88 +848,6 @@ fn walk(
         pairs_of::<true>(sh, entries, (gap, kept), acc)
     } else {
         pairs_of::<false>(sh, entries, (0.0, kept), acc)
-    }
-}
-
-/// The next step's opening kick and drift of the range's particles from
-/// lo, in the operations of `integrate::kick_drift` (the same forces, the
-/// kicked velocities), into `ahead`; returns the largest squared
-/// displacements from `sh.since` and `sh.near_from` (0 where not measured).
-fn drift_ahead(
-    sh: &Shared,
-    lo: usize,
-    (h, dt): (f64, f64),
-    (f, t): (&[DVec3], &[DVec3]),
-    (kv, kw): (&[DVec3], &[DVec3]),
-    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
-) -> [f64; 2] {
-    let hi = lo + f.len();
-    fn measured(from: &[DVec3], r: std::ops::Range<usize>) -> Option<&[DVec3]> {
-        from.get(r).filter(|s| !s.is_empty())
-    }
-    let a = Ahead {
-        x: &sh.x[lo..hi],
-        m: &sh.m[lo..hi],
-        inertia: &sh.inertia[lo..hi],
-        h,
-        dt,
-        f,
-        t,
-        kicked: (kv, kw),
-    };
-    let out = (xa, va, wa);
-    // a slice not measured from is passed as the positions (never read)
-    match (measured(sh.since, lo..hi), measured(sh.near_from, lo..hi)) {
-        (Some(s), Some(n)) => a.run::<true, true>(s, n, out),
-        (Some(s), None) => a.run::<true, false>(s, a.x, out),
-        _ => a.run::<false, false>(a.x, a.x, out),
-    }
-}
-
-/// A range's inputs to [`drift_ahead`].
-struct Ahead<'a> {
-    x: &'a [DVec3],
-    m: &'a [f64],
-    inertia: &'a [f64],
-    h: f64,
-    dt: f64,
-    f: &'a [DVec3],
-    t: &'a [DVec3],
-    kicked: (&'a [DVec3], &'a [DVec3]),
-}
-
-impl Ahead<'_> {
-    /// Measuring from `since` with `S` and `near` with `N`.
-    #[inline(always)]
-    fn run<const S: bool, const N: bool>(
-        &self,
-        since: &[DVec3],
-        near: &[DVec3],
-        (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
-    ) -> [f64; 2] {
-        let (h, dt) = (self.h, self.dt);
-        let body = (self.x.iter().zip(self.m)).zip(self.inertia);
-        let it = (self.f.iter().zip(self.t)).zip(self.kicked.0.iter().zip(self.kicked.1));
-        let out = (xa.iter_mut().zip(va.iter_mut())).zip(wa.iter_mut());
-        let (mut m0, mut m1) = (0.0f64, 0.0f64);
-        for ((((((f, t), (kv, kw)), ((x, m), i)), ((xa, va), wa)), x0), x1) in
-            it.zip(body).zip(out).zip(since).zip(near)
-        {
-            let v = *kv + *f * (h / m);
-            let w = *kw + *t * (h / i);
-            let x = *x + v * dt;
-            (*xa, *va, *wa) = (x, v, w);
-            // as the drift: `if d > m` skips a NaN like the drift's maximum
-            if S {
-                let d = (x - *x0).length_squared();
-                m0 = if d > m0 { d } else { m0 };
-            }
-            if N {
-                let d = (x - *x1).length_squared();
-                m1 = if d > m1 { d } else { m1 };
-            }
-        }
-        [m0, m1]
     }
 }
 

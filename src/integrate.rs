@@ -107,8 +107,7 @@ impl<'a> Part<'a> {
                     .zip(self.f.iter().zip(self.t.iter()))
                     .zip(self.mass.iter().zip(self.inertia.iter()));
                 for (((v, w), (f, t)), (m, i)) in it {
-                    *v += *f * (h / m);
-                    *w += *t * (h / i);
+                    (*v, *w) = kicked((*v, *w), (*f, *t), (*m, *i), h);
                 }
             }
         }
@@ -132,26 +131,85 @@ impl<'a> Part<'a> {
             .zip(self.mass.iter().zip(self.inertia.iter()))
             .zip(self.x.iter_mut())
             .zip(since.zip(near));
-        // `if d > m` is one max instruction, where `f64::max` (which must
-        // handle a NaN `m`) puts a compare and a blend on the loop-carried
-        // chain; the same value either way (`m` starts at 0, a NaN `d` is
-        // skipped by both)
         let (mut m0, mut m1) = (0.0f64, 0.0f64);
         for (((((v, w), (f, t)), (m, i)), x), (x0, x1)) in it {
-            *v += *f * (h / m);
-            *w += *t * (h / i);
+            (*v, *w) = kicked((*v, *w), (*f, *t), (*m, *i), h);
             *x += *v * dt;
             if S {
-                let d = (*x - *x0).length_squared();
-                m0 = if d > m0 { d } else { m0 };
+                m0 = raised(m0, (*x - *x0).length_squared());
             }
             if N {
-                let d = (*x - *x1).length_squared();
-                m1 = if d > m1 { d } else { m1 };
+                m1 = raised(m1, (*x - *x1).length_squared());
             }
         }
         self.moved2 = [m0, m1];
     }
+}
+
+/// One particle's kick, `v += f/m h` and `w += t/I h`: the operations of
+/// every kick, the force pass's included, so each gives the same bits.
+#[inline(always)]
+pub(crate) fn kicked(
+    (v, w): (DVec3, DVec3),
+    (f, t): (DVec3, DVec3),
+    (m, i): (f64, f64),
+    h: f64,
+) -> (DVec3, DVec3) {
+    (v + f * (h / m), w + t * (h / i))
+}
+
+/// `m` raised to `d` if larger: one max instruction, where `f64::max`
+/// (which must handle a NaN `m`) puts a compare and a blend on a
+/// loop-carried chain; the same value for `m` starting at 0 (a NaN `d` is
+/// skipped by both).
+#[inline(always)]
+pub(crate) fn raised(m: f64, d: f64) -> f64 {
+    if d > m { d } else { m }
+}
+
+/// The positions a drift of `n` particles measures from: the list build's
+/// `since` if it holds one per particle, the near lists' `near` too if so
+/// (each empty when not measured).
+pub(crate) fn measured_from<'a>(
+    n: usize,
+    since: &'a [DVec3],
+    near: &'a [DVec3],
+) -> (&'a [DVec3], &'a [DVec3]) {
+    let since = if since.len() == n { since } else { &[] };
+    let near = if near.len() == n && !since.is_empty() {
+        near
+    } else {
+        &[]
+    };
+    (since, near)
+}
+
+/// [`kick_drift`] on slices, in place, on the calling thread: positions,
+/// velocities and angular velocities `(x, v, w)`, forces and torques,
+/// masses and inertias, and the positions to measure from (each empty or
+/// one per particle, as [`measured_from`] gives them). Returns the two
+/// largest squared displacements (0 where not measured).
+pub(crate) fn kick_drift_slices(
+    (x, v, w): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+    (f, t): (&[DVec3], &[DVec3]),
+    (mass, inertia): (&[f64], &[f64]),
+    (h, dt): (f64, f64),
+    (since, near): (&[DVec3], &[DVec3]),
+) -> [f64; 2] {
+    let mut part = Part {
+        x,
+        v,
+        w,
+        f,
+        t,
+        mass,
+        inertia,
+        since,
+        near,
+        moved2: [0.0; 2],
+    };
+    part.pass(h, Some(dt));
+    part.moved2
 }
 
 /// Runs the pass; returns the largest squared displacements from `since`
@@ -226,13 +284,7 @@ pub fn kick_drift(
     near: &[DVec3],
     team: Option<&Team>,
 ) -> (f64, Option<f64>) {
-    let n = p.len();
-    let since = if since.len() == n { since } else { &[] };
-    let near = if near.len() == n && !since.is_empty() {
-        near
-    } else {
-        &[]
-    };
+    let (since, near) = measured_from(p.len(), since, near);
     let [m0, m1] = run(p, h, Some(dt), (since, near), team);
     (m0, (!near.is_empty()).then_some(m1))
 }
