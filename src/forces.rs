@@ -537,24 +537,17 @@ pub fn compute(
     };
     let n = p.len();
     let drift = drift.filter(|_| kick.is_some());
+    // scratch arrays: one entry per particle where used, else empty
     let (kv, kw) = &mut pass.kicked;
-    let kicked = if kick.is_some() {
-        kv.resize(n, DVec3::ZERO);
-        kw.resize(n, DVec3::ZERO);
-        (&mut kv[..], &mut kw[..])
-    } else {
-        (&mut [][..], &mut [][..])
-    };
+    let (kick_on, ahead_on) = (kick.is_some(), drift.is_some());
+    let (mut kv, mut kw) = (sized(kv, n, kick_on), sized(kw, n, kick_on));
     pass.ahead_moved2 = None;
     let (xa, va, wa) = &mut pass.ahead;
-    let ahead = if drift.is_some() {
-        xa.resize(n, DVec3::ZERO);
-        va.resize(n, DVec3::ZERO);
-        wa.resize(n, DVec3::ZERO);
-        (&mut xa[..], &mut va[..], &mut wa[..])
-    } else {
-        (&mut [][..], &mut [][..], &mut [][..])
-    };
+    let (mut xa, mut va, mut wa) = (
+        sized(xa, n, ahead_on),
+        sized(va, n, ahead_on),
+        sized(wa, n, ahead_on),
+    );
     // the drift ahead measures as `integrate::kick_drift` does
     let (since, near_from) = integrate::measured_from(n, &nl.x_build, &pass.near_from);
     let near_measured = !near_from.is_empty();
@@ -600,32 +593,21 @@ pub fn compute(
         let mut ranges = Vec::with_capacity(nranges);
         let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
         let mut cands = &mut nl.walls[..];
-        let (mut kv, mut kw) = kicked;
-        let (mut xa, mut va, mut wa) = ahead;
         for k in 0..nranges {
             let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
             let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
-            let nk = if kick.is_some() { hi - lo } else { 0 };
-            let (f0, f1) = std::mem::take(&mut f).split_at_mut(hi - lo);
-            let (t0, t1) = std::mem::take(&mut t).split_at_mut(hi - lo);
-            let (c0, c1) = std::mem::take(&mut coord).split_at_mut(hi - lo);
-            let (w0, w1) = std::mem::take(&mut cands).split_at_mut(nw);
-            let (kv0, kv1) = std::mem::take(&mut kv).split_at_mut(nk);
-            let (kw0, kw1) = std::mem::take(&mut kw).split_at_mut(nk);
-            let na = if drift.is_some() { hi - lo } else { 0 };
-            let (xa0, xa1) = std::mem::take(&mut xa).split_at_mut(na);
-            let (va0, va1) = std::mem::take(&mut va).split_at_mut(na);
-            let (wa0, wa1) = std::mem::take(&mut wa).split_at_mut(na);
-            (f, t, coord, cands, kv, kw) = (f1, t1, c1, w1, kv1, kw1);
-            (xa, va, wa) = (xa1, va1, wa1);
+            let (nk, na) = (
+                if kick_on { hi - lo } else { 0 },
+                if ahead_on { hi - lo } else { 0 },
+            );
             ranges.push(Range {
                 lo,
-                f: f0,
-                t: t0,
-                coord: c0,
-                cands: w0,
-                kicked: (kv0, kw0),
-                ahead: (xa0, va0, wa0),
+                f: cut(&mut f, hi - lo),
+                t: cut(&mut t, hi - lo),
+                coord: cut(&mut coord, hi - lo),
+                cands: cut(&mut cands, nw),
+                kicked: (cut(&mut kv, nk), cut(&mut kw, nk)),
+                ahead: (cut(&mut xa, na), cut(&mut va, na), cut(&mut wa, na)),
             });
         }
         match team {
@@ -707,6 +689,23 @@ pub fn compute(
         pass.ahead_moved2 = Some((m0, near_measured.then_some(m1)));
     }
     (contacts, ratio)
+}
+
+/// `a` with one entry per particle (`n`) if `on`, else none of it.
+fn sized(a: &mut Vec<DVec3>, n: usize, on: bool) -> &mut [DVec3] {
+    if on {
+        a.resize(n, DVec3::ZERO);
+        &mut a[..]
+    } else {
+        &mut a[..0]
+    }
+}
+
+/// The first `k` items of `s`, leaving the rest in `s`.
+fn cut<'a, T>(s: &mut &'a mut [T], k: usize) -> &'a mut [T] {
+    let (head, tail) = std::mem::take(s).split_at_mut(k);
+    *s = tail;
+    head
 }
 
 /// One range's part: its pairs in key order (`list`, or all pairs when
