@@ -807,25 +807,30 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         *fk += sh.gravity * *m;
     }
     if let Some(h) = sh.kick {
-        // the particles' forces are complete: the closing kick
+        // the particles' forces are complete: the closing kick, and the
+        // next step's kick and drift if asked for
         let hi = lo + n;
         let (m, inertia) = (&sh.m[lo..hi], &sh.inertia[lo..hi]);
-        let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
-        let body = (sh.v[lo..hi].iter().zip(&sh.w[lo..hi])).zip(m.iter().zip(inertia));
-        for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
-            (*kv, *kw) = integrate::kicked((*v, *w), (*f, *t), (*m, *i), h);
-        }
+        let (v, w) = (&sh.v[lo..hi], &sh.w[lo..hi]);
         if let Some(dt) = sh.drift {
-            // the next step's kick and drift, on copies of the kicked state
-            let (xa, va, wa) = ahead;
-            xa.copy_from_slice(&sh.x[lo..hi]);
-            va.copy_from_slice(kv);
-            wa.copy_from_slice(kw);
             let measure = (sh.since.get(lo..hi), sh.near_from.get(lo..hi));
             let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
-            let state = (xa, va, wa);
-            buf.moved2 =
-                integrate::kick_drift_slices(state, (f, t), (m, inertia), (h, dt), measure);
+            let state = (&sh.x[lo..hi], v, w);
+            buf.moved2 = integrate::kick_then_kick_drift(
+                (kv, kw),
+                ahead,
+                state,
+                (f, t),
+                (m, inertia),
+                (h, dt),
+                measure,
+            );
+        } else {
+            let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
+            let body = (v.iter().zip(w)).zip(m.iter().zip(inertia));
+            for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
+                (*kv, *kw) = integrate::kicked((*v, *w), (*f, *t), (*m, *i), h);
+            }
         }
     }
     buf.contacts = contacts;

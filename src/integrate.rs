@@ -155,7 +155,17 @@ pub(crate) fn kicked(
     (m, i): (f64, f64),
     h: f64,
 ) -> (DVec3, DVec3) {
-    (v + f * (h / m), w + t * (h / i))
+    kicked_by((v, w), (f, t), (h / m, h / i))
+}
+
+/// [`kicked`] with its factors `(h/m, h/I)` (s/kg, s/(kg m^2)) given.
+#[inline(always)]
+fn kicked_by(
+    (v, w): (DVec3, DVec3),
+    (f, t): (DVec3, DVec3),
+    (qm, qi): (f64, f64),
+) -> (DVec3, DVec3) {
+    (v + f * qm, w + t * qi)
 }
 
 /// `m` raised to `d` if larger: one max instruction, where `f64::max`
@@ -184,32 +194,77 @@ pub(crate) fn measured_from<'a>(
     (since, near)
 }
 
-/// [`kick_drift`] on slices, in place, on the calling thread: positions,
-/// velocities and angular velocities `(x, v, w)`, forces and torques,
-/// masses and inertias, and the positions to measure from (each empty or
-/// one per particle, as [`measured_from`] gives them). Returns the two
-/// largest squared displacements (0 where not measured).
-pub(crate) fn kick_drift_slices(
-    (x, v, w): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+/// A step's closing kick and the next step's kick and drift, for
+/// particles `(x, v, w)` under forces and torques `(f, t)` with masses and
+/// inertias `(m, I)`: writes the kicked velocities to `kicked` and the
+/// kicked-again velocities and drifted positions to `ahead`, leaving the
+/// inputs as they are. The same bits as [`kicked`] followed by
+/// [`kick_drift`] (the same forces kick twice, so `h/m` and `h/I` are
+/// divided out once). `since` and `near` are the positions to measure the
+/// displacements from, each empty or one per particle as
+/// [`measured_from`] gives them; returns the two largest squared
+/// displacements (m^2; 0 where not measured).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn kick_then_kick_drift(
+    (kv, kw): (&mut [DVec3], &mut [DVec3]),
+    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+    (x, v, w): (&[DVec3], &[DVec3], &[DVec3]),
     (f, t): (&[DVec3], &[DVec3]),
     (mass, inertia): (&[f64], &[f64]),
     (h, dt): (f64, f64),
     (since, near): (&[DVec3], &[DVec3]),
 ) -> [f64; 2] {
-    let mut part = Part {
-        x,
-        v,
-        w,
-        f,
-        t,
-        mass,
-        inertia,
-        since,
-        near,
-        moved2: [0.0; 2],
-    };
-    part.pass(h, Some(dt));
-    part.moved2
+    let (s, m) = (!since.is_empty(), !near.is_empty());
+    let out = ((kv, kw), (xa, va, wa));
+    let inp = ((x, v, w), (f, t), (mass, inertia));
+    let zero = || std::iter::repeat(&DVec3::ZERO);
+    match (s, m) {
+        (true, true) => twice::<true, true>(out, inp, (h, dt), since.iter(), near.iter()),
+        (true, false) => twice::<true, false>(out, inp, (h, dt), since.iter(), zero()),
+        _ => twice::<false, false>(out, inp, (h, dt), zero(), zero()),
+    }
+}
+
+/// [`kick_then_kick_drift`], measuring from `since` (with `S`) and `near`
+/// (with `N`).
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn twice<'s, const S: bool, const N: bool>(
+    ((kv, kw), (xa, va, wa)): (
+        (&mut [DVec3], &mut [DVec3]),
+        (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
+    ),
+    ((x, v, w), (f, t), (mass, inertia)): (
+        (&[DVec3], &[DVec3], &[DVec3]),
+        (&[DVec3], &[DVec3]),
+        (&[f64], &[f64]),
+    ),
+    (h, dt): (f64, f64),
+    since: impl Iterator<Item = &'s DVec3>,
+    near: impl Iterator<Item = &'s DVec3>,
+) -> [f64; 2] {
+    let out = (kv.iter_mut().zip(kw.iter_mut())).zip(xa.iter_mut().zip(va.iter_mut().zip(wa)));
+    let body = (x.iter().zip(v.iter().zip(w))).zip(f.iter().zip(t));
+    let it = out
+        .zip(body)
+        .zip(mass.iter().zip(inertia))
+        .zip(since.zip(near));
+    let (mut m0, mut m1) = (0.0f64, 0.0f64);
+    for ((((kvw, (xa, (va, wa))), ((x, (v, w)), (f, t))), (m, i)), (x0, x1)) in it {
+        let q = (h / *m, h / *i);
+        let (v1, w1) = kicked_by((*v, *w), (*f, *t), q);
+        (*kvw.0, *kvw.1) = (v1, w1);
+        let (v2, w2) = kicked_by((v1, w1), (*f, *t), q);
+        let xn = *x + v2 * dt;
+        (*xa, *va, *wa) = (xn, v2, w2);
+        if S {
+            m0 = raised(m0, (xn - *x0).length_squared());
+        }
+        if N {
+            m1 = raised(m1, (xn - *x1).length_squared());
+        }
+    }
+    [m0, m1]
 }
 
 /// Runs the pass; returns the largest squared displacements from `since`
@@ -372,6 +427,45 @@ mod tests {
                     .1
                     .is_none()
             );
+        }
+    }
+
+    #[test]
+    fn the_fused_kicks_give_the_bits_of_a_kick_then_a_kick_and_drift() {
+        let n = 300;
+        let (h, dt) = (5e-6, 1e-5);
+        let since = bed(n).x;
+        let near: Vec<DVec3> = since.iter().map(|x| *x * 0.999).collect();
+        for (s, m) in [
+            (&since[..], &near[..]),
+            (&since[..], &[][..]),
+            (&[][..], &[][..]),
+        ] {
+            // reference: the closing kick in place, then the next kick and drift
+            let mut want = bed(n);
+            kick(&mut want, h, None);
+            let kicked = (want.v.clone(), want.w.clone());
+            let moved = kick_drift(&mut want, h, dt, s, m, None);
+
+            let p = bed(n);
+            let zero = || vec![DVec3::splat(f64::NAN); n];
+            let (mut kv, mut kw, mut xa, mut va, mut wa) = (zero(), zero(), zero(), zero(), zero());
+            let got = kick_then_kick_drift(
+                (&mut kv, &mut kw),
+                (&mut xa, &mut va, &mut wa),
+                (&p.x, &p.v, &p.w),
+                (&p.f, &p.t),
+                (&p.mass, &p.inertia),
+                (h, dt),
+                measured_from(n, s, m),
+            );
+            assert_eq!((kv, kw), kicked);
+            assert_eq!((xa, va, wa), (want.x, want.v, want.w));
+            assert_eq!(got[0].to_bits(), moved.0.to_bits());
+            assert_eq!(got[1].to_bits(), moved.1.unwrap_or(0.0).to_bits());
+            assert_eq!(got[0] > 0.0, !s.is_empty());
+            // the inputs are left as they were
+            assert_eq!(p, bed(n));
         }
     }
 }
