@@ -87,6 +87,8 @@ pub struct ForcePass {
     near_from: Vec<DVec3>,
     /// The ranges' near lists were built since the last partition.
     near_valid: bool,
+    /// The near skin's fraction of the Verlet skin, tuned at each near build.
+    near_tune: NearTune,
     /// Listed pairs whose distance the last pass tested (entries walked,
     /// a cross-range pair counting twice).
     tested: usize,
@@ -176,6 +178,16 @@ impl ForcePass {
     /// Listed pairs whose distance the last pass tested.
     pub fn tested(&self) -> usize {
         self.tested
+    }
+
+    /// The near skin's fraction of the Verlet skin that the near lists in
+    /// use were built with (0 before any).
+    pub fn near_fraction(&self) -> f64 {
+        if self.near_valid {
+            self.near_tune.f
+        } else {
+            0.0
+        }
     }
 
     /// Positions (m) at the last build of the near lists (empty: none
@@ -381,6 +393,90 @@ impl ForcePass {
     }
 }
 
+/// The near skin's fraction `f` of the Verlet skin, tuned at every
+/// near-list build from what the lists cost since the last one (which
+/// skin is used never changes a bit of the result; see
+/// [`ForcePass::near_mode`]).
+///
+/// Lists held for `T` steps cost the walk of the whole list at their
+/// build (`L` entries) and `T` walks of the `H` entries kept: `(L + T H) /
+/// (T + 1)` entries per step. A thicker near skin keeps more pairs that
+/// do not touch (`H` up) and lasts longer (`T` up); where the balance lies
+/// depends on the flow (a slow pile wants a thin skin, a tumbling drum a
+/// thicker one) and on how the gaps are distributed, so `f` climbs the
+/// measured cost instead of a model of it: each build steps `f` by a
+/// factor [`NearTune::STEP`] in the direction that lowered the cost last
+/// time, and turns back when the cost went up, within 1/32 to 4 times (at
+/// most 0.9) the given fraction. The counts are those of the pass, not
+/// times, so the tuning is the same on every run of a scenario with the
+/// same thread count.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NearTune {
+    /// The fraction the lists in use were built with (0: not started).
+    f: f64,
+    /// The fraction given, the tuning's start.
+    given: f64,
+    tuned: bool,
+    /// Steps that used the lists since their build.
+    steps: u64,
+    /// At the lists' build: entries walked (`L`) and kept (`H`); `L` is 0
+    /// before the first build.
+    walked: usize,
+    held: usize,
+    /// Entries per step of the lists before these (0: none measured).
+    cost: f64,
+    /// The last step made `f` larger.
+    up: bool,
+}
+
+impl NearTune {
+    /// Factor of one tuning step.
+    pub const STEP: f64 = 1.25;
+
+    /// The fraction the lists in use were built with, starting (again)
+    /// from `given` if that changed.
+    fn fraction(&mut self, given: f64, tuned: bool) -> f64 {
+        if self.f <= 0.0 || self.given != given || self.tuned != tuned {
+            *self = NearTune {
+                f: given,
+                given,
+                tuned,
+                ..NearTune::default()
+            };
+        }
+        self.f
+    }
+
+    /// The fraction for lists built now, from what the last ones cost.
+    fn retuned(&mut self) -> f64 {
+        if self.tuned && self.walked > 0 {
+            let cost = (self.walked as f64 + self.steps as f64 * self.held as f64)
+                / (self.steps + 1) as f64;
+            if self.cost > 0.0 && cost > self.cost {
+                self.up = !self.up;
+            }
+            self.cost = cost;
+            let f = if self.up {
+                self.f * Self::STEP
+            } else {
+                self.f / Self::STEP
+            };
+            self.f = f.clamp(self.given / 32.0, (4.0 * self.given).min(0.9));
+        }
+        self.f
+    }
+
+    /// Lists were built: `walked` entries, `held` kept.
+    fn built(&mut self, walked: usize, held: usize) {
+        (self.steps, self.walked, self.held) = (0, walked, held);
+    }
+
+    /// A pass used the lists.
+    fn used(&mut self) {
+        self.steps += 1;
+    }
+}
+
 /// Pair histories shared by the sweeps of a pass. Each slot is written by
 /// at most one range's sweep, that of a pair inside the range, which is
 /// also the only sweep that reads it; cross-range slots are only read
@@ -467,8 +563,11 @@ pub struct PassOptions<'t> {
     pub batched: bool,
     /// Particles from which the pass is cut into several ranges per thread.
     pub share_min: usize,
-    /// Near skin as a fraction of the Verlet skin (0: no near lists).
+    /// Near skin as a fraction of the Verlet skin (0: no near lists), the
+    /// start of its tuning if `near_tuned`.
     pub near_fraction: f64,
+    /// Tune the near skin at every near-list build ([`NearTune`]).
+    pub near_tuned: bool,
     /// Largest squared displacement (m^2) since the near lists were built,
     /// if the drift measured it ([`ForcePass::near_positions`]).
     pub near_moved2: Option<f64>,
@@ -509,6 +608,7 @@ pub fn compute(
         batched,
         share_min,
         near_fraction,
+        near_tuned,
         near_moved2,
         kick,
         drift,
@@ -525,11 +625,14 @@ pub fn compute(
     };
     pass.partition(nl, &p.coordination, ranges, ranges == threads);
     let near_skin = if near_fraction < 1.0 {
-        nl.skin * near_fraction
+        nl.skin * pass.near_tune.fraction(near_fraction, near_tuned)
     } else {
         0.0
     };
-    let near = pass.near_mode(&p.x, near_skin, near_moved2);
+    let near = match pass.near_mode(&p.x, near_skin, near_moved2) {
+        Near::Build(_) => Near::Build(nl.skin * pass.near_tune.retuned()),
+        m => m,
+    };
     pass.tested = match near {
         Near::Use => pass.bufs.iter().map(|b| b.near.len()).sum(),
         _ if ranges == 1 => nl.pairs.len(),
@@ -639,6 +742,15 @@ pub fn compute(
                 sweep(&shared, None, near, rg, &mut pass.bufs[0]);
             }
         }
+    }
+
+    let bufs = &pass.bufs[..ranges];
+    match near {
+        Near::Build(_) => pass
+            .near_tune
+            .built(pass.tested, bufs.iter().map(|b| b.near.len()).sum()),
+        Near::Use => pass.near_tune.used(),
+        Near::Off => {}
     }
 
     // serial epilogue, range by range (the slot each contact gets never
@@ -1147,6 +1259,55 @@ mod tests {
             })
             .collect();
         p
+    }
+
+    #[test]
+    fn the_near_skin_climbs_to_the_cheapest_fraction() {
+        // a model flow: lists of fraction f last 2000 f steps and keep
+        // 900 + 30000 f of the 6000 listed pairs; cheapest near f = 0.01
+        let held = |f: f64| (900.0 + 30000.0 * f) as usize;
+        let lasts = |f: f64| (2000.0 * f) as u64;
+        let cost = |f: f64| {
+            let t = lasts(f) as f64;
+            (6000.0 + t * held(f) as f64) / (t + 1.0)
+        };
+        let best = (1..=9000).map(|k| k as f64 * 1e-4);
+        let best = best.min_by(|a, b| cost(*a).total_cmp(&cost(*b))).unwrap();
+        assert!((best - 0.01).abs() < 2e-3, "{best}");
+        for tuned in [true, false] {
+            let mut nt = NearTune::default();
+            let mut seen = Vec::new();
+            for _ in 0..120 {
+                let f = nt.fraction(0.1, tuned);
+                assert_eq!(nt.retuned(), nt.fraction(0.1, tuned));
+                let f_new = nt.fraction(0.1, tuned);
+                // one step per build once a cost was measured
+                let stepped = f_new == f * NearTune::STEP || f_new == f / NearTune::STEP;
+                assert!(stepped || seen.is_empty() || !tuned, "{f} -> {f_new}");
+                nt.built(6000, held(f_new));
+                (0..lasts(f_new)).for_each(|_| nt.used());
+                seen.push(f_new);
+            }
+            let last = &seen[80..];
+            if tuned {
+                // it stays within a step or two of the cheapest, wherever it started
+                let s2 = NearTune::STEP * NearTune::STEP;
+                assert!(
+                    last.iter().all(|f| *f > best / s2 && *f < best * s2),
+                    "{last:?}"
+                );
+                let mean = last.iter().map(|f| cost(*f)).sum::<f64>() / last.len() as f64;
+                assert!(mean < 1.05 * cost(best), "{mean} vs {}", cost(best));
+            } else {
+                assert!(seen.iter().all(|f| *f == 0.1), "fixed: {seen:?}");
+            }
+        }
+        // a new given fraction starts over from it
+        let mut nt = NearTune::default();
+        nt.fraction(0.1, true);
+        nt.built(6000, 4000);
+        assert!(nt.retuned() < 0.1);
+        assert_eq!(nt.fraction(0.2, true), 0.2);
     }
 
     #[test]

@@ -94,6 +94,9 @@ pub struct Simulation {
     /// listed pairs that were closer than it (the same bits; 0 or 1 and
     /// above: every listed pair every step).
     pub near_fraction: f64,
+    /// Tune the near skin from `near_fraction` at every near-list build
+    /// ([`forces::NearTune`]; the same bits either way); false keeps it.
+    pub near_tuned: bool,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
     /// Worker threads of the step's parallel regions, made when a region
@@ -165,6 +168,7 @@ impl Simulation {
             batch_pairs: true,
             share_min: forces::SHARE_MIN,
             near_fraction: forces::NEAR_FRACTION,
+            near_tuned: true,
             pass: ForcePass::default(),
             team: TeamSlot::default(),
         }
@@ -285,6 +289,7 @@ impl Simulation {
                 batched: self.batch_pairs,
                 share_min: self.share_min,
                 near_fraction: self.near_fraction,
+                near_tuned: self.near_tuned,
                 near_moved2,
                 kick,
                 drift,
@@ -341,6 +346,12 @@ impl Simulation {
     /// ranges counts twice).
     pub fn pairs_tested(&self) -> usize {
         self.pass.tested()
+    }
+
+    /// The near skin's fraction of the Verlet skin that the near lists in
+    /// use were built with (0 before any was built or with near lists off).
+    pub fn near_fraction_now(&self) -> f64 {
+        self.pass.near_fraction()
     }
 
     /// Bytes held by the particle arrays, lists, histories and buffers.

@@ -25,8 +25,9 @@ fn run_in(threads: usize, chunk: usize) -> Outcome {
     run_with(threads, law, true, 5000, usize::MAX, NEAR, chunk).0
 }
 
-/// The default near fraction (`Simulation::near_fraction`).
-const NEAR: f64 = scree::forces::NEAR_FRACTION;
+/// The default near fraction (`Simulation::near_fraction`), tuned as by
+/// default (`Simulation::near_tuned`).
+const NEAR: (f64, bool) = (scree::forces::NEAR_FRACTION, true);
 
 /// The bits of the total force and torque on each wall.
 fn wall_bits(sim: &Simulation) -> Vec<[u64; 6]> {
@@ -44,7 +45,7 @@ fn run_with(
     batch: bool,
     steps: usize,
     share_min: usize,
-    near: f64,
+    (near, tuned): (f64, bool),
     chunk: usize,
 ) -> (Outcome, f64) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -74,6 +75,7 @@ fn run_with(
         sim.batch_pairs = batch;
         sim.share_min = share_min;
         sim.near_fraction = near;
+        sim.near_tuned = tuned;
         let (mut tested, mut listed) = (0, 0);
         if chunk == 0 {
             for _ in 0..steps {
@@ -171,23 +173,31 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
 /// Near lists (between their builds only the listed pairs that were
 /// closer than a fraction of the skin are tested) against testing every
 /// listed pair every step: identical bits on 1, 2 and 3 threads, with the
-/// default near skin and with one so thin that the lists are rebuilt
-/// almost every step. Tolerance: zero.
+/// default near skin tuned as it goes, and with fixed ones, one so thin
+/// that the lists are rebuilt almost every step. Tolerance: zero.
 #[test]
 fn near_lists_change_no_bit() {
     let law = ContactLaw::default();
-    let ((s0, c0, b0, w0), all) = run_with(1, law, true, 5000, usize::MAX, 0.0, 0);
+    let ((s0, c0, b0, w0), all) = run_with(1, law, true, 5000, usize::MAX, (0.0, false), 0);
     assert_eq!(all, 1.0, "near lists off: every listed pair tested");
-    for (threads, near) in [(1, NEAR), (1, 0.05), (2, NEAR), (3, 0.05)] {
+    let fixed = |f: f64| (f, false);
+    let cases = [
+        (1, NEAR),
+        (1, fixed(0.05)),
+        (2, NEAR),
+        (3, fixed(0.05)),
+        (2, fixed(0.1)),
+    ];
+    for (threads, near) in cases {
         let ((s, c, b, w), tested) = run_with(threads, law, true, 5000, usize::MAX, near, 0);
-        println!("{threads} threads, near fraction {near}: {tested:.3} of the listed pairs tested");
+        println!("{threads} threads, near {near:?}: {tested:.3} of the listed pairs tested");
         // the lists are in use: fewer pairs tested (on more threads a
         // cross-range pair counts twice against once in the list)
-        assert!(tested < 0.9, "{threads} threads, near {near}: {tested}");
-        assert_eq!((c0, b0), (c, b), "{threads} threads, near {near}");
-        assert_eq!(w0, w, "wall loads, {threads} threads, near {near}");
+        assert!(tested < 0.9, "{threads} threads, near {near:?}: {tested}");
+        assert_eq!((c0, b0), (c, b), "{threads} threads, near {near:?}");
+        assert_eq!(w0, w, "wall loads, {threads} threads, near {near:?}");
         if let Some(msg) = first_mismatch(&s0, &s) {
-            panic!("near lists off vs {near} on {threads} threads: {msg}");
+            panic!("near lists off vs {near:?} on {threads} threads: {msg}");
         }
     }
 }

@@ -80,6 +80,9 @@ pub struct BenchRow {
     pub pairs_listed_mean: f64,
     /// Listed pairs whose distance was tested per step (the near lists).
     pub pairs_tested_mean: f64,
+    /// Near skin / Verlet skin at the end of the window (tuned unless
+    /// `--near-fraction` fixed it; 0: near lists off).
+    pub near_fraction: f64,
     pub rebuilds_per_1000_steps: f64,
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
@@ -368,6 +371,7 @@ pub fn measure(
         contacts_mean: contacts as f64 / steps as f64,
         pairs_listed_mean: listed as f64 / steps as f64,
         pairs_tested_mean: tested as f64 / steps as f64,
+        near_fraction: sim.near_fraction_now(),
         rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
@@ -426,6 +430,7 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                     }
                     if let Some(f) = a.near_fraction {
                         s.near_fraction = f;
+                        s.near_tuned = false;
                     }
                     s
                 }
@@ -461,12 +466,12 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
         );
     } else {
         println!(
-            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | pairs listed / tested | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
+            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | pairs listed / tested | near skin | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
         for r in &rows {
             println!(
-                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.0} / {:.0} | {:.1} | {:.1} | {:.0} | {:.3} |",
+                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.0} / {:.0} | {:.3} | {:.1} | {:.1} | {:.0} | {:.3} |",
                 r.case,
                 r.threads,
                 r.particles,
@@ -477,6 +482,7 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
                 r.contacts_mean,
                 r.pairs_listed_mean,
                 r.pairs_tested_mean,
+                r.near_fraction,
                 r.rebuilds_per_1000_steps,
                 r.peak_rss_bytes as f64 / 1e6,
                 r.bytes_per_particle,

@@ -58,8 +58,9 @@ pub struct BenchArgs {
     /// results; only integration runs in parallel), for comparison.
     #[arg(long)]
     pub serial_forces: bool,
-    /// Near skin as a fraction of the Verlet skin (default 0.1; 0 tests
-    /// every listed pair every step; same results), for comparison.
+    /// A fixed near skin, as a fraction of the Verlet skin (by default it
+    /// starts at 0.1 and is tuned at every near-list build; 0 tests every
+    /// listed pair every step; same results either way), for comparison.
     #[arg(long, value_name = "F")]
     pub near_fraction: Option<f64>,
     /// Write each case's prepared starting state as a LAMMPS data file
