@@ -897,7 +897,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
             continue;
         };
         contacts += 1;
-        ratio = ratio.max(g.overlap / g.radius_i);
+        ratio = integrate::raised(ratio, g.overlap / g.radius_i);
         (wq.g[nq], wq.at[nq], wq.h[nq], wq.load[nq]) = (g, (k, ci), c.hist, load);
         nq += 1;
         if nq == LANES {
@@ -1047,13 +1047,19 @@ impl Acc<'_, '_> {
     #[inline(always)]
     fn finish(&mut self, sh: &Shared, q: &Batch, l: usize, h: History, o: &ContactOut, ratio: f64) {
         let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
+        let n = self.f.len();
+        debug_assert!(self.t.len() == n && self.coord.len() == n);
         if e & SIDE_I != 0 {
             let i = a - self.lo;
-            self.f[i] += o.force_i;
-            self.t[i] += o.torque_i;
-            self.coord[i] += 1;
+            debug_assert!(i < n);
+            // SAFETY: SIDE_I: body i is in the range (`ForcePass::partition`)
+            unsafe {
+                *self.f.get_unchecked_mut(i) += o.force_i;
+                *self.t.get_unchecked_mut(i) += o.torque_i;
+                *self.coord.get_unchecked_mut(i) += 1;
+            }
             self.contacts += 1;
-            self.ratio = self.ratio.max(ratio);
+            self.ratio = integrate::raised(self.ratio, ratio);
             if e & SIDE_J != 0 && slot != NO_SLOT {
                 // SAFETY: an in-range pair's slot is touched by this range's sweep only
                 unsafe { *sh.hist.0.add(slot as usize) = h };
@@ -1063,9 +1069,13 @@ impl Acc<'_, '_> {
         }
         if e & SIDE_J != 0 {
             let j = b - self.lo;
-            self.f[j] -= o.force_i;
-            self.t[j] += o.torque_j;
-            self.coord[j] += 1;
+            debug_assert!(j < n);
+            // SAFETY: SIDE_J: body j is in the range
+            unsafe {
+                *self.f.get_unchecked_mut(j) -= o.force_i;
+                *self.t.get_unchecked_mut(j) += o.torque_j;
+                *self.coord.get_unchecked_mut(j) += 1;
+            }
         }
     }
 }
