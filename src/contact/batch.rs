@@ -332,9 +332,22 @@ pub fn evaluate_touching(
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
+    // one test of the sixteen indices instead of one per load
+    let n = v.len();
+    let inside = pairs
+        .iter()
+        .fold(true, |ok, &(a, b)| ok & (a < n) & (b < n));
+    assert!(
+        inside && w.len() == n && r.len() == n,
+        "pair indices out of range"
+    );
+    // SAFETY: both are called below with indices of `pairs` only, all
+    // below the arrays' common length `n` (asserted above)
+    let at = |s: &[DVec3], k: usize| unsafe { *s.get_unchecked(k) };
+    let radius = |k: usize| unsafe { *r.get_unchecked(k) };
     let dist = L::from_array(dist2).sqrt();
-    let radius_i = lanes(&|k| r[pairs[k].0]);
-    let radius_j = lanes(&|k| r[pairs[k].1]);
+    let radius_i = lanes(&|k| radius(pairs[k].0));
+    let radius_j = lanes(&|k| radius(pairs[k].1));
     let overlap = radius_i + radius_j - dist;
     let inv = L::splat(1.0) / dist;
     let inp = Inputs {
@@ -347,10 +360,10 @@ pub fn evaluate_touching(
         r_roll: lanes(&|k| pc[k].r_roll),
         sqrt_m_eff: lanes(&|k| pc[k].sqrt_m_eff),
         sqrt_i_twist: lanes(&|k| pc[k].sqrt_i_twist),
-        v_i: V::gather(|k| v[pairs[k].0]),
-        v_j: V::gather(|k| v[pairs[k].1]),
-        w_i: V::gather(|k| w[pairs[k].0]),
-        w_j: V::gather(|k| w[pairs[k].1]),
+        v_i: V::gather(|k| at(v, pairs[k].0)),
+        v_j: V::gather(|k| at(v, pairs[k].1)),
+        w_i: V::gather(|k| at(w, pairs[k].0)),
+        w_j: V::gather(|k| at(w, pairs[k].1)),
     };
     let ratio = L(overlap.0 / radius_i.0.min(radius_j.0)).to_array();
     (kernel::<true>(law, t, &inp, h, dt), ratio)
@@ -766,5 +779,33 @@ mod tests {
     #[test]
     fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
         same_bits_in_every_branch::<false>(11, wall_contact, evaluate::<false>);
+    }
+
+    #[test]
+    #[should_panic(expected = "pair indices out of range")]
+    fn touching_pairs_with_an_index_past_the_arrays_are_refused() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let t = PairTable::new(&coeffs(&mut rng));
+        let n = 20;
+        let (v, w, r) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n], vec![1e-3; n]);
+        // the last lane's second body is one past the end
+        let pairs: [(usize, usize); LANES] =
+            std::array::from_fn(|k| (k, if k == 7 { n } else { k + 8 }));
+        let d = [DVec3::new(0.0, 0.0, 1.9e-3); LANES];
+        let pc = [PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12)); LANES];
+        let mut h = [History::default(); LANES];
+        let law = ContactLaw::default();
+        assert!(supports(law));
+        evaluate_touching(
+            law,
+            &t,
+            (&v, &w, &r),
+            &pairs,
+            &d,
+            [3.61e-6; LANES],
+            &pc,
+            &mut h,
+            1e-5,
+        );
     }
 }
