@@ -399,8 +399,11 @@ impl ForcePass {
 /// [`ForcePass::near_mode`]).
 ///
 /// Lists held for `T` steps cost the walk of the whole list at their
-/// build (`L` entries) and `T` walks of the `H` entries kept: `(L + T H) /
-/// (T + 1)` entries per step. A thicker near skin keeps more pairs that
+/// build (`L` entries) and `T` walks of the `H` entries kept: `(w L + T H)
+/// / (T + 1)` per step, an entry walked at a build weighted
+/// [`NearTune::BUILD_WEIGHT`] (weighted 1, instructions per step stayed
+/// flat but the drum on two threads ran 0.95x, with a skin half the
+/// default). A thicker near skin keeps more pairs that
 /// do not touch (`H` up) and lasts longer (`T` up); where the balance lies
 /// depends on the flow (a slow pile wants a thin skin, a tumbling drum a
 /// thicker one) and on how the gaps are distributed, so `f` climbs the
@@ -432,6 +435,8 @@ pub struct NearTune {
 impl NearTune {
     /// Factor of one tuning step.
     pub const STEP: f64 = 1.25;
+    /// Cost of an entry walked at a build against one of a near list.
+    pub const BUILD_WEIGHT: f64 = 2.0;
 
     /// The fraction the lists in use were built with, starting (again)
     /// from `given` if that changed.
@@ -450,8 +455,8 @@ impl NearTune {
     /// The fraction for lists built now, from what the last ones cost.
     fn retuned(&mut self) -> f64 {
         if self.tuned && self.walked > 0 {
-            let cost = (self.walked as f64 + self.steps as f64 * self.held as f64)
-                / (self.steps + 1) as f64;
+            let walk = Self::BUILD_WEIGHT * self.walked as f64;
+            let cost = (walk + self.steps as f64 * self.held as f64) / (self.steps + 1) as f64;
             if self.cost > 0.0 && cost > self.cost {
                 self.up = !self.up;
             }
@@ -1274,16 +1279,18 @@ mod tests {
     #[test]
     fn the_near_skin_climbs_to_the_cheapest_fraction() {
         // a model flow: lists of fraction f last 2000 f steps and keep
-        // 900 + 30000 f of the 6000 listed pairs; cheapest near f = 0.01
+        // 900 + 30000 f of the 6000 listed pairs; cheapest near
+        // f = sqrt(2 * 6000 / (2000 * 30000)) = 0.014 with builds weighted 2
+        assert_eq!(NearTune::BUILD_WEIGHT, 2.0);
         let held = |f: f64| (900.0 + 30000.0 * f) as usize;
         let lasts = |f: f64| (2000.0 * f) as u64;
         let cost = |f: f64| {
             let t = lasts(f) as f64;
-            (6000.0 + t * held(f) as f64) / (t + 1.0)
+            (2.0 * 6000.0 + t * held(f) as f64) / (t + 1.0)
         };
         let best = (1..=9000).map(|k| k as f64 * 1e-4);
         let best = best.min_by(|a, b| cost(*a).total_cmp(&cost(*b))).unwrap();
-        assert!((best - 0.01).abs() < 2e-3, "{best}");
+        assert!((best - 0.014).abs() < 2e-3, "{best}");
         for tuned in [true, false] {
             let mut nt = NearTune::default();
             let mut seen = Vec::new();
