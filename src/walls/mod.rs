@@ -43,7 +43,7 @@ pub enum Shape {
 }
 
 impl Shape {
-    #[inline]
+    #[inline(always)]
     pub fn hit(&self, x: DVec3, r: f64, margin: f64) -> Option<Hit> {
         match self {
             Shape::Plane(s) => s.hit(x, r, margin),
