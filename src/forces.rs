@@ -87,6 +87,8 @@ pub struct ForcePass {
     near_from: Vec<DVec3>,
     /// The ranges' near lists were built since the last partition.
     near_valid: bool,
+    /// The near skin (m) they were built with.
+    near_built: f64,
     /// The near skin's fraction of the Verlet skin, tuned at each near build.
     near_tune: NearTune,
     /// Listed pairs whose distance the last pass tested (entries walked,
@@ -340,7 +342,10 @@ impl ForcePass {
         }
         // 0.49: a margin for the rounding of the distances
         let limit = (0.49 * near_skin) * (0.49 * near_skin);
+        // lists built with another skin (a given fraction changed) cannot
+        // be measured against this one
         let valid = self.near_valid
+            && self.near_built == near_skin
             && self.near_from.len() == x.len()
             && match moved2 {
                 Some(m) => m < limit,
@@ -354,6 +359,7 @@ impl ForcePass {
         self.near_from.clear();
         self.near_from.extend_from_slice(x);
         self.near_valid = true;
+        self.near_built = near_skin;
         Near::Build(near_skin)
     }
 
@@ -635,7 +641,11 @@ pub fn compute(
         0.0
     };
     let near = match pass.near_mode(&p.x, near_skin, near_moved2) {
-        Near::Build(_) => Near::Build(nl.skin * pass.near_tune.retuned()),
+        Near::Build(_) => {
+            // built with the retuned skin, which the next steps measure against
+            pass.near_built = nl.skin * pass.near_tune.retuned();
+            Near::Build(pass.near_built)
+        }
         m => m,
     };
     pass.tested = match near {
@@ -1337,6 +1347,10 @@ mod tests {
         assert_eq!(p.near_mode(&x, skin, None), Near::Build(skin));
         assert_eq!(p.near_mode(&x, skin, None), Near::Use);
         assert_eq!(p.near_positions(), &x[..]);
+        // lists of another skin are not measured against this one: built
+        assert_eq!(p.near_mode(&x, 2.0 * skin, None), Near::Build(2.0 * skin));
+        assert_eq!(p.near_mode(&x, skin, None), Near::Build(skin));
+        assert_eq!(p.near_mode(&x, skin, None), Near::Use);
         // either particle, just under 0.49 of the skin: kept; at it: built
         for k in [0, 1] {
             x[k].y += 0.4899 * skin;
