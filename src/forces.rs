@@ -44,6 +44,7 @@ use crate::state::Particles;
 use crate::team::Team;
 use crate::walls::WallSet;
 use glam::DVec3;
+use std::mem::MaybeUninit;
 use std::time::Instant;
 
 /// Default particle count from which the pass is cut into
@@ -1058,9 +1059,19 @@ struct Acc<'a, 'b> {
 }
 
 impl Acc<'_, '_> {
-    /// Keeps lane `l`'s new history and adds its output to the range's bodies.
+    /// Keeps lane `l`'s new history `h` (unless `stored`: the kernel wrote
+    /// it in place, [`in_place`]) and adds its output to the range's bodies.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn finish(&mut self, sh: &Shared, q: &Batch, l: usize, h: History, o: &ContactOut, ratio: f64) {
+    fn finish(
+        &mut self,
+        sh: &Shared,
+        q: &Batch,
+        l: usize,
+        (h, stored): (&History, bool),
+        o: &ContactOut,
+        ratio: f64,
+    ) {
         let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
         let n = self.f.len();
         debug_assert!(self.t.len() == n && self.coord.len() == n);
@@ -1075,11 +1086,11 @@ impl Acc<'_, '_> {
             }
             self.contacts += 1;
             self.ratio = integrate::raised(self.ratio, ratio);
-            if e & SIDE_J != 0 && slot != NO_SLOT {
+            if !in_place(e, slot) {
+                self.buf.later(e, slot, *h);
+            } else if !stored {
                 // SAFETY: an in-range pair's slot is touched by this range's sweep only
-                unsafe { *sh.hist.0.add(slot as usize) = h };
-            } else {
-                self.buf.later(e, slot, h);
+                unsafe { *sh.hist.0.add(slot as usize) = *h };
             }
         }
         if e & SIDE_J != 0 {
@@ -1093,6 +1104,14 @@ impl Acc<'_, '_> {
             }
         }
     }
+}
+
+/// Whether the pass writes the new history of list entry `e` holding `slot`
+/// straight into the store: a pair with both bodies in the range (no other
+/// range touches its slot) that touched the step before.
+#[inline(always)]
+fn in_place(e: u32, slot: u32) -> bool {
+    (e & SIDE_I != 0) & (e & SIDE_J != 0) & (slot != NO_SLOT)
 }
 
 /// The stored history and constants of lane `l` (fresh ones if the pair
@@ -1124,18 +1143,49 @@ fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
     let (a, b) = q.ab[l];
     let (g, ratio) = pair_geometry(sh, (a, b, q.d[l], q.dist2[l]), &pc);
     let o = contact::evaluate_with::<true>(sh.law, sh.tp, &g, &mut h, sh.dt);
-    acc.finish(sh, q, l, h, &o, ratio);
+    acc.finish(sh, q, l, (&h, false), &o, ratio);
 }
 
 // not inlined: the distance tests' loop keeps its values in registers
 // (4 % fewer instructions per ledge step, cachegrind)
 #[inline(never)]
 fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
-    let mut h = [History::default(); LANES];
-    let mut pc = [PairConst::default(); LANES];
-    for l in 0..LANES {
-        (h[l], pc[l]) = inputs(sh, q, l);
-    }
+    // the kernel reads and writes each in-place lane's history in the
+    // store itself; the others (new pairs, cross-range pairs) work on a
+    // copy that `finish` keeps for after the pass
+    let mut spare = [const { MaybeUninit::<History>::uninit() }; LANES];
+    let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
+    let mut new_pc = new_pc.iter_mut();
+    let pc: [&PairConst; LANES] = std::array::from_fn(|l| {
+        let (s, mine) = (q.slot[l], new_pc.next().expect("one per lane"));
+        if s == NO_SLOT {
+            let (a, b) = q.ab[l];
+            &*mine.write(fresh(sh, a, b).1)
+        } else {
+            debug_assert!((s as usize) < sh.nslots);
+            &sh.pconst[s as usize]
+        }
+    });
+    let mut spare_it = spare.iter_mut();
+    let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
+        let (e, s, mine) = (
+            q.entry[l],
+            q.slot[l],
+            spare_it.next().expect("one per lane"),
+        );
+        if in_place(e, s) {
+            debug_assert!((s as usize) < sh.nslots);
+            // SAFETY: an in-range pair's slot is touched by this range's
+            // sweep only, and the lanes of a batch are distinct pairs
+            unsafe { &mut *sh.hist.0.add(s as usize) }
+        } else if s == NO_SLOT {
+            mine.write(History::default())
+        } else {
+            // SAFETY: a cross-range pair's slot is read by both ranges and
+            // written by neither during the pass
+            mine.write(unsafe { *sh.hist.0.add(s as usize) })
+        }
+    });
     let (out, ratio) = batch::evaluate_touching(
         sh.law,
         sh.tp,
@@ -1148,7 +1198,7 @@ fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
         sh.dt,
     );
     for l in 0..LANES {
-        acc.finish(sh, q, l, h[l], &out[l], ratio[l]);
+        acc.finish(sh, q, l, (&*h[l], true), &out[l], ratio[l]);
     }
 }
 

@@ -283,7 +283,7 @@ pub fn evaluate<const PAIR: bool>(
     h: &mut [History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
-    kernel::<PAIR>(law, t, &inputs_of::<PAIR>(g), h, dt)
+    kernel::<PAIR>(law, t, &inputs_of::<PAIR>(g), &mut h.each_mut(), dt)
 }
 
 /// The lanes of `g`; the branch vectors only for the general form.
@@ -327,8 +327,8 @@ pub fn evaluate_touching(
     pairs: &[(usize, usize); LANES],
     d: &[DVec3; LANES],
     dist2: [f64; LANES],
-    pc: &[PairConst; LANES],
-    h: &mut [History; LANES],
+    pc: &[&PairConst; LANES],
+    h: &mut [&mut History; LANES],
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
@@ -375,7 +375,7 @@ fn kernel<const PAIR: bool>(
     law: ContactLaw,
     t: &PairTable,
     inp: &Inputs,
-    h: &mut [History; LANES],
+    h: &mut [&mut History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
     debug_assert!(supports(law));
@@ -549,7 +549,7 @@ fn kernel<const PAIR: bool>(
     let fn_el = fn_el.to_array();
     let mut out = [ContactOut::default(); LANES];
     for k in 0..LANES {
-        let hk = &mut h[k];
+        let hk = &mut *h[k];
         hk.s = s[k];
         if law.rolling == Rolling::Epsd {
             hk.b = b_new[k];
@@ -792,7 +792,7 @@ mod tests {
         let pairs: [(usize, usize); LANES] =
             std::array::from_fn(|k| (k, if k == 7 { n } else { k + 8 }));
         let d = [DVec3::new(0.0, 0.0, 1.9e-3); LANES];
-        let pc = [PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12)); LANES];
+        let pc = PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12));
         let mut h = [History::default(); LANES];
         let law = ContactLaw::default();
         assert!(supports(law));
@@ -803,8 +803,8 @@ mod tests {
             &pairs,
             &d,
             [3.61e-6; LANES],
-            &pc,
-            &mut h,
+            &[&pc; LANES],
+            &mut h.each_mut(),
             1e-5,
         );
     }
