@@ -894,7 +894,6 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
     let mut wq = WallBatch {
         g: [Geometry::default(); LANES],
         at: [(0, 0); LANES],
-        h: [History::default(); LANES],
         load: [WallLoad::default(); LANES],
     };
     let mut nq = 0;
@@ -914,21 +913,30 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         };
         contacts += 1;
         ratio = integrate::raised(ratio, g.overlap / g.radius_i);
-        (wq.g[nq], wq.at[nq], wq.h[nq], wq.load[nq]) = (g, (k, ci), c.hist, load);
+        (wq.g[nq], wq.at[nq], wq.load[nq]) = (g, (k, ci), load);
         nq += 1;
         if nq == LANES {
-            let out = batch::evaluate::<false>(sh.law, sh.tw, &wq.g, &mut wq.h, sh.dt);
+            // the histories in place, in their candidates
+            let base = cands.as_mut_ptr();
+            let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
+                let ci = wq.at[l].1;
+                debug_assert!(ci < cands.len() && (l == 0 || wq.at[l - 1].1 < ci));
+                // SAFETY: the batch's candidates are distinct (taken in
+                // increasing order) and in the range's slice
+                unsafe { &mut (*base.add(ci)).hist }
+            });
+            let out = batch::evaluate::<false>(sh.law, sh.tw, &wq.g, &mut h, sh.dt);
             for (l, o) in out.iter().enumerate() {
-                sums.add(&wq, l, o, cands);
+                sums.add(&wq, l, o);
             }
             nq = 0;
         } else if !sh.batched {
-            wall_one(sh, &mut wq, 0, &mut sums, cands);
+            wall_one(sh, &wq, 0, &mut sums, cands);
             nq = 0;
         }
     }
     for l in 0..nq {
-        wall_one(sh, &mut wq, l, &mut sums, cands);
+        wall_one(sh, &wq, l, &mut sums, cands);
     }
     let n = f.len();
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
@@ -1228,7 +1236,6 @@ struct WallBatch {
     g: [Geometry; LANES],
     /// Storage index of the particle and index of the candidate in the range.
     at: [(usize, usize); LANES],
-    h: [History; LANES],
     load: [WallLoad; LANES],
 }
 
@@ -1250,16 +1257,15 @@ struct WallSums<'a> {
 }
 
 impl WallSums<'_> {
-    /// Adds lane `l`'s output to its particle, keeps its history in the
-    /// candidate and lists the load on the wall.
+    /// Adds lane `l`'s output to its particle and lists the load on the
+    /// wall (the law kept the history in the candidate).
     #[inline(always)]
-    fn add(&mut self, q: &WallBatch, l: usize, o: &ContactOut, cands: &mut [WallCandidate]) {
-        let ((k, ci), g) = (q.at[l], &q.g[l]);
+    fn add(&mut self, q: &WallBatch, l: usize, o: &ContactOut) {
+        let (k, g) = (q.at[l].0, &q.g[l]);
         let i = k - self.lo;
         self.f[i] += o.force_i;
         self.t[i] += o.torque_i;
         self.coord[i] += 1;
-        cands[ci].hist = q.h[l];
         // torque on the wall about its reference point: the contact force at p
         // plus the pseudo-torques (rolling, twisting) the law puts on body j
         let f_t = o.force_i - o.force_i.dot(g.n) * g.n;
@@ -1272,13 +1278,14 @@ impl WallSums<'_> {
 #[inline(always)]
 fn wall_one(
     sh: &Shared,
-    q: &mut WallBatch,
+    q: &WallBatch,
     l: usize,
     sums: &mut WallSums,
     cands: &mut [WallCandidate],
 ) {
-    let o = contact::evaluate_with::<false>(sh.law, sh.tw, &q.g[l], &mut q.h[l], sh.dt);
-    sums.add(q, l, &o, cands);
+    let h = &mut cands[q.at[l].1].hist;
+    let o = contact::evaluate_with::<false>(sh.law, sh.tw, &q.g[l], h, sh.dt);
+    sums.add(q, l, &o);
 }
 
 /// The geometry of a particle's wall candidate and what its load needs, if

@@ -225,6 +225,9 @@ pub(crate) fn kick_then_kick_drift(
     }
 }
 
+/// Particles whose kick factors [`twice`] divides out in one loop.
+const KICK_CHUNK: usize = 64;
+
 /// [`kick_then_kick_drift`], measuring from `since` (with `S`) and `near`
 /// (with `N`).
 #[allow(clippy::type_complexity)]
@@ -245,23 +248,29 @@ fn twice<'s, const S: bool, const N: bool>(
 ) -> [f64; 2] {
     let out = (kv.iter_mut().zip(kw.iter_mut())).zip(xa.iter_mut().zip(va.iter_mut().zip(wa)));
     let body = (x.iter().zip(v.iter().zip(w))).zip(f.iter().zip(t));
-    let it = out
-        .zip(body)
-        .zip(mass.iter().zip(inertia))
-        .zip(since.zip(near));
+    let mut it = out.zip(body).zip(since.zip(near));
     let (mut m0, mut m1) = (0.0f64, 0.0f64);
-    for ((((kvw, (xa, (va, wa))), ((x, (v, w)), (f, t))), (m, i)), (x0, x1)) in it {
-        let q = (h / *m, h / *i);
-        let (v1, w1) = kicked_by((*v, *w), (*f, *t), q);
-        (*kvw.0, *kvw.1) = (v1, w1);
-        let (v2, w2) = kicked_by((v1, w1), (*f, *t), q);
-        let xn = *x + v2 * dt;
-        (*xa, *va, *wa) = (xn, v2, w2);
-        if S {
-            m0 = raised(m0, (xn - *x0).length_squared());
+    // the factors h/m and h/I a chunk at a time, in a loop of their own
+    // that the compiler turns into packed divisions
+    let (mut qm, mut qi) = ([0.0; KICK_CHUNK], [0.0; KICK_CHUNK]);
+    for (mc, ic) in mass.chunks(KICK_CHUNK).zip(inertia.chunks(KICK_CHUNK)) {
+        for ((qm, qi), (m, i)) in qm.iter_mut().zip(qi.iter_mut()).zip(mc.iter().zip(ic)) {
+            (*qm, *qi) = (h / *m, h / *i);
         }
-        if N {
-            m1 = raised(m1, (xn - *x1).length_squared());
+        let chunk = it.by_ref().take(mc.len()).zip(qm.iter().zip(&qi));
+        for ((((kvw, (xa, (va, wa))), ((x, (v, w)), (f, t))), (x0, x1)), (qm, qi)) in chunk {
+            let q = (*qm, *qi);
+            let (v1, w1) = kicked_by((*v, *w), (*f, *t), q);
+            (*kvw.0, *kvw.1) = (v1, w1);
+            let (v2, w2) = kicked_by((v1, w1), (*f, *t), q);
+            let xn = *x + v2 * dt;
+            (*xa, *va, *wa) = (xn, v2, w2);
+            if S {
+                m0 = raised(m0, (xn - *x0).length_squared());
+            }
+            if N {
+                m1 = raised(m1, (xn - *x1).length_squared());
+            }
         }
     }
     [m0, m1]

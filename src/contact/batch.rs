@@ -280,10 +280,10 @@ pub fn evaluate<const PAIR: bool>(
     law: ContactLaw,
     t: &PairTable,
     g: &[Geometry; LANES],
-    h: &mut [History; LANES],
+    h: &mut [&mut History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
-    kernel::<PAIR>(law, t, &inputs_of::<PAIR>(g), &mut h.each_mut(), dt)
+    kernel::<PAIR>(law, t, &inputs_of::<PAIR>(g), h, dt)
 }
 
 /// The lanes of `g`; the branch vectors only for the general form.
@@ -773,12 +773,16 @@ mod tests {
 
     #[test]
     fn same_bits_as_the_scalar_kernel_in_every_branch() {
-        same_bits_in_every_branch::<true>(7, contact, evaluate::<true>);
+        same_bits_in_every_branch::<true>(7, contact, |law, t, g, h, dt| {
+            evaluate::<true>(law, t, g, &mut h.each_mut(), dt)
+        });
     }
 
     #[test]
     fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
-        same_bits_in_every_branch::<false>(11, wall_contact, evaluate::<false>);
+        same_bits_in_every_branch::<false>(11, wall_contact, |law, t, g, h, dt| {
+            evaluate::<false>(law, t, g, &mut h.each_mut(), dt)
+        });
     }
 
     #[test]
