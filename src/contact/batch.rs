@@ -26,10 +26,10 @@ use super::{
 };
 use glam::DVec3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
-use wide::f64x8;
+use wide::f64x4;
 
 /// Contacts per batch.
-pub const LANES: usize = 8;
+pub const LANES: usize = 4;
 
 /// True if [`evaluate`] implements `law` (else use the scalar kernel).
 pub fn supports(law: ContactLaw) -> bool {
@@ -38,20 +38,20 @@ pub fn supports(law: ContactLaw) -> bool {
 
 /// One f64 per lane (a packed AVX register where the target has AVX).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct L(f64x8);
+struct L(f64x4);
 
 /// A lane mask: all bits set where true.
 #[derive(Clone, Copy, Debug)]
-struct M(f64x8);
+struct M(f64x4);
 
 impl L {
     #[inline(always)]
     fn splat(v: f64) -> Self {
-        L(f64x8::splat(v))
+        L(f64x4::splat(v))
     }
     #[inline(always)]
     fn from_array(a: [f64; LANES]) -> Self {
-        L(f64x8::from(a))
+        L(f64x4::from(a))
     }
     #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
@@ -68,12 +68,12 @@ impl L {
     /// `f64::max(self, 0.0)` per lane (NaN gives 0, like `f64::max`).
     #[inline(always)]
     fn max0(self) -> Self {
-        L(self.0.max(f64x8::ZERO))
+        L(self.0.max(f64x4::ZERO))
     }
     /// `f64::copysign(self, sign)` per lane, for `self >= 0`.
     #[inline(always)]
     fn copysign_of(self, sign: L) -> Self {
-        L(self.0.abs() | (sign.0 & f64x8::splat(-0.0)))
+        L(self.0.abs() | (sign.0 & f64x4::splat(-0.0)))
     }
     #[inline(always)]
     fn gt(self, b: L) -> M {
@@ -81,14 +81,14 @@ impl L {
     }
     #[inline(always)]
     fn eq0(self) -> M {
-        M(self.0.simd_eq(f64x8::ZERO))
+        M(self.0.simd_eq(f64x4::ZERO))
     }
 }
 
 impl M {
     #[inline(always)]
     fn from_bools(b: [bool; LANES]) -> Self {
-        M(f64x8::from(
+        M(f64x4::from(
             b.map(|t| if t { f64::from_bits(u64::MAX) } else { 0.0 }),
         ))
     }
@@ -140,9 +140,9 @@ struct V {
 
 impl V {
     const ZERO: V = V {
-        x: L(f64x8::ZERO),
-        y: L(f64x8::ZERO),
-        z: L(f64x8::ZERO),
+        x: L(f64x4::ZERO),
+        y: L(f64x4::ZERO),
+        z: L(f64x4::ZERO),
     };
     #[inline(always)]
     fn gather(f: impl Fn(usize) -> DVec3) -> V {
@@ -332,7 +332,7 @@ pub fn evaluate_touching(
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
-    // one test of the sixteen indices instead of one per load
+    // one test of the 2 LANES indices instead of one per load
     let n = v.len();
     let inside = pairs
         .iter()
@@ -794,7 +794,7 @@ mod tests {
         let (v, w, r) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n], vec![1e-3; n]);
         // the last lane's second body is one past the end
         let pairs: [(usize, usize); LANES] =
-            std::array::from_fn(|k| (k, if k == 7 { n } else { k + 8 }));
+            std::array::from_fn(|k| (k, if k == LANES - 1 { n } else { k + LANES }));
         let d = [DVec3::new(0.0, 0.0, 1.9e-3); LANES];
         let pc = PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12));
         let mut h = [History::default(); LANES];
