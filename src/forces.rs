@@ -907,8 +907,9 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
     for ci in 0..cands.len() {
         let c = &mut cands[ci];
         let k = c.particle as usize;
-        let body = (sh.x[k], sh.v[k], sh.w[k], sh.r[k], sh.m[k], sh.inertia[k]);
-        let Some((g, load)) = wall_touch(sh.walls, body, c) else {
+        // the rest of the body only for a candidate that touches
+        let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
+        let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c) else {
             continue;
         };
         contacts += 1;
@@ -1289,11 +1290,14 @@ fn wall_one(
 }
 
 /// The geometry of a particle's wall candidate and what its load needs, if
-/// it touches; else forgets the candidate's history.
+/// it touches; else forgets the candidate's history. The particle's centre
+/// and radius decide; `rest` (velocity, angular velocity, mass, inertia)
+/// is read only for a candidate that touches.
 #[inline(always)]
 fn wall_touch(
     walls: &WallSet,
-    (x, v, w, radius, mass, inertia): (DVec3, DVec3, DVec3, f64, f64, f64),
+    (x, radius): (DVec3, f64),
+    rest: impl FnOnce() -> (DVec3, DVec3, f64, f64),
     c: &mut WallCandidate,
 ) -> Option<(Geometry, WallLoad)> {
     let surf = &walls.surfaces[c.surface as usize];
@@ -1308,6 +1312,7 @@ fn wall_touch(
         }
         return None;
     };
+    let (v, w, mass, inertia) = rest();
     let wall = &walls.walls[surf.wall as usize];
     let omega = walls.omega[surf.wall as usize];
     let r_j = hit.p - wall.lever_origin(hit.p);
