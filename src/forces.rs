@@ -1070,7 +1070,6 @@ struct Acc<'a, 'b> {
 impl Acc<'_, '_> {
     /// Keeps lane `l`'s new history `h` (unless `stored`: the kernel wrote
     /// it in place, [`in_place`]) and adds its output to the range's bodies.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn finish(
         &mut self,

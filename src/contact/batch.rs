@@ -332,7 +332,7 @@ pub fn evaluate_touching(
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
     let lanes = |f: &dyn Fn(usize) -> f64| L::from_array(std::array::from_fn(f));
-    // one test of the 2 LANES indices instead of one per load
+    // one test of the batch's 2 x LANES indices instead of one per load
     let n = v.len();
     let inside = pairs
         .iter()
