@@ -105,6 +105,44 @@ impl CellGrid {
             }
         }
     }
+
+    /// Calls `f` with every storage index `j` that makes a pair with `i`
+    /// (at `p`) in the half stencil: `j > i` in `i`'s own cell, and every
+    /// item of the 13 neighbour cells ahead of it in cell order (the cell
+    /// after it in its row, the three in the next row, the nine in the next
+    /// layer). Over all `i`, each pair of items in the same or adjacent
+    /// cells comes once, as [`Self::for_each_near`] with `j > i` gives it,
+    /// for half the items visited.
+    #[inline]
+    pub fn for_each_ahead(&self, i: u32, p: DVec3, mut f: impl FnMut(u32)) {
+        let c = self.coords(p);
+        let [nx, ny, nz] = self.dims;
+        let cell = (c[2] * ny + c[1]) * nx + c[0];
+        let (x0, x1) = (c[0].saturating_sub(1), (c[0] + 1).min(nx - 1));
+        let items =
+            |a: usize, b: usize| &self.items[self.start[a] as usize..self.start[b] as usize];
+        for &j in items(cell, cell + 1) {
+            if j > i {
+                f(j);
+            }
+        }
+        if c[0] + 1 < nx {
+            items(cell + 1, cell + 2).iter().for_each(|&j| f(j));
+        }
+        let mut row = |z: usize, y: usize| {
+            let row = (z * ny + y) * nx;
+            items(row + x0, row + x1 + 1).iter().for_each(|&j| f(j));
+        };
+        // the row ahead in this layer, then the three rows of the next layer
+        if c[1] + 1 < ny {
+            row(c[2], c[1] + 1);
+        }
+        if c[2] + 1 < nz {
+            for y in c[1].saturating_sub(1)..=(c[1] + 1).min(ny - 1) {
+                row(c[2] + 1, y);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -140,5 +178,47 @@ mod tests {
             .collect();
         let g = CellGrid::build(&c, 0.1);
         assert!(c.iter().all(|&p| g.slab_index(p) == g.cell_index(p)));
+    }
+
+    /// The half stencil gives every pair of the full one once, and no other.
+    #[test]
+    fn the_half_stencil_finds_each_pair_of_the_full_one_once() {
+        use rand::{RngExt, SeedableRng};
+        // a dense clump, a thin sheet and scattered points: cells at every
+        // face, edge and corner of the grid
+        for (seed, ext) in [
+            (1, [0.1, 0.1, 0.1]),
+            (2, [0.5, 0.03, 0.2]),
+            (3, [1.0, 1.0, 0.01]),
+        ] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let x: Vec<DVec3> = (0..800)
+                .map(|_| {
+                    DVec3::new(
+                        rng.random_range(0.0..ext[0]),
+                        rng.random_range(0.0..ext[1]),
+                        rng.random_range(0.0..ext[2]),
+                    )
+                })
+                .collect();
+            let g = CellGrid::build(&x, 0.02);
+            let (mut full, mut half) = (Vec::new(), Vec::new());
+            for (i, &p) in x.iter().enumerate() {
+                let i = i as u32;
+                g.for_each_near(p, |j| {
+                    if j > i {
+                        full.push((i, j));
+                    }
+                });
+                g.for_each_ahead(i, p, |j| half.push((i.min(j), i.max(j))));
+            }
+            let n = half.len();
+            full.sort_unstable();
+            half.sort_unstable();
+            half.dedup();
+            assert_eq!(half.len(), n, "a pair came twice");
+            assert!(full.len() > 1000, "too few pairs to test: {}", full.len());
+            assert_eq!(full, half);
+        }
     }
 }

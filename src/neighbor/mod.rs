@@ -12,10 +12,12 @@ use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
 use rayon::prelude::*;
-use std::collections::HashMap;
 
 pub use grid::CellGrid;
 pub use store::{NO_SLOT, PairStore};
+
+/// Listed pairs from which a list build sorts them in parallel.
+const PAR_SORT_MIN: usize = 1 << 16;
 
 /// A particle-wall-surface candidate with its history.
 #[derive(Clone, Copy, Debug)]
@@ -92,19 +94,15 @@ impl NeighborList {
     /// Rebuilds both lists, carrying every history over by key.
     pub fn build(&mut self, p: &Particles, walls: &WallSet) {
         let keys = self.store.started_keys();
-        let old_walls: HashMap<u64, History> = self
-            .walls
-            .iter()
-            .filter(|c| c.hist.started)
-            .map(|c| (wall_key(c.id, c.surface), c.hist))
-            .collect();
+        let old_walls = self.wall_histories();
         self.build_lists(p, walls, &keys, None, &old_walls);
     }
 
     /// Builds both lists. `old` are the keys of the pair histories to carry
     /// over, sorted, each with the index of its history: a slot of the
     /// store (`loaded` is `None`; the kept slots are permuted in place, with
-    /// their constants) or an index into `loaded` (from a checkpoint).
+    /// their constants) or an index into `loaded` (from a checkpoint);
+    /// `old_walls` the wall-contact histories to carry over, sorted by key.
     ///
     /// The pair search and the wall queries run on the current rayon pool
     /// (a build comes every hundred steps or so and takes milliseconds, so
@@ -117,7 +115,7 @@ impl NeighborList {
         walls: &WallSet,
         old: &[(u64, u32)],
         loaded: Option<&[History]>,
-        old_walls: &HashMap<u64, History>,
+        old_walls: &[(u64, History)],
     ) {
         let n = p.len();
         // pieces of work for the pool: enough to balance, few enough to be cheap
@@ -133,11 +131,8 @@ impl NeighborList {
                 let mut out = Vec::new();
                 for i in c * chunk..((c + 1) * chunk).min(n) {
                     let (xi, ri) = (p.x[i], p.radius[i]);
-                    grid.for_each_near(xi, |j| {
+                    grid.for_each_ahead(i as u32, xi, |j| {
                         let j = j as usize;
-                        if j <= i {
-                            return;
-                        }
                         let reach = ri + p.radius[j] + skin;
                         if (p.x[j] - xi).length_squared() < reach * reach {
                             let (a, b) = if p.id[i] < p.id[j] { (i, j) } else { (j, i) };
@@ -149,7 +144,14 @@ impl NeighborList {
             })
             .collect();
         drop(grid);
-        found.par_sort_unstable_by_key(|e| e.0);
+        // rayon's sort pays from about a hundred thousand pairs; below, its
+        // splitting costs more than it saves (a 1,600-particle drum: 0.26 ms
+        // of a 1.7 ms build on one thread)
+        if found.len() >= PAR_SORT_MIN {
+            found.par_sort_unstable_by_key(|e| e.0);
+        } else {
+            found.sort_unstable_by_key(|e| e.0);
+        }
         self.pairs.clear();
         self.pairs.extend(found.iter().map(|e| e.1));
         self.slot.clear();
@@ -213,7 +215,9 @@ impl NeighborList {
         self.wall_start.resize(n + 1, 0);
         for &(k, s) in &cands {
             let id = p.id[k as usize];
-            let hist = old_walls.get(&wall_key(id, s)).copied().unwrap_or_default();
+            let hist = old_walls
+                .binary_search_by_key(&wall_key(id, s), |e| e.0)
+                .map_or_else(|_| History::default(), |i| old_walls[i].1);
             self.walls.push(WallCandidate {
                 particle: k,
                 id,
@@ -253,13 +257,19 @@ impl NeighborList {
             .collect();
         keys.sort_unstable();
         let hist: Vec<History> = pair_hist.iter().map(|e| e.1).collect();
-        let old_walls: HashMap<u64, History> = wall_hist.iter().copied().collect();
+        let mut old_walls = wall_hist.to_vec();
+        old_walls.sort_unstable_by_key(|e| e.0);
         self.build_lists(p, walls, &keys, Some(&hist), &old_walls);
     }
 
     /// The started histories by key, sorted: `(pairs, wall contacts)`, for checkpoints.
     #[allow(clippy::type_complexity)]
     pub fn histories(&self) -> (Vec<(u64, History)>, Vec<(u64, History)>) {
+        (self.store.started_by_key(), self.wall_histories())
+    }
+
+    /// The started wall-contact histories by key, sorted.
+    fn wall_histories(&self) -> Vec<(u64, History)> {
         let mut w: Vec<(u64, History)> = self
             .walls
             .iter()
@@ -267,7 +277,7 @@ impl NeighborList {
             .map(|c| (wall_key(c.id, c.surface), c.hist))
             .collect();
         w.sort_unstable_by_key(|e| e.0);
-        (self.store.started_by_key(), w)
+        w
     }
 
     /// Bytes held by the lists and the contact store (capacity).

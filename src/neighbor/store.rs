@@ -138,7 +138,8 @@ impl PairStore {
             .filter(|(_, (k, h))| **k != FREE_KEY && h.started)
             .map(|(s, (k, _))| (*k, s as u32))
             .collect();
-        out.sort_unstable();
+        // keys are unique: the slot never decides
+        out.sort_unstable_by_key(|e| e.0);
         out
     }
 
