@@ -1160,40 +1160,48 @@ fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
 fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
     // the kernel reads and writes each in-place lane's history in the
     // store itself; the others (new pairs, cross-range pairs) work on a
-    // copy that `finish` keeps for after the pass
+    // copy that `finish` keeps for after the pass. One plain loop over the
+    // lanes with unchecked slots: building the lanes' references through
+    // iterators and `from_fn` cost about 140 instructions a batch
+    // (cachegrind, drum), a tenth of the batch.
     let mut spare = [const { MaybeUninit::<History>::uninit() }; LANES];
     let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
-    let mut new_pc = new_pc.iter_mut();
-    let pc: [&PairConst; LANES] = std::array::from_fn(|l| {
-        let (s, mine) = (q.slot[l], new_pc.next().expect("one per lane"));
+    let mut pc = [std::ptr::null::<PairConst>(); LANES];
+    let mut hp = [std::ptr::null_mut::<History>(); LANES];
+    debug_assert!(sh.pconst.len() == sh.nslots);
+    for l in 0..LANES {
+        let (e, s) = (q.entry[l], q.slot[l]);
         if s == NO_SLOT {
             let (a, b) = q.ab[l];
-            &*mine.write(fresh(sh, a, b).1)
-        } else {
-            debug_assert!((s as usize) < sh.nslots);
-            &sh.pconst[s as usize]
+            let (h, c) = fresh(sh, a, b);
+            pc[l] = new_pc[l].write(c);
+            hp[l] = spare[l].write(h);
+            continue;
         }
-    });
-    let mut spare_it = spare.iter_mut();
-    let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
-        let (e, s, mine) = (
-            q.entry[l],
-            q.slot[l],
-            spare_it.next().expect("one per lane"),
-        );
-        if in_place(e, s) {
-            debug_assert!((s as usize) < sh.nslots);
-            // SAFETY: an in-range pair's slot is touched by this range's
-            // sweep only, and the lanes of a batch are distinct pairs
-            unsafe { &mut *sh.hist.0.add(s as usize) }
-        } else if s == NO_SLOT {
-            mine.write(History::default())
+        debug_assert!((s as usize) < sh.nslots);
+        // SAFETY: a listed pair's slot indexes the store (`NeighborList`),
+        // whose constants and histories have `nslots` entries
+        let (c, stored) = unsafe {
+            (
+                sh.pconst.as_ptr().add(s as usize),
+                sh.hist.0.add(s as usize),
+            )
+        };
+        pc[l] = c;
+        hp[l] = if in_place(e, s) {
+            // an in-range pair's slot is touched by this range's sweep
+            // only, and the lanes of a batch are distinct pairs
+            stored
         } else {
-            // SAFETY: a cross-range pair's slot is read by both ranges and
+            // a cross-range pair's slot is read by both ranges and
             // written by neither during the pass
-            mine.write(unsafe { *sh.hist.0.add(s as usize) })
-        }
-    });
+            spare[l].write(unsafe { *stored })
+        };
+    }
+    // SAFETY: every lane's pointers were set above, to a live slot or to
+    // this frame's copies, distinct across lanes
+    let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
+    let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
     let (out, ratio) = batch::evaluate_touching(
         sh.law,
         sh.tp,
