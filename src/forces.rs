@@ -403,7 +403,7 @@ impl ForcePass {
 /// The near skin's fraction `f` of the Verlet skin, tuned at every
 /// near-list build from what the lists cost since the last one (which
 /// skin is used never changes a bit of the result; see
-/// [`ForcePass::near_mode`]).
+/// `ForcePass::near_mode`).
 ///
 /// Lists held for `T` steps cost the walk of the whole list at their
 /// build (`L` entries) and `T` walks of the `H` entries kept: `(w L + T H)

@@ -7,7 +7,7 @@
 //! parked rayon worker after the serial part of a step cost 20-100 us per
 //! fork-join (`docs/performance.md`), because the idle vCPU itself halts.
 //! So the team's workers wait for the next job by spinning, then yielding
-//! (other processes get the core), and only park after [`PARK_AFTER`]
+//! (other processes get the core), and only park after `PARK_AFTER`
 //! without work, i.e. between runs or during long output writes, never
 //! between the steps of a run.
 //!
@@ -66,7 +66,7 @@ unsafe impl<T: Send> Sync for Items<T> {}
 /// A team of `threads` threads: the caller and `threads - 1` workers.
 ///
 /// Not `Sync`: one thread at a time dispatches (a job cannot reach the
-/// team either, so dispatches never nest), which is what lets [`Inner::job`]
+/// team either, so dispatches never nest), which is what lets `Inner::job`
 /// do without a lock.
 ///
 /// ```compile_fail

@@ -187,7 +187,7 @@ const PREPARATION: u32 = 2;
 /// Prepares a case's starting state, or reads it from the cache
 /// (`target/bench-cache/`, a scree checkpoint keyed by the scenario text,
 /// the overrides, the preparation time, the scree version and
-/// [`PREPARATION`]).
+/// `PREPARATION`).
 pub fn prepare(
     case: &Case,
     root: &Path,

@@ -90,9 +90,11 @@ impl CellGrid {
         (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
     }
 
-    /// Calls `f` with every storage index in the 27 cells around `p`.
-    #[inline]
-    pub fn for_each_near(&self, p: DVec3, mut f: impl FnMut(u32)) {
+    /// Calls `f` with every storage index in the 27 cells around `p`: the
+    /// full stencil, the reference [`Self::for_each_ahead`] is tested
+    /// against (the list build uses the half).
+    #[cfg(test)]
+    fn for_each_near(&self, p: DVec3, mut f: impl FnMut(u32)) {
         let c = self.coords(p);
         for z in c[2].saturating_sub(1)..=(c[2] + 1).min(self.dims[2] - 1) {
             for y in c[1].saturating_sub(1)..=(c[1] + 1).min(self.dims[1] - 1) {
@@ -111,7 +113,7 @@ impl CellGrid {
     /// item of the 13 neighbour cells ahead of it in cell order (the cell
     /// after it in its row, the three in the next row, the nine in the next
     /// layer). Over all `i`, each pair of items in the same or adjacent
-    /// cells comes once, as [`Self::for_each_near`] with `j > i` gives it,
+    /// cells comes once, as the full 27-cell stencil with `j > i` gives it,
     /// for half the items visited.
     #[inline]
     pub fn for_each_ahead(&self, i: u32, p: DVec3, mut f: impl FnMut(u32)) {

@@ -144,9 +144,10 @@ impl NeighborList {
             })
             .collect();
         drop(grid);
-        // rayon's sort pays from about a hundred thousand pairs; below, its
-        // splitting costs more than it saves (a 1,600-particle drum: 0.26 ms
-        // of a 1.7 ms build on one thread)
+        // a small list is sorted on this thread: rayon's splitting cost more
+        // than it saved on the drum's 5,651 pairs (230-330 us against
+        // 135-185 us serially, one thread); the threshold is not tuned
+        // (the long drum's 171,591 pairs stay parallel)
         if found.len() >= PAR_SORT_MIN {
             found.par_sort_unstable_by_key(|e| e.0);
         } else {
