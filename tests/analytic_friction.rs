@@ -1,13 +1,17 @@
 //! Sliding friction (Coulomb slider, eq. 1) against rigid-body mechanics of a
 //! solid sphere (`I = 2/5 m R^2`) on a plane. Rolling resistance off, twisting off.
+//!
+//! Facts checked: a sliding sphere starts rolling at `t* = 2 v0 / (7 mu_s g)`
+//! at `5/7 v0`; on an incline it rolls without slip at `5/7 g sin theta`
+//! below `tan theta = 7/2 mu_s` and slides at `g (sin - mu_s cos)` with the
+//! analytic slip ratio above it.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
 use scree::contact::{Damping, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
-use scree::state::Particles;
+use scree::sim::Simulation;
+use support::*;
 
 const KN: f64 = 1.0e4;
 const KS: f64 = 0.4 * KN;
@@ -16,26 +20,11 @@ const DT: f64 = 1e-5;
 /// A sphere resting on the floor `z = 0` at its equilibrium overlap under
 /// `gravity` (normal component `g_n`), with velocity `v0` along x and no spin.
 fn sphere_on_floor(mu_s: f64, gravity: DVec3, v0: f64) -> Simulation {
-    let m = sphere_mass(RADIUS, DENSITY);
-    let d_eq = m * (-gravity.z) / KN;
-    let mut p = Particles::default();
-    p.push_sphere(
-        0,
-        DVec3::new(0.0, 0.0, RADIUS - d_eq),
-        v0 * DVec3::X,
-        DVec3::ZERO,
-        RADIUS,
-        DENSITY,
-    );
-    let mut c = PairCoeffs::hooke(KN, KS, 0.3);
-    c.mu_s = mu_s;
-    let params = SimParams {
-        dt: DT,
-        gravity,
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    Simulation::new(params, hooke_law(Damping::Rd), c, c, p, floor())
+    let c = PairCoeffs::hooke(KN, KS, 0.3).with_mu_s(mu_s);
+    resting_on_floor(c, gravity, RADIUS, DENSITY, v0 * DVec3::X, DVec3::ZERO)
+        .dt(DT)
+        .law(hooke_law(Damping::Rd))
+        .build()
 }
 
 /// Slip speed of the contact point along x: `v_x - R w_y` (zero when rolling).

@@ -12,16 +12,19 @@
 //!   `s = sqrt(1 - beta^2)`, then a free elastic return of `pi/(2 w0)`, giving
 //!   `e_NRD = exp(-beta/s atan(s/beta))`.
 
-mod common;
+//!
+//! Facts checked: RD restitution and contact time (pair and wall), NRD
+//! restitution and contact time against the closed form, the spec's worked
+//! value `beta(0.02) = 0.779`, `e_NRD = 0.43`, and the rest overlap
+//! `m g / k_n` with the wall carrying the weight.
 
-use common::*;
+mod support;
+
 use glam::DVec3;
 use scree::contact::damping::{beta_from_restitution, nrd_restitution};
 use scree::contact::{Damping, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
-use scree::state::Particles;
-use scree::walls::WallSet;
 use std::f64::consts::PI;
+use support::*;
 
 const KN: f64 = 1.0e4;
 /// Approach speed (m/s), relative.
@@ -44,141 +47,104 @@ fn t_contact_nrd(kn: f64, m_eff: f64, beta: f64) -> f64 {
     (s / beta).atan() / (w0 * s) + PI / (2.0 * w0)
 }
 
-struct Impact {
+/// Restitution and contact time of one head-on impact.
+struct Normal {
     restitution: f64,
     contact_time: f64,
     dt: f64,
 }
 
-/// Runs one impact to its end. `rel_v` gives the relative normal velocity
-/// (positive while separating) of the current state.
-fn run_impact(mut sim: Simulation, rel_v: impl Fn(&Particles) -> f64) -> Impact {
-    let dt = sim.params.dt;
-    let v_in = -rel_v(&sim.particles);
-    assert!(v_in > 0.0);
-    let (mut first, mut last) = (None, None);
-    for _ in 0..1_000_000 {
-        sim.step();
-        if sim.contacts > 0 {
-            first.get_or_insert(sim.step);
-            last = Some(sim.step);
-        } else if last.is_some() {
-            break;
+/// Where a head-on impact happens, and its effective mass `m*`.
+#[derive(Clone, Copy, Debug)]
+enum Setup {
+    /// Two equal spheres (ids 0, 1) on the x axis, 0.01 R apart, closing at
+    /// `V_APPROACH`: `m* = m/2`.
+    Pair,
+    /// One sphere 0.01 R above the plane `z = 0`, approaching at
+    /// `V_APPROACH`: `m* = m`.
+    Wall,
+}
+
+impl Setup {
+    fn m_eff(self) -> f64 {
+        let m = sphere_mass(RADIUS, DENSITY);
+        match self {
+            Setup::Pair => 0.5 * m,
+            Setup::Wall => m,
         }
     }
-    let (first, last) = (first.expect("no contact"), last.expect("no contact"));
-    assert_eq!(sim.contacts, 0, "contact did not end");
-    Impact {
-        restitution: rel_v(&sim.particles) / v_in,
-        contact_time: (last - first + 1) as f64 * dt,
+}
+
+/// Runs one head-on impact (no gravity, no friction) to its end, at
+/// `STEPS_PER_CONTACT` steps per RD contact time.
+fn head_on(setup: Setup, damping: Damping, e: f64) -> Normal {
+    let beta = beta_from_restitution(e);
+    let dt = t_contact_rd(KN, setup.m_eff(), beta) / STEPS_PER_CONTACT;
+    let (builder, n) = match setup {
+        Setup::Pair => (
+            ImpactBuilder::head_on(RADIUS, DENSITY).velocity(0.5 * V_APPROACH * DVec3::X),
+            DVec3::X,
+        ),
+        Setup::Wall => (
+            ImpactBuilder::on_floor(RADIUS, DENSITY).velocity(-V_APPROACH * DVec3::Z),
+            -DVec3::Z,
+        ),
+    };
+    let imp = builder
+        .gap(0.01 * RADIUS)
+        .skin(0.1 * RADIUS)
+        .dt(dt)
+        .law(hooke_law(damping))
+        .coeffs(PairCoeffs::hooke(KN, 0.4 * KN, e))
+        .run_impact(1_000_000);
+    // normal velocity of approach (positive), before and after
+    let v_in = imp.v_before.dot(n);
+    assert!(v_in > 0.0);
+    Normal {
+        restitution: -imp.v.dot(n) / v_in,
+        contact_time: imp.t_c,
         dt,
     }
-}
-
-/// Two equal spheres (ids 0, 1) on the x axis, 0.01 R apart, closing at
-/// `V_APPROACH`; no gravity, no friction.
-fn head_on_pair(damping: Damping, e: f64) -> (Impact, f64) {
-    let m = sphere_mass(RADIUS, DENSITY);
-    let m_eff = 0.5 * m;
-    let beta = beta_from_restitution(e);
-    let dt = t_contact_rd(KN, m_eff, beta) / STEPS_PER_CONTACT;
-    let gap = 0.01 * RADIUS;
-    let mut p = Particles::default();
-    let h = RADIUS + 0.5 * gap;
-    let v = 0.5 * V_APPROACH * DVec3::X;
-    p.push_sphere(0, -h * DVec3::X, v, DVec3::ZERO, RADIUS, DENSITY);
-    p.push_sphere(1, h * DVec3::X, -v, DVec3::ZERO, RADIUS, DENSITY);
-    let c = PairCoeffs::hooke(KN, 0.4 * KN, e);
-    let params = SimParams {
-        dt,
-        gravity: DVec3::ZERO,
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    let sim = Simulation::new(params, hooke_law(damping), c, c, p, WallSet::default());
-    let imp = run_impact(sim, |p| {
-        let ix = p.index_by_id();
-        (p.v[ix[1]] - p.v[ix[0]]).x
-    });
-    (imp, m_eff)
-}
-
-/// One sphere falling (no gravity) onto the plane `z = 0` at `V_APPROACH`.
-fn head_on_wall(damping: Damping, e: f64) -> (Impact, f64) {
-    let m = sphere_mass(RADIUS, DENSITY);
-    let beta = beta_from_restitution(e);
-    let dt = t_contact_rd(KN, m, beta) / STEPS_PER_CONTACT;
-    let mut p = Particles::default();
-    p.push_sphere(
-        0,
-        DVec3::new(0.0, 0.0, 1.01 * RADIUS),
-        -V_APPROACH * DVec3::Z,
-        DVec3::ZERO,
-        RADIUS,
-        DENSITY,
-    );
-    let c = PairCoeffs::hooke(KN, 0.4 * KN, e);
-    let params = SimParams {
-        dt,
-        gravity: DVec3::ZERO,
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    let sim = Simulation::new(params, hooke_law(damping), c, c, p, floor());
-    (run_impact(sim, |p| p.v[0].z), m)
 }
 
 const RESTITUTIONS: [f64; 3] = [0.02, 0.5, 0.9];
+
+/// RD against [`t_contact_rd`] and `e`, every restitution of the table.
+fn assert_rd(setup: Setup) {
+    for e in RESTITUTIONS {
+        let imp = head_on(setup, Damping::Rd, e);
+        let tc = t_contact_rd(KN, setup.m_eff(), beta_from_restitution(e));
+        let (er, et) = (rel_err(imp.restitution, e), rel_err(imp.contact_time, tc));
+        println!(
+            "{setup:?} RD e={e}: e_meas={:.6} (err {er:.2e}), t_c={:.6e} vs {tc:.6e} (err {et:.2e}, dt={:.2e})",
+            imp.restitution, imp.contact_time, imp.dt
+        );
+        assert!(
+            er < 0.01,
+            "{setup:?} e={e}: restitution {} (err {er:e})",
+            imp.restitution
+        );
+        assert!(
+            et < 0.01,
+            "{setup:?} e={e}: contact time {} vs {tc} (err {et:e})",
+            imp.contact_time
+        );
+    }
+}
 
 /// RD: measured restitution = e, contact time = `pi / (w0 sqrt(1 - beta^2))`,
 /// `w0 = sqrt(k_n / m*)`, `m* = m/2` for two equal spheres.
 /// Tolerance: 1 % on both (observed errors are O(dt/t_c) = O(1e-3)).
 #[test]
 fn rd_restitution_and_contact_time_pair() {
-    for e in RESTITUTIONS {
-        let (imp, m_eff) = head_on_pair(Damping::Rd, e);
-        let tc = t_contact_rd(KN, m_eff, beta_from_restitution(e));
-        let (er, et) = (rel_err(imp.restitution, e), rel_err(imp.contact_time, tc));
-        println!(
-            "pair RD e={e}: e_meas={:.6} (err {er:.2e}), t_c={:.6e} vs {tc:.6e} (err {et:.2e}, dt={:.2e})",
-            imp.restitution, imp.contact_time, imp.dt
-        );
-        assert!(
-            er < 0.01,
-            "e={e}: restitution {} (err {er:e})",
-            imp.restitution
-        );
-        assert!(
-            et < 0.01,
-            "e={e}: contact time {} vs {tc} (err {et:e})",
-            imp.contact_time
-        );
-    }
+    assert_rd(Setup::Pair);
 }
 
 /// Same as [`rd_restitution_and_contact_time_pair`] against a static plane,
 /// where `m* = m`. Tolerance 1 %.
 #[test]
 fn rd_restitution_and_contact_time_wall() {
-    for e in RESTITUTIONS {
-        let (imp, m_eff) = head_on_wall(Damping::Rd, e);
-        let tc = t_contact_rd(KN, m_eff, beta_from_restitution(e));
-        let (er, et) = (rel_err(imp.restitution, e), rel_err(imp.contact_time, tc));
-        println!(
-            "wall RD e={e}: e_meas={:.6} (err {er:.2e}), t_c={:.6e} vs {tc:.6e} (err {et:.2e})",
-            imp.restitution, imp.contact_time
-        );
-        assert!(
-            er < 0.01,
-            "e={e}: restitution {} (err {er:e})",
-            imp.restitution
-        );
-        assert!(
-            et < 0.01,
-            "e={e}: contact time {} vs {tc} (err {et:e})",
-            imp.contact_time
-        );
-    }
+    assert_rd(Setup::Wall);
 }
 
 /// NRD: measured restitution = `nrd_restitution(beta(e))`
@@ -189,27 +155,25 @@ fn nrd_restitution_closed_form() {
     for e in RESTITUTIONS {
         let beta = beta_from_restitution(e);
         let e_nrd = nrd_restitution(beta);
-        for (kind, (imp, m_eff)) in [
-            ("pair", head_on_pair(Damping::Nrd, e)),
-            ("wall", head_on_wall(Damping::Nrd, e)),
-        ] {
-            let tc = t_contact_nrd(KN, m_eff, beta);
+        for setup in [Setup::Pair, Setup::Wall] {
+            let imp = head_on(setup, Damping::Nrd, e);
+            let tc = t_contact_nrd(KN, setup.m_eff(), beta);
             let (er, et) = (
                 rel_err(imp.restitution, e_nrd),
                 rel_err(imp.contact_time, tc),
             );
             println!(
-                "{kind} NRD e={e}: e_meas={:.6} vs {e_nrd:.6} (err {er:.2e}), t_c err {et:.2e}",
+                "{setup:?} NRD e={e}: e_meas={:.6} vs {e_nrd:.6} (err {er:.2e}), t_c err {et:.2e}",
                 imp.restitution
             );
             assert!(
                 er < 0.01,
-                "{kind} e={e}: NRD restitution {} vs {e_nrd}",
+                "{setup:?} e={e}: NRD restitution {} vs {e_nrd}",
                 imp.restitution
             );
             assert!(
                 et < 0.01,
-                "{kind} e={e}: NRD contact time {} vs {tc}",
+                "{setup:?} e={e}: NRD contact time {} vs {tc}",
                 imp.contact_time
             );
         }
@@ -227,24 +191,14 @@ fn nrd_restitution_closed_form() {
 fn sphere_rests_at_weight_overlap() {
     let m = sphere_mass(RADIUS, DENSITY);
     let e = 0.3;
-    let mut p = Particles::default();
-    p.push_sphere(
-        0,
-        DVec3::new(0.0, 0.0, RADIUS + 1e-4),
-        DVec3::ZERO,
-        DVec3::ZERO,
-        RADIUS,
-        DENSITY,
-    );
-    let mut c = PairCoeffs::hooke(KN, 0.4 * KN, e);
-    c.mu_s = 0.5;
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -G),
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    let mut sim = Simulation::new(params, hooke_law(Damping::Rd), c, c, p, floor());
+    let x = DVec3::new(0.0, 0.0, RADIUS + 1e-4);
+    let mut sim = SimBuilder::new()
+        .skin(0.1 * RADIUS)
+        .law(hooke_law(Damping::Rd))
+        .coeffs(PairCoeffs::hooke(KN, 0.4 * KN, e).with_mu_s(0.5))
+        .sphere(x, DVec3::ZERO, DVec3::ZERO, RADIUS, DENSITY)
+        .floor()
+        .build();
     while sim.time() < 0.05 {
         sim.step();
     }

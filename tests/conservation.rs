@@ -1,13 +1,17 @@
 //! Conservation laws of the elastic, frictionless limit and of the pair forces.
+//!
+//! Facts checked: with `e = 1`, `mu_s = 0` and no gravity the mechanical
+//! energy (kinetic plus spring) of a box of spheres stays within 1e-4 over
+//! many collisions; pair collisions with the full frictional law conserve
+//! linear momentum to round-off.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
 use scree::contact::{ContactLaw, Damping, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
-use scree::walls::WallSet;
+use scree::sim::Simulation;
 use std::f64::consts::PI;
+use support::*;
 
 const KN: f64 = 1.0e4;
 
@@ -32,14 +36,15 @@ fn elastic_frictionless_box_conserves_energy() {
     let t_c = PI / (KN / (0.5 * m_min)).sqrt();
     let c = PairCoeffs::hooke(KN, 0.4 * KN, 1.0); // mu_s = 0 by default
     assert_eq!(c.beta, 0.0);
-    let params = SimParams {
-        dt: t_c / 100.0,
-        gravity: DVec3::ZERO,
-        skin: 0.001,
-        reorder_interval: 0,
-    };
-    let law = hooke_law(Damping::Rd);
-    let mut sim = Simulation::new(params, law, c, c, p, box_walls(lo, hi, true));
+    let mut sim = SimBuilder::new()
+        .dt(t_c / 100.0)
+        .no_gravity()
+        .skin(0.001)
+        .law(hooke_law(Damping::Rd))
+        .coeffs(c)
+        .particles(p)
+        .walls(box_walls(lo, hi, true))
+        .build();
     let e0 = energy(&sim);
     let (mut worst, mut contact_steps) = (0.0f64, 0u64);
     for _ in 0..100_000 {
@@ -74,18 +79,13 @@ fn pair_collisions_conserve_linear_momentum() {
     for v in &mut p.v {
         *v += DVec3::new(0.1, -0.05, 0.02);
     }
-    let mut c = PairCoeffs::hooke(KN, 0.4 * KN, 0.5);
-    c.mu_s = 0.5;
-    c.mu_r = 0.1;
-    c.mu_t = 0.1;
-    c.eta_r = 0.5;
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::ZERO,
-        skin: 0.001,
-        reorder_interval: 0,
-    };
-    let mut sim = Simulation::new(params, ContactLaw::default(), c, c, p, WallSet::default());
+    let mut sim = SimBuilder::new()
+        .no_gravity()
+        .skin(0.001)
+        .law(ContactLaw::default())
+        .coeffs(PairCoeffs::hooke(KN, 0.4 * KN, 0.5).friction(0.5, 0.1, 0.1, 0.5))
+        .particles(p)
+        .build();
     let p0 = sim.particles.momentum();
     let (mut worst, mut contact_steps) = (0.0f64, 0u64);
     for _ in 0..20_000 {

@@ -2,13 +2,18 @@
 //! fixed order whichever thread evaluates them (pairs across two threads'
 //! particle ranges are evaluated by both), so the state after N steps must
 //! be bit-identical whatever the rayon pool size.
+//!
+//! Facts checked, all to the bit (state, contacts, list builds, wall
+//! loads): 1 against 2 and 3 threads, ranges handed out dynamically, the
+//! packed against the scalar pair kernel for three laws, near lists on
+//! against off (and in use), spans of steps against single steps.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
 use scree::contact::{ContactLaw, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
+use scree::sim::Simulation;
+use support::*;
 
 /// 600 spheres (thousands of pairs, many across the threads' ranges)
 /// falling into a box with the full frictional law, cell re-ordering on.
@@ -58,18 +63,14 @@ fn run_with(
         for v in &mut p.v {
             v.z -= 0.5;
         }
-        let mut c = PairCoeffs::hooke(1.0e4, 4.0e3, 0.3);
-        c.mu_s = 0.5;
-        c.mu_r = 0.1;
-        c.mu_t = 0.1;
-        c.eta_r = 0.5;
-        let params = SimParams {
-            dt: 1e-5,
-            gravity: DVec3::new(0.0, 0.0, -G),
-            skin: 5e-4,
-            reorder_interval: 50,
-        };
-        let mut sim = Simulation::new(params, law, c, c, p, box_walls(lo, hi, false));
+        let mut sim = SimBuilder::new()
+            .skin(5e-4)
+            .reorder_interval(50)
+            .law(law)
+            .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5))
+            .particles(p)
+            .walls(box_walls(lo, hi, false))
+            .build();
         // the force pass split over the threads whenever there is more than one
         sim.parallel_min_pairs = 0;
         sim.batch_pairs = batch;
@@ -120,9 +121,7 @@ fn one_and_two_threads_agree_bit_for_bit() {
         let (s, c, b, w) = run(threads);
         assert_eq!((c1, b1), (c, b), "{threads} threads");
         assert_eq!(w1, w, "wall loads, {threads} threads");
-        if let Some(msg) = first_mismatch(&s1, &s) {
-            panic!("1 vs {threads} threads: {msg}");
-        }
+        assert_same_bits(&s1, &s, &format!("1 vs {threads} threads"));
     }
 }
 
@@ -136,9 +135,7 @@ fn ranges_handed_out_dynamically_agree_bit_for_bit() {
         let (s, c, b, w) = run_with(threads, ContactLaw::default(), true, 5000, 0, NEAR, 0).0;
         assert_eq!((c1, b1), (c, b), "{threads} threads");
         assert_eq!(w1, w, "wall loads, {threads} threads");
-        if let Some(msg) = first_mismatch(&s1, &s) {
-            panic!("1 vs {threads} threads, shared ranges: {msg}");
-        }
+        assert_same_bits(&s1, &s, &format!("1 vs {threads} threads, shared ranges"));
     }
 }
 
@@ -164,9 +161,7 @@ fn packed_and_scalar_kernels_agree_bit_for_bit() {
         let (b, cb, _, _) = run_with(1, law, false, 5000, usize::MAX, NEAR, 0).0;
         assert!(ca > 300, "too few contacts ({ca})");
         assert_eq!(ca, cb);
-        if let Some(msg) = first_mismatch(&a, &b) {
-            panic!("packed vs scalar kernel, {law:?}: {msg}");
-        }
+        assert_same_bits(&a, &b, &format!("packed vs scalar kernel, {law:?}"));
     }
 }
 
@@ -196,9 +191,11 @@ fn near_lists_change_no_bit() {
         assert!(tested < 0.9, "{threads} threads, near {near:?}: {tested}");
         assert_eq!((c0, b0), (c, b), "{threads} threads, near {near:?}");
         assert_eq!(w0, w, "wall loads, {threads} threads, near {near:?}");
-        if let Some(msg) = first_mismatch(&s0, &s) {
-            panic!("near lists off vs {near:?} on {threads} threads: {msg}");
-        }
+        assert_same_bits(
+            &s0,
+            &s,
+            &format!("near lists off vs {near:?} on {threads} threads"),
+        );
     }
 }
 

@@ -1,16 +1,22 @@
 //! Contact histories are keyed by global ids and gathered in partner-id
 //! order, so neither neighbour-list rebuilds nor storage re-ordering may
 //! change a trajectory by a single bit.
+//!
+//! Facts checked: frequent rebuilds, cell re-ordering and random
+//! permutations leave the trajectory bit-identical to a single-build run
+//! (with the rebuilds and contacts really happening); a new simulation
+//! starts in cell order when re-ordering is on and keeps the given order
+//! when it is off.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use scree::contact::{ContactLaw, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
+use scree::sim::Simulation;
+use support::*;
 
 const STEPS: u64 = 6000;
 const CHECK_EVERY: u64 = 50;
@@ -25,29 +31,16 @@ fn frictional_run(skin: f64, reorder_interval: u64) -> Simulation {
     for v in &mut p.v {
         v.z -= 0.5; // thrown down: a dense, long-lived contact network forms early
     }
-    let mut pp = PairCoeffs::hooke(1.0e4, 4.0e3, 0.3);
-    pp.mu_s = 0.5;
-    pp.mu_r = 0.1;
-    pp.mu_t = 0.1;
-    pp.eta_r = 0.5;
-    let mut wp = pp;
-    wp.mu_s = 0.4;
-    wp.mu_r = 0.05;
-    wp.mu_t = 0.05;
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -G),
-        skin,
-        reorder_interval,
-    };
-    Simulation::new(
-        params,
-        ContactLaw::default(),
-        pp,
-        wp,
-        p,
-        box_walls(lo, hi, true),
-    )
+    let pp = PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5);
+    SimBuilder::new()
+        .skin(skin)
+        .reorder_interval(reorder_interval)
+        .law(ContactLaw::default())
+        .pp(pp)
+        .wp(pp.friction(0.4, 0.05, 0.05, 0.5))
+        .particles(p)
+        .walls(box_walls(lo, hi, true))
+        .build()
 }
 
 /// (a) skin 2e-5 m (lists rebuilt every few steps), cell-order re-ordering
@@ -77,9 +70,11 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
                 a.contacts, b.contacts,
                 "contact counts differ at step {step}"
             );
-            if let Some(msg) = first_mismatch(&state_bits(&a), &state_bits(&b)) {
-                panic!("trajectories diverge by step {step}: {msg}");
-            }
+            assert_same_bits(
+                &state_bits(&a),
+                &state_bits(&b),
+                &format!("trajectories diverge by step {step}"),
+            );
         }
     }
     println!(

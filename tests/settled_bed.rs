@@ -3,13 +3,17 @@
 //! and storage re-orderings. If a rebuild dropped or mis-assigned a history,
 //! the springs holding the pile would snap back to zero and particles would
 //! jump.
+//!
+//! Facts checked: a frictional bed with rolling resistance and twisting
+//! settles below 1e-4 m/s inside the box, then stays below 1e-3 m/s at
+//! every step and creeps by less than a micrometre over 0.1 s of forced
+//! rebuilds and re-orderings, which really happen.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
-use scree::contact::{Bending, ContactLaw, Damping, NormalModel, PairCoeffs, Rolling};
-use scree::sim::{SimParams, Simulation};
+use scree::contact::{Bending, Damping, NormalModel, PairCoeffs, Rolling};
+use support::*;
 
 /// Speed bound (m/s) every particle must respect after settling.
 const V_MAX: f64 = 1e-3;
@@ -28,25 +32,19 @@ fn settled_bed_stays_at_rest_over_rebuilds() {
     for v in &mut p.v {
         v.z -= 0.3;
     }
-    let mut c = PairCoeffs::hooke(1.0e4, 4.0e3, 0.1);
-    c.mu_s = 0.5;
-    c.mu_r = 0.1;
-    c.mu_t = 0.1;
-    c.eta_r = 1.0;
-    let law = ContactLaw {
-        normal: NormalModel::Hooke,
-        damping: Damping::Rd,
-        rolling: Rolling::Epsd,
-        bending: Bending::Ssr,
-        twisting: true,
-    };
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -G),
-        skin: 2e-4,
-        reorder_interval: 0,
-    };
-    let mut sim = Simulation::new(params, law, c, c, p, box_walls(lo, hi, false));
+    let mut sim = SimBuilder::new()
+        .skin(2e-4)
+        .law(law(
+            NormalModel::Hooke,
+            Damping::Rd,
+            Rolling::Epsd,
+            Bending::Ssr,
+            true,
+        ))
+        .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.1).friction(0.5, 0.1, 0.1, 1.0))
+        .particles(p)
+        .walls(box_walls(lo, hi, false))
+        .build();
     // settle: until every particle is below V_MAX/10 (checked every 1000 steps), at most 0.8 s
     while sim.time() < 0.8
         && (!sim.step.is_multiple_of(1000) || max_speed(&sim.particles) > 0.1 * V_MAX)

@@ -2,26 +2,36 @@
 //! are read back by `tests/read_vtk.py` (Python `vtk` package) and compared
 //! with the values written here. The interpreter is `$SCREE_PYTHON`, else
 //! `python3`; `bash scripts/test.sh` sets up one that has `vtk`.
+//!
+//! Facts checked: every particle's position, radius, velocity, spin, force
+//! and coordination, the time, and the wall meshes (points, cells, wall of
+//! each cell) read back as written, for a drum with a gate removed after
+//! the first frame (drawn only while present) and for an empty case.
+
+mod support;
 
 use glam::DVec3;
 use scree::contact::{ContactLaw, PairCoeffs};
 use scree::output::OutputDir;
-use scree::sim::{SimParams, Simulation};
+use scree::sim::Simulation;
 use scree::state::Particles;
-use scree::walls::{Cylinder, Disk, Plane, Plate, Rotation, Shape, Wall, WallSet};
+use scree::walls::{Cylinder, Disk, Plate, Rotation, Shape, Wall, WallSet};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use support::{SimBuilder, plane_wall, wall};
 
 const HINT: &str = "run `bash scripts/test.sh` (it installs vtk into .venv and sets SCREE_PYTHON)";
 
-fn params() -> SimParams {
-    SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -9.81),
-        skin: 1e-3,
-        reorder_interval: 0,
-    }
+/// The defaults of [`SimBuilder`] (dt 1e-5 s, gravity, skin 1 mm), the
+/// paper's law and Hooke coefficients.
+fn sim_of(p: Particles, walls: WallSet) -> Simulation {
+    SimBuilder::new()
+        .law(ContactLaw::default())
+        .coeffs(PairCoeffs::hooke(1e4, 3e3, 0.5))
+        .particles(p)
+        .walls(walls)
+        .build()
 }
 
 /// 27 spheres of varied radius and spin inside a rotating drum with end
@@ -70,47 +80,22 @@ fn drum() -> Simulation {
         }),
         remove_at: None,
     };
-    let floor = Wall {
-        name: "floor".into(),
-        shapes: vec![Shape::Plane(Plane {
-            point: DVec3::new(0.0, 0.0, -0.013),
-            normal: DVec3::Z,
-        })],
-        rotation: None,
-        remove_at: None,
+    let floor = plane_wall("floor", DVec3::new(0.0, 0.0, -0.013), DVec3::Z);
+    let plate = Plate {
+        center: DVec3::new(0.0, 0.0, 0.02),
+        normal: DVec3::Z,
+        u: DVec3::X,
+        half: [0.005, 0.003],
     };
     let gate = Wall {
-        name: "gate".into(),
-        shapes: vec![Shape::Plate(Plate {
-            center: DVec3::new(0.0, 0.0, 0.02),
-            normal: DVec3::Z,
-            u: DVec3::X,
-            half: [0.005, 0.003],
-        })],
-        rotation: None,
         remove_at: Some(0.001),
+        ..wall("gate", vec![Shape::Plate(plate)])
     };
-    let c = PairCoeffs::hooke(1e4, 3e3, 0.5);
-    Simulation::new(
-        params(),
-        ContactLaw::default(),
-        c,
-        c,
-        p,
-        WallSet::new(vec![drum, floor, gate]),
-    )
+    sim_of(p, WallSet::new(vec![drum, floor, gate]))
 }
 
 fn empty() -> Simulation {
-    let c = PairCoeffs::hooke(1e4, 3e3, 0.5);
-    Simulation::new(
-        params(),
-        ContactLaw::default(),
-        c,
-        c,
-        Particles::default(),
-        WallSet::new(Vec::new()),
-    )
+    sim_of(Particles::default(), WallSet::new(Vec::new()))
 }
 
 /// What the reader must find in one frame, from the state just written.

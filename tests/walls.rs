@@ -1,14 +1,20 @@
 //! Wall geometry through the public API: finite plates (faces, edges,
 //! corners) and a rotating drum shell.
+//!
+//! Facts checked: a plate carries a rolling sphere at its weight overlap and
+//! drops it past its edge; a contact beyond a corner (an edge) has its
+//! normal towards the corner (perpendicular to the edge), the overlap and
+//! the force `k_n d` along it, the wall load opposite; a turning drum's
+//! friction on a resting sphere points along the surface velocity `W x r`
+//! and drags it along.
 
-mod common;
+mod support;
 
-use common::*;
 use glam::DVec3;
 use scree::contact::{Damping, PairCoeffs};
-use scree::sim::{SimParams, Simulation};
-use scree::state::Particles;
-use scree::walls::{Cylinder, Plate, Rotation, Shape, Wall, WallSet};
+use scree::sim::Simulation;
+use scree::walls::{Cylinder, Plate, Rotation, Shape, WallSet};
+use support::*;
 
 const KN: f64 = 1.0e4;
 
@@ -23,18 +29,22 @@ fn plate() -> Plate {
 }
 
 fn wall_of(name: &str, shapes: Vec<Shape>, rotation: Option<Rotation>) -> WallSet {
-    WallSet::new(vec![Wall {
-        name: name.into(),
-        shapes,
+    WallSet::new(vec![scree::walls::Wall {
         rotation,
-        remove_at: None,
+        ..wall(name, shapes)
     }])
 }
 
-fn one_sphere(x: DVec3, v: DVec3, w: DVec3) -> Particles {
-    let mut p = Particles::default();
-    p.push_sphere(0, x, v, w, RADIUS, DENSITY);
-    p
+/// One sphere (`RADIUS`, `DENSITY`) at `x`, moving at `v`, spinning at `w`,
+/// among `walls`; Hooke `k_n = KN`, `k_s = 0.4 k_n`, restitution `e`,
+/// `mu_s`, RD; skin `0.1 R`.
+fn one_sphere(x: DVec3, v: DVec3, w: DVec3, walls: WallSet, e: f64, mu_s: f64) -> SimBuilder {
+    SimBuilder::new()
+        .skin(0.1 * RADIUS)
+        .law(hooke_law(Damping::Rd))
+        .coeffs(PairCoeffs::hooke(KN, 0.4 * KN, e).with_mu_s(mu_s))
+        .sphere(x, v, w, RADIUS, DENSITY)
+        .walls(walls)
 }
 
 /// A sphere rolling on a finite plate is carried (centre at `R - m g/k_n`)
@@ -47,21 +57,16 @@ fn sphere_rolls_off_plate_edge_and_falls() {
     let m = sphere_mass(RADIUS, DENSITY);
     let d_eq = m * G / KN;
     let v0 = 0.2;
-    let p = one_sphere(
+    let walls = wall_of("plate", vec![Shape::Plate(plate())], None);
+    let mut sim = one_sphere(
         DVec3::new(0.0, 0.0, RADIUS - d_eq),
         v0 * DVec3::X,
         (v0 / RADIUS) * DVec3::Y, // rolling, no slip
-    );
-    let mut c = PairCoeffs::hooke(KN, 0.4 * KN, 0.3);
-    c.mu_s = 0.5;
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -G),
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    let walls = wall_of("plate", vec![Shape::Plate(plate())], None);
-    let mut sim = Simulation::new(params, hooke_law(Damping::Rd), c, c, p, walls);
+        walls,
+        0.3,
+        0.5,
+    )
+    .build();
     let mut worst_face = 0.0f64;
     while sim.time() < 0.3 {
         sim.step();
@@ -120,22 +125,11 @@ fn plate_corner_and_edge_normals() {
     );
 
     // the same corner contact in a simulation (no gravity, at rest)
-    let c = PairCoeffs::hooke(KN, 0.4 * KN, 0.5);
-    let params = SimParams {
-        dt: 1e-6,
-        gravity: DVec3::ZERO,
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
     let walls = wall_of("plate", vec![Shape::Plate(plate())], None);
-    let sim = Simulation::new(
-        params,
-        hooke_law(Damping::Rd),
-        c,
-        c,
-        one_sphere(x, DVec3::ZERO, DVec3::ZERO),
-        walls,
-    );
+    let sim: Simulation = one_sphere(x, DVec3::ZERO, DVec3::ZERO, walls, 0.5, 0.0)
+        .dt(1e-6)
+        .no_gravity()
+        .build();
     let f = sim.particles.f[0];
     assert_eq!(sim.contacts, 1);
     assert!(
@@ -174,21 +168,16 @@ fn drum_wall_drags_resting_sphere_along_surface_velocity() {
         start: 0.0,
         ramp: 0.0,
     };
-    let p = one_sphere(
+    let walls = wall_of("drum", vec![Shape::Cylinder(drum)], Some(rot));
+    let mut sim = one_sphere(
         DVec3::new(0.0, 0.0, -(0.1 - RADIUS + d_eq)),
         DVec3::ZERO,
         DVec3::ZERO,
-    );
-    let mut c = PairCoeffs::hooke(KN, 0.4 * KN, 0.3);
-    c.mu_s = 0.5;
-    let params = SimParams {
-        dt: 1e-5,
-        gravity: DVec3::new(0.0, 0.0, -G),
-        skin: 0.1 * RADIUS,
-        reorder_interval: 0,
-    };
-    let walls = wall_of("drum", vec![Shape::Cylinder(drum)], Some(rot));
-    let mut sim = Simulation::new(params, hooke_law(Damping::Rd), c, c, p, walls);
+        walls,
+        0.3,
+        0.5,
+    )
+    .build();
     let mut worst_cos = 1.0f64;
     while sim.time() < 0.05 {
         sim.step();

@@ -1,0 +1,58 @@
+//! Scenario texts shared by the command-line and input-checking tests.
+//! Tests assert line:column places in these texts: an edit that moves a
+//! line moves the places they expect.
+
+/// The paper's 60 rpm drum, as shipped.
+pub const DRUM: &str = include_str!("../../scenarios/drum-60.toml");
+
+/// A small box of 40 spheres falling onto a floor for 0.02 s, with sliding,
+/// rolling and twisting friction between particles and sliding on the floor.
+pub const BOX: &str = r#"[run]
+duration = 0.02
+dt = 2e-5
+
+[contact]
+kn = 1.0e4
+ks = 3.0e3
+eta_r = 1.0
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+mu_r = 0.1
+mu_t = 0.1
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[output]
+series_interval = 0.005
+frame_interval = 0.01
+
+[[particles]]
+count = 40
+density = 2500.0
+radius = { distribution = "uniform", min = 0.004, max = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+
+/// `text` with the first `from` replaced by `to`; asserts that `from` is
+/// there, so that an edit cannot silently miss.
+pub fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from:?} is not in the scenario");
+    text.replacen(from, to, 1)
+}
+
+/// [`BOX`] with the edits applied in turn ([`edit`]).
+pub fn box_with(edits: &[(&str, &str)]) -> String {
+    edits
+        .iter()
+        .fold(BOX.to_string(), |t, (from, to)| edit(&t, from, to))
+}
