@@ -2,13 +2,21 @@
 //! partner-torque rule (eqs. 15, 24), the wall term of a rotating drum, and
 //! frame objectivity. Exact kinematics: tolerances are round-off (1e-12
 //! relative) unless stated.
+//!
+//! Facts checked: the bending velocity of each kinematics for gear-like and
+//! co-rotating pairs, for a sphere rolling on a floor (and the sign of its
+//! torque), on a static plane (RSR = SSR = objective) and at the bottom of
+//! a turning drum (a rigid rider and a sphere rolling on the shell); the
+//! torques through `contact::evaluate` (RSR none, SSR `T_j = -T_i`, both
+//! opposing the spins); the drum wall's branch vector; frame objectivity
+//! in rigid rotation.
 
-mod common3;
+mod support;
 
-use common3::*;
 use glam::DVec3;
 use scree::contact::bending::bending_velocity;
 use scree::contact::{self, Bending, Damping, Geometry, History, NormalModel, PairCoeffs, Rolling};
+use support::*;
 
 const TOL: f64 = 1e-12;
 const MODES: [Bending; 3] = [Bending::Rsr, Bending::Ssr, Bending::Objective];
@@ -31,22 +39,23 @@ fn gear_like_and_co_rotating_pairs() {
     let (ri, rj, rr) = (r * n, -r * n, 0.5 * r);
     let wi = w0 * DVec3::Z;
     let s = r * w0;
-    let gear = |m| bending_velocity(m, wi, ri, -wi, rj, n, rr);
-    let same = |m| bending_velocity(m, wi, ri, wi, rj, n, rr);
-    assert_eq!(
-        gear(Bending::Rsr),
-        DVec3::ZERO,
-        "RSR, gear-like: exactly zero"
-    );
-    assert!(close(gear(Bending::Ssr), 2.0 * s * DVec3::Y, s));
-    assert!(close(gear(Bending::Objective), s * DVec3::Y, s));
-    assert!(close(same(Bending::Rsr), 2.0 * s * DVec3::Y, s));
-    assert_eq!(
-        same(Bending::Ssr),
-        DVec3::ZERO,
-        "SSR, co-rotating: exactly zero"
-    );
-    assert_eq!(same(Bending::Objective), DVec3::ZERO);
+    // (pair, kinematics, w_j, V_b): a zero V_b must come out exactly zero
+    let cases = [
+        ("gear-like", Bending::Rsr, -wi, DVec3::ZERO),
+        ("gear-like", Bending::Ssr, -wi, 2.0 * s * DVec3::Y),
+        ("gear-like", Bending::Objective, -wi, s * DVec3::Y),
+        ("co-rotating", Bending::Rsr, wi, 2.0 * s * DVec3::Y),
+        ("co-rotating", Bending::Ssr, wi, DVec3::ZERO),
+        ("co-rotating", Bending::Objective, wi, DVec3::ZERO),
+    ];
+    for (pair, mode, wj, want) in cases {
+        let vb = bending_velocity(mode, wi, ri, wj, rj, n, rr);
+        if want == DVec3::ZERO {
+            assert_eq!(vb, want, "{pair} {mode:?}: exactly zero");
+        } else {
+            assert!(close(vb, want, s), "{pair} {mode:?}: {vb:?} vs {want:?}");
+        }
+    }
 }
 
 /// The same gear-like pair through the full law (`contact::evaluate`, EPSD,
@@ -178,26 +187,36 @@ fn drum_wall_bending_velocity() {
     let (rd, r, w) = (0.1485, 0.007, 2.0 * std::f64::consts::PI);
     let n = -DVec3::Y;
     let (ri, rj, wj) = (r * n, rd * n, w * DVec3::Z);
-    let vb = |m, wi| bending_velocity(m, wi, ri, wj, rj, n, r);
     let s = rd * w;
-    // (a)
-    let wi = w * DVec3::Z;
-    assert!(close(vb(Bending::Rsr, wi), w * (r - rd) * DVec3::X, s));
-    assert!(close(vb(Bending::Ssr, wi), w * (r + rd) * DVec3::X, s));
-    assert_eq!(vb(Bending::Objective, wi), DVec3::ZERO);
-    // (b)
-    let wi = (rd / r) * w * DVec3::Z;
+    let rider = w * DVec3::Z;
+    let roller = (rd / r) * w * DVec3::Z;
     assert!(
-        close(wi.cross(ri), wj.cross(rj), s),
-        "surface moves with the wall"
+        close(roller.cross(ri), wj.cross(rj), s),
+        "(b): surface moves with the wall"
     );
-    assert!(vb(Bending::Rsr, wi).length() <= TOL * s);
-    assert!(close(vb(Bending::Ssr, wi), 2.0 * rd * w * DVec3::X, s));
-    assert!(close(
-        vb(Bending::Objective, wi),
-        (rd - r) * w * DVec3::X,
-        s
-    ));
+    // (case, kinematics, w_i, V_b, exactly: the rider's objective zero is exact)
+    let cases = [
+        ("(a)", Bending::Rsr, rider, w * (r - rd) * DVec3::X, false),
+        ("(a)", Bending::Ssr, rider, w * (r + rd) * DVec3::X, false),
+        ("(a)", Bending::Objective, rider, DVec3::ZERO, true),
+        ("(b)", Bending::Rsr, roller, DVec3::ZERO, false),
+        ("(b)", Bending::Ssr, roller, 2.0 * rd * w * DVec3::X, false),
+        (
+            "(b)",
+            Bending::Objective,
+            roller,
+            (rd - r) * w * DVec3::X,
+            false,
+        ),
+    ];
+    for (case, mode, wi, want, exactly) in cases {
+        let vb = bending_velocity(mode, wi, ri, wj, rj, n, r);
+        if exactly {
+            assert_eq!(vb, want, "{case} {mode:?}");
+        } else {
+            assert!(close(vb, want, s), "{case} {mode:?}: {vb:?} vs {want:?}");
+        }
+    }
 }
 
 /// The drum cases through a running simulation's geometry: a particle

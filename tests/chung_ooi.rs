@@ -5,57 +5,23 @@
 //! quoted with each test. A "rigid plane" is a wall whose coefficients carry
 //! the sphere's own `E* = E/(1-nu^2)`, `G* = E/(2(2-nu)(1+nu))`.
 //! Time step: about 1/1000 .. 1/2000 of the Hertz contact time.
+//!
+//! Facts checked: tests 1-2 (Hertz `d_max`, `F_max`, `t_c` of sphere-sphere
+//! and sphere-plane impacts, the tabulated values, restitution 1), test 3
+//! (restitution in = out, linear and Hertz), tests 4-6 and 8 (oblique and
+//! spinning impacts against the rigid-body impulse analysis, sliding and
+//! sticking branches), test 7 (RSR leaves opposite spins alone, SSR and
+//! objective brake them at the rolling limit), and that oblique impacts on
+//! a plane never gain kinetic energy.
 
-mod common3;
+mod support;
 
-use common3::*;
 use glam::DVec3;
 use scree::contact::{Bending, ContactLaw, Damping, NormalModel, PairCoeffs, Rolling};
-use scree::sim::{SimParams, Simulation};
-use scree::state::Particles;
-use scree::walls::WallSet;
+use support::*;
 
 fn hertz_law(rolling: Rolling, bending: Bending) -> ContactLaw {
     law(NormalModel::Hertz, Damping::Rd, rolling, bending, false)
-}
-
-/// Two equal spheres approaching head-on at +-v along x, no walls.
-#[allow(clippy::too_many_arguments)]
-fn pair_impact(
-    l: ContactLaw,
-    c: PairCoeffs,
-    m: Material,
-    r: f64,
-    v: f64,
-    w0: DVec3,
-    w1: DVec3,
-    dt: f64,
-) -> Simulation {
-    let gap = 3.0 * v * dt;
-    let mut p = Particles::default();
-    p.push_sphere(
-        0,
-        DVec3::new(-r - gap, 0.0, 0.0),
-        v * DVec3::X,
-        w0,
-        r,
-        m.rho,
-    );
-    p.push_sphere(
-        1,
-        DVec3::new(r + gap, 0.0, 0.0),
-        -v * DVec3::X,
-        w1,
-        r,
-        m.rho,
-    );
-    let params = SimParams {
-        dt,
-        gravity: DVec3::ZERO,
-        skin: 0.05 * r,
-        reorder_interval: 0,
-    };
-    Simulation::new(params, l, c, c, p, WallSet::default())
 }
 
 /// Contact time of a Hertz impact (for choosing dt).
@@ -63,47 +29,80 @@ fn tc(m_eff: f64, r_eff: f64, e_star: f64, v: f64) -> f64 {
     hertz_impact(m_eff, r_eff, e_star, v).2
 }
 
+/// Asserts one Hertz impact `o` against the closed forms `want` (`d_max`,
+/// `F_max`, `t_c`, 1 %), the closed forms against Chung & Ooi's tabulated
+/// values `tab` (their 3-digit rounding, 0.5 %), and the restitution `e`
+/// against 1 (1e-3).
+fn assert_hertz_impact(
+    case: &str,
+    o: &Impact,
+    want: (f64, f64, f64),
+    tab: (f64, f64, f64),
+    e: f64,
+) {
+    let (d, f, t) = want;
+    eprintln!(
+        "{case}: d {:.4e} ({:.1e}) F {:.4e} ({:.1e}) t_c {:.4e} ({:.1e}) e {e:.6}",
+        o.d_max,
+        rel_err(o.d_max, d),
+        o.f_max,
+        rel_err(o.f_max, f),
+        o.t_c,
+        rel_err(o.t_c, t)
+    );
+    assert!(
+        rel_err(d, tab.0) < 5e-3,
+        "{case}: analytic d_max {d} vs {}",
+        tab.0
+    );
+    assert!(
+        rel_err(f, tab.1) < 5e-3,
+        "{case}: analytic F_max {f} vs {}",
+        tab.1
+    );
+    assert!(
+        rel_err(t, tab.2) < 5e-3,
+        "{case}: analytic t_c {t} vs {}",
+        tab.2
+    );
+    assert!(
+        rel_err(o.d_max, d) < 0.01,
+        "{case}: d_max {} vs {d}",
+        o.d_max
+    );
+    assert!(
+        rel_err(o.f_max, f) < 0.01,
+        "{case}: F_max {} vs {f}",
+        o.f_max
+    );
+    assert!(rel_err(o.t_c, t) < 0.01, "{case}: t_c {} vs {t}", o.t_c);
+    assert!((e - 1.0).abs() < 1e-3, "{case}: restitution {e}");
+}
+
 /// Test 1: normal impact of two equal spheres, R = 10 mm, +-10 m/s (20 m/s
 /// relative), e = 1. Hertz: `d_max`, `F_max`, `t_c` (formulas in
-/// `common3::hertz_impact`) within 1 % of the analytic values, which in turn
+/// `support::hertz_impact`) within 1 % of the analytic values, which in turn
 /// match the tabulated ones (glass 274 um, 10.7 kN, 40.3 us; limestone 368 um,
 /// 7.11 kN, 54.2 us) within their 3-digit rounding (0.5 %). Restitution 1
 /// within 1e-3 (no damping; the only error is the step at separation).
 #[test]
 fn test1_normal_impact_two_spheres() {
     let r = 0.01;
-    for (m, tab) in [
-        (GLASS, (274e-6, 10.7e3, 40.3e-6)),
-        (LIMESTONE, (368e-6, 7.11e3, 54.2e-6)),
+    for (name, m, tab) in [
+        ("glass", GLASS, (274e-6, 10.7e3, 40.3e-6)),
+        ("limestone", LIMESTONE, (368e-6, 7.11e3, 54.2e-6)),
     ] {
         let c = hertz_pp(m, 1.0, 0.0);
         let ms = 0.5 * sphere_mass(r, m.rho);
-        let (d, f, t) = hertz_impact(ms, 0.5 * r, c.e_star, 20.0);
-        assert!(rel(d, tab.0) < 5e-3 && rel(f, tab.1) < 5e-3 && rel(t, tab.2) < 5e-3);
-        let sim = pair_impact(
-            hertz_law(Rolling::None, Bending::Ssr),
-            c,
-            m,
-            r,
-            10.0,
-            DVec3::ZERO,
-            DVec3::ZERO,
-            t / 2000.0,
-        );
-        let o = run_impact(sim, 10_000);
+        let want = hertz_impact(ms, 0.5 * r, c.e_star, 20.0);
+        let o = ImpactBuilder::head_on(r, m.rho)
+            .velocity(10.0 * DVec3::X)
+            .law(hertz_law(Rolling::None, Bending::Ssr))
+            .coeffs(c)
+            .dt(want.2 / 2000.0)
+            .run_impact(10_000);
         let e = -o.v.x / 20.0;
-        eprintln!(
-            "test1 E={:.0e}: d {:.4e} ({:.1e}) F {:.4e} ({:.1e}) t_c {:.4e} ({:.1e}) e {e:.6}",
-            m.e,
-            o.d_max,
-            rel(o.d_max, d),
-            o.f_max,
-            rel(o.f_max, f),
-            o.t_c,
-            rel(o.t_c, t)
-        );
-        assert!(rel(o.d_max, d) < 0.01 && rel(o.f_max, f) < 0.01 && rel(o.t_c, t) < 0.01);
-        assert!((e - 1.0).abs() < 1e-3);
+        assert_hertz_impact(&format!("test1 {name}"), &o, want, tab, e);
     }
 }
 
@@ -113,36 +112,20 @@ fn test1_normal_impact_two_spheres() {
 #[test]
 fn test2_normal_impact_on_plane() {
     let r = 0.1;
-    for (m, tab) in [
-        (AL_ALLOY, (49.7e-6, 11.4e3, 732e-6)),
-        (MG_ALLOY, (52.1e-6, 7.23e3, 767e-6)),
+    for (name, m, tab) in [
+        ("Al alloy", AL_ALLOY, (49.7e-6, 11.4e3, 732e-6)),
+        ("Mg alloy", MG_ALLOY, (52.1e-6, 7.23e3, 767e-6)),
     ] {
         let c = hertz_rigid_wall(m, 1.0, 0.0);
-        let (d, f, t) = hertz_impact(sphere_mass(r, m.rho), r, c.e_star, 0.2);
-        assert!(rel(d, tab.0) < 5e-3 && rel(f, tab.1) < 5e-3 && rel(t, tab.2) < 5e-3);
-        let sim = wall_impact(
-            hertz_law(Rolling::None, Bending::Ssr),
-            c,
-            m,
-            r,
-            -0.2 * DVec3::Z,
-            DVec3::ZERO,
-            t / 2000.0,
-        );
-        let o = run_impact(sim, 10_000);
+        let want = hertz_impact(sphere_mass(r, m.rho), r, c.e_star, 0.2);
+        let o = ImpactBuilder::on_floor(r, m.rho)
+            .velocity(-0.2 * DVec3::Z)
+            .law(hertz_law(Rolling::None, Bending::Ssr))
+            .coeffs(c)
+            .dt(want.2 / 2000.0)
+            .run_impact(10_000);
         let e = o.v.z / 0.2;
-        eprintln!(
-            "test2 E={:.0e}: d {:.4e} ({:.1e}) F {:.4e} ({:.1e}) t_c {:.4e} ({:.1e}) e {e:.6}",
-            m.e,
-            o.d_max,
-            rel(o.d_max, d),
-            o.f_max,
-            rel(o.f_max, f),
-            o.t_c,
-            rel(o.t_c, t)
-        );
-        assert!(rel(o.d_max, d) < 0.01 && rel(o.f_max, f) < 0.01 && rel(o.t_c, t) < 0.01);
-        assert!((e - 1.0).abs() < 1e-3);
+        assert_hertz_impact(&format!("test2 {name}"), &o, want, tab, e);
     }
 }
 
@@ -158,10 +141,12 @@ fn restitution(normal: NormalModel, damping: Damping, m: Material, e_in: f64) ->
         c = PairCoeffs::hooke(kn, 0.8 * kn, e_in);
     }
     let l = law(normal, damping, Rolling::None, Bending::Ssr, false);
-    let o = run_impact(
-        wall_impact(l, c, m, r, -3.9 * DVec3::Z, DVec3::ZERO, t / 2000.0),
-        20_000,
-    );
+    let o = ImpactBuilder::on_floor(r, m.rho)
+        .velocity(-3.9 * DVec3::Z)
+        .law(l)
+        .coeffs(c)
+        .dt(t / 2000.0)
+        .run_impact(20_000);
     o.v.z / 3.9
 }
 
@@ -188,7 +173,7 @@ fn test3_restitution_hertz() {
         for e_in in [0.2, 0.4, 0.6, 0.8, 1.0] {
             let e = restitution(NormalModel::Hertz, Damping::Rd, m, e_in);
             eprintln!("test3 hertz E={:.0e} e_in {e_in}: e_out {e:.5}", m.e);
-            worst = worst.max(rel(e, e_in));
+            worst = worst.max(rel_err(e, e_in));
         }
     }
     assert!(worst < 0.01, "worst relative error {worst}");
@@ -230,16 +215,13 @@ fn oblique_law(
         c = PairCoeffs::hooke(kn, 0.8 * kn, e);
         c.mu_s = mu;
     }
-    let sim = wall_impact(
-        law(normal, Damping::Rd, Rolling::None, Bending::Ssr, false),
-        c,
-        m,
-        r,
-        DVec3::new(v_t, 0.0, -v_n),
-        w_y * DVec3::Y,
-        t / 1000.0,
-    );
-    let o = run_impact(sim, 20_000);
+    let o = ImpactBuilder::on_floor(r, m.rho)
+        .velocity(DVec3::new(v_t, 0.0, -v_n))
+        .spin(w_y * DVec3::Y)
+        .law(law(normal, Damping::Rd, Rolling::None, Bending::Ssr, false))
+        .coeffs(c)
+        .dt(t / 1000.0)
+        .run_impact(20_000);
     (o.v.x - r * o.w.y, o.v.x, r * o.w.y, o.v.z / v_n, o)
 }
 
@@ -269,8 +251,8 @@ fn test4_oblique_impact_angles() {
                 rw / rw_slide
             );
             if deg > th_c {
-                assert!(rel(rw, rw_slide) < 0.015);
-                assert!(rel(vt1, vt_slide) < 0.015);
+                assert!(rel_err(rw, rw_slide) < 0.015);
+                assert!(rel_err(vt1, vt_slide) < 0.015);
             } else {
                 assert!(rw < 0.85 * rw_slide && rw > 0.0);
             }
@@ -295,7 +277,7 @@ fn test5_fixed_normal_varying_tangential() {
             eprintln!("test5 E={:.0e} Psi1 {p1:.3}: Psi2 {p2:.4} spin {s:.4}", m.e);
             if p1 > 7.0 {
                 assert!((p2 - (p1 - 7.0)).abs() < 0.1);
-                assert!(rel(s, 5.0) < 0.015);
+                assert!(rel_err(s, 5.0) < 0.015);
             } else {
                 assert!(p2.abs() <= p1 * (1.0 + 1e-6));
                 assert!(s < 5.0);
@@ -350,16 +332,13 @@ fn test7_opposite_spins_rsr_vs_ssr() {
         let ms = 0.5 * sphere_mass(r, m.rho);
         let t = tc(ms, 0.5 * r, c.e_star, 2.0 * v);
         for mode in [Bending::Rsr, Bending::Ssr, Bending::Objective] {
-            let mut sim = pair_impact(
-                hertz_law(Rolling::Epsd, mode),
-                c,
-                m,
-                r,
-                v,
-                w0 * DVec3::Z,
-                -w0 * DVec3::Z,
-                t / 1000.0,
-            );
+            let mut sim = ImpactBuilder::head_on(r, m.rho)
+                .velocity(v * DVec3::X)
+                .spins(w0 * DVec3::Z, -w0 * DVec3::Z)
+                .law(hertz_law(Rolling::Epsd, mode))
+                .coeffs(c)
+                .dt(t / 1000.0)
+                .build();
             let mut j = 0.0;
             let mut touched = false;
             for _ in 0..20_000 {
@@ -385,8 +364,8 @@ fn test7_opposite_spins_rsr_vs_ssr() {
                 assert_eq!(wi, w0 * DVec3::Z);
                 assert_eq!(wj, -w0 * DVec3::Z);
             } else {
-                assert!(rel(dw, want) < 0.02);
-                assert!(rel(wi.z, -wj.z) < 1e-9, "spins stay opposite");
+                assert!(rel_err(dw, want) < 0.02);
+                assert!(rel_err(wi.z, -wj.z) < 1e-9, "spins stay opposite");
             }
         }
     }
@@ -406,30 +385,21 @@ fn test8_small_sphere_on_large_sphere() {
         let t = tc(m1, r1 * r2 / (r1 + r2), c.e_star, v_n);
         for w0 in [6.0, 21.0] {
             let dt = t / 1000.0;
-            let mut p = Particles::default();
-            p.push_sphere(
-                0,
-                DVec3::new(0.0, 0.0, r1 + r2 + 3.0 * v_n * dt),
-                -v_n * DVec3::Z,
-                w0 * DVec3::Y,
-                r1,
-                m.rho,
-            );
-            p.push_sphere(1, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, r2, 1000.0 * m.rho);
-            let params = SimParams {
-                dt,
-                gravity: DVec3::ZERO,
-                skin: 0.05 * r1,
-                reorder_interval: 0,
-            };
-            let sim = Simulation::new(
-                params,
-                hertz_law(Rolling::None, Bending::Ssr),
-                c,
-                c,
-                p,
-                WallSet::default(),
-            );
+            let sim = SimBuilder::new()
+                .dt(dt)
+                .no_gravity()
+                .skin(0.05 * r1)
+                .law(hertz_law(Rolling::None, Bending::Ssr))
+                .coeffs(c)
+                .sphere(
+                    DVec3::new(0.0, 0.0, r1 + r2 + 3.0 * v_n * dt),
+                    -v_n * DVec3::Z,
+                    w0 * DVec3::Y,
+                    r1,
+                    m.rho,
+                )
+                .sphere(DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, r2, 1000.0 * m.rho)
+                .build();
             let o = run_impact(sim, 20_000);
             // o.v is sphere 0 relative to sphere 1; the big sphere's spin is negligible
             let vcp = o.v.x - r1 * o.w.y - r2 * o.w1.y;

@@ -4,14 +4,20 @@
 //!
 //! Set-up: sphere R = 10 mm, 2500 kg/m^3, Hooke k_n = 1e5 N/m, k_s = 0.8 k_n,
 //! e = 0.5, dt = 1e-5 s (about 100 steps per normal period), mu_s = 0.5.
+//!
+//! Facts checked: CDT decelerates a rolling sphere at `5/7 mu_r g` and stops
+//! it at the analytic distance and time; EPSD stops it at the same distance
+//! and holds it; without resistance it keeps rolling; on a slope both hold
+//! below `tan theta = mu_r` and roll at `5/7 g (sin - mu_r cos)` above; the
+//! EPSD slider's elastic loading, limit, spring reset (eq. 16) and elastic
+//! unloading; SSR and objective conserve angular momentum, RSR does not.
 
-mod common3;
+mod support;
 
-use common3::*;
 use glam::DVec3;
 use scree::contact::{self, Bending, Damping, Geometry, History, NormalModel, PairCoeffs, Rolling};
-use scree::sim::{SimParams, Simulation};
-use scree::state::Particles;
+use scree::sim::Simulation;
+use support::*;
 
 const R: f64 = 0.01;
 const RHO: f64 = 2500.0;
@@ -26,16 +32,17 @@ fn floor_law(rolling: Rolling) -> scree::contact::ContactLaw {
 /// end, time of that, simulation, v.x and |w| sampled every step).
 fn roll(rolling: Rolling, v0: f64, t_end: f64) -> (f64, f64, Simulation, Vec<f64>, Vec<f64>) {
     let c = hooke(1e5, 0.5, 0.5, MU_R, 0.1, 1.5);
-    let mut sim = sphere_on_floor(
-        floor_law(rolling),
+    let mut sim = resting_on_floor(
         c,
+        DVec3::new(0.0, 0.0, -G),
         R,
         RHO,
         v0 * DVec3::X,
         (v0 / R) * DVec3::Y,
-        DVec3::new(0.0, 0.0, -G),
-        DT,
-    );
+    )
+    .law(floor_law(rolling))
+    .dt(DT)
+    .build();
     let mut stop = None;
     let mut speeds = Vec::new();
     let mut spins = Vec::new();
@@ -67,14 +74,14 @@ fn cdt_rolling_stops_at_analytic_distance() {
     let a_meas = (v[i1] - v[i2]) / ((i2 - i1) as f64 * DT);
     eprintln!(
         "cdt: a {a_meas:.5} vs {a:.5} ({:.2e}), stop x {x:.6} vs {:.6} ({:.2e}), t {t:.4} vs {:.4}",
-        rel(a_meas, a),
+        rel_err(a_meas, a),
         v0 * v0 / (2.0 * a),
-        rel(x, v0 * v0 / (2.0 * a)),
+        rel_err(x, v0 * v0 / (2.0 * a)),
         v0 / a
     );
-    assert!(rel(a_meas, a) < 0.02);
-    assert!(rel(x, v0 * v0 / (2.0 * a)) < 0.02);
-    assert!(rel(t, v0 / a) < 0.02);
+    assert!(rel_err(a_meas, a) < 0.02);
+    assert!(rel_err(x, v0 * v0 / (2.0 * a)) < 0.02);
+    assert!(rel_err(t, v0 / a) < 0.02);
 }
 
 /// EPSD: at full mobilisation the torque is the same `mu_r R F_n` (eq. 13 read
@@ -90,9 +97,9 @@ fn epsd_rolling_stops_and_stays() {
     let d = v0 * v0 / (2.0 * a);
     eprintln!(
         "epsd: stop x {x:.6} vs {d:.6} ({:.2e}), t {t:.4}",
-        rel(x, d)
+        rel_err(x, d)
     );
-    assert!(rel(x, d) < 0.02);
+    assert!(rel_err(x, d) < 0.02);
     let i0 = ((t + 0.05) / DT) as usize;
     let wmax = w[i0..].iter().cloned().fold(0.0, f64::max);
     eprintln!(
@@ -109,8 +116,8 @@ fn no_rolling_resistance_keeps_rolling() {
     let v0 = 0.1;
     let (_, _, sim, _, _) = roll(Rolling::None, v0, 0.2);
     let v = sim.particles.v[0].x;
-    eprintln!("none: v {v:.9} ({:.2e})", rel(v, v0));
-    assert!(rel(v, v0) < 1e-6);
+    eprintln!("none: v {v:.9} ({:.2e})", rel_err(v, v0));
+    assert!(rel_err(v, v0) < 1e-6);
 }
 
 /// A sphere released at rest on a slope (gravity tilted by theta about y,
@@ -127,16 +134,10 @@ fn slope_holds_below_mu_r_rolls_above() {
             let th = f64::atan(tan);
             let gv = G * DVec3::new(th.sin(), 0.0, -th.cos());
             let c = hooke(1e5, 0.5, 0.8, MU_R, 0.1, 1.5);
-            let mut sim = sphere_on_floor(
-                floor_law(rolling),
-                c,
-                R,
-                RHO,
-                DVec3::ZERO,
-                DVec3::ZERO,
-                gv,
-                DT,
-            );
+            let mut sim = resting_on_floor(c, gv, R, RHO, DVec3::ZERO, DVec3::ZERO)
+                .law(floor_law(rolling))
+                .dt(DT)
+                .build();
             let mut v_half = 0.0;
             while sim.time() < 0.3 - 0.5 * DT {
                 sim.step();
@@ -155,8 +156,8 @@ fn slope_holds_below_mu_r_rolls_above() {
             } else {
                 let a = 5.0 / 7.0 * G * (th.sin() - MU_R * th.cos());
                 let a_meas = (v - v_half) / 0.2;
-                eprintln!("  a {a_meas:.5} vs {a:.5} ({:.2e})", rel(a_meas, a));
-                assert!(rel(a_meas, a) < 0.02);
+                eprintln!("  a {a_meas:.5} vs {a:.5} ({:.2e})", rel_err(a_meas, a));
+                assert!(rel_err(a_meas, a) < 0.02);
             }
         }
     }
@@ -231,7 +232,7 @@ fn epsd_slider_limit_and_elastic_unloading() {
             }
             // elastic: F_b = -(k_r V_b k dt + nu V_b)
             let want = lever * (kr * vb.length() * k as f64 * dt + nu * vb.length());
-            assert!(rel(t, want) < 1e-9, "step {k}: {t} vs {want}");
+            assert!(rel_err(t, want) < 1e-9, "step {k}: {t} vs {want}");
             assert!(t > t_prev && t < limit);
             t_prev = t;
             assert!(k < 100_000);
@@ -239,7 +240,7 @@ fn epsd_slider_limit_and_elastic_unloading() {
         // past the limit: torque stays at the limit, spring stays reset
         for _ in 0..200 {
             let o = contact::evaluate(l, &c, &g0, &mut h, dt);
-            assert!(rel(o.torque_i.length(), limit) < 1e-9);
+            assert!(rel_err(o.torque_i.length(), limit) < 1e-9);
             assert!((h.b + arm(o.torque_i) / kr).length() <= 1e-9 * h.b.length());
             assert!(o.torque_i.dot(g0.w_i) < 0.0, "opposes the spin");
         }
@@ -253,7 +254,7 @@ fn epsd_slider_limit_and_elastic_unloading() {
         let step = kr * lever * vb.length() * dt;
         for k in 4..ts.len() {
             let slope = (ts[k] - ts[k - 1]).abs();
-            assert!(rel(slope, step) < 1e-6, "step {k}: {slope} vs {step}");
+            assert!(rel_err(slope, step) < 1e-6, "step {k}: {slope} vs {step}");
             assert!(ts[k].abs() < limit, "unloading is elastic");
         }
         eprintln!(
@@ -279,36 +280,34 @@ fn angular_momentum_pp() {
         let mut c = hooke(1e5, 0.5, mu_s, 0.3, 0.3, 1.5);
         c.kr = None;
         let l = law(NormalModel::Hooke, Damping::Rd, Rolling::Epsd, mode, true);
-        let mut p = Particles::default();
-        p.push_sphere(
-            0,
-            DVec3::new(-0.0101, 0.0, 0.0),
-            DVec3::new(0.4, 0.05, 0.0),
-            DVec3::new(30.0, -20.0, 10.0),
-            r,
-            RHO,
-        );
-        p.push_sphere(
-            1,
-            DVec3::new(0.0101, 0.003, 0.001),
-            DVec3::new(-0.4, 0.0, 0.03),
-            DVec3::new(-10.0, 25.0, -40.0),
-            r,
-            RHO,
-        );
-        let params = SimParams {
-            dt: DT,
-            gravity: DVec3::ZERO,
-            skin: 1e-3,
-            reorder_interval: 0,
-        };
-        let mut sim = Simulation::new(params, l, c, c, p, scree::walls::WallSet::default());
+        let sim = SimBuilder::new()
+            .dt(DT)
+            .no_gravity()
+            .skin(1e-3)
+            .law(l)
+            .coeffs(c)
+            .sphere(
+                DVec3::new(-0.0101, 0.0, 0.0),
+                DVec3::new(0.4, 0.05, 0.0),
+                DVec3::new(30.0, -20.0, 10.0),
+                r,
+                RHO,
+            )
+            .sphere(
+                DVec3::new(0.0101, 0.003, 0.001),
+                DVec3::new(-0.4, 0.0, 0.03),
+                DVec3::new(-10.0, 25.0, -40.0),
+                r,
+                RHO,
+            )
+            .build();
         let l0 = sim.particles.angular_momentum();
         let w0 = sim.particles.w[0];
-        let imp = run_impact_keep(&mut sim);
-        let dl = (sim.particles.angular_momentum() - l0).length();
-        let dspin = (sim.particles.w[0] - w0).length() * sim.particles.inertia[0];
-        (dl, dspin, imp)
+        let imp = run_impact(sim, 100_000);
+        let p = &imp.sim.particles;
+        let dl = (p.angular_momentum() - l0).length();
+        let dspin = (p.w[0] - w0).length() * p.inertia[0];
+        (dl, dspin, imp.steps)
     };
     for mode in [Bending::Ssr, Bending::Objective, Bending::Rsr] {
         let (dl, dspin, steps) = run(mode, 0.0);
@@ -323,18 +322,4 @@ fn angular_momentum_pp() {
             assert!(dl < 1e-12 * dspin.max(1e-12), "{mode:?}: {dl} vs {dspin}");
         }
     }
-}
-
-/// Steps until a made contact breaks; returns the number of steps in contact.
-fn run_impact_keep(sim: &mut Simulation) -> usize {
-    let mut steps = 0;
-    for _ in 0..100_000 {
-        sim.step();
-        if sim.contacts > 0 {
-            steps += 1;
-        } else if steps > 0 {
-            return steps;
-        }
-    }
-    panic!("contact did not end");
 }

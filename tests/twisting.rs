@@ -6,12 +6,15 @@
 //! held at its limit `mu_t R_r m g` (R_r = R for a wall) while it turns, so
 //! `I dw/dt = -mu_t R m g` and it stops at `t = I w0 / (mu_t R_r m g)
 //! = 0.4 R w0 / (mu_t g)`. Tolerance 3 % (measured: first step with w_z <= 0).
+//!
+//! Facts checked: the spin stops at that time (two cases of `mu_t` and
+//! rolling resistance) and stays stopped; with twisting off it is unchanged.
 
-mod common3;
+mod support;
 
-use common3::*;
 use glam::DVec3;
 use scree::contact::{Bending, Damping, NormalModel, Rolling};
+use support::*;
 
 const R: f64 = 0.01;
 const W0: f64 = 10.0;
@@ -25,16 +28,11 @@ fn spin(twisting: bool, rolling: Rolling, mu_t: f64, t_end: f64) -> (Option<f64>
         Bending::Ssr,
         twisting,
     );
-    let mut sim = sphere_on_floor(
-        l,
-        c,
-        R,
-        2500.0,
-        DVec3::ZERO,
-        W0 * DVec3::Z,
-        DVec3::new(0.0, 0.0, -G),
-        1e-5,
-    );
+    let gravity = DVec3::new(0.0, 0.0, -G);
+    let mut sim = resting_on_floor(c, gravity, R, 2500.0, DVec3::ZERO, W0 * DVec3::Z)
+        .law(l)
+        .dt(1e-5)
+        .build();
     let mut stop = None;
     while sim.time() < t_end {
         sim.step();
@@ -53,9 +51,9 @@ fn twisting_stops_spin_at_analytic_time() {
         let stop = stop.expect("spin should stop");
         eprintln!(
             "mu_t {mu_t}: stop {stop:.5} s vs {t:.5} ({:.2e}); w_z at 1.3 t: {w_end:.2e}",
-            rel(stop, t)
+            rel_err(stop, t)
         );
-        assert!(rel(stop, t) < 0.03);
+        assert!(rel_err(stop, t) < 0.03);
         assert!(
             w_end.abs() < 1e-3,
             "stays stopped (spring + dashpot hold it)"
@@ -70,5 +68,5 @@ fn no_twisting_keeps_spinning() {
     let (stop, w_end) = spin(false, Rolling::Epsd, 0.1, 0.06);
     eprintln!("twisting off: w_z {w_end}");
     assert!(stop.is_none());
-    assert!(rel(w_end, W0) < 1e-12);
+    assert!(rel_err(w_end, W0) < 1e-12);
 }
