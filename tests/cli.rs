@@ -1,57 +1,32 @@
 //! The command line: scenario errors, overrides, refusing to overwrite, and
 //! the files a run leaves.
 
-mod binary;
+//!
+//! Facts checked: `check` prints the drum's particle count, Froude number
+//! and critical speed (eq. 28), and its JSON the RD and NRD contact
+//! durations; a misspelt key is named with a suggestion and its place; an
+//! out-of-range value with key, value, range and place; `--set` overrides
+//! are checked like the file; too large a dt, too small a region and too
+//! many particles are refused with the fix; `run` writes the series,
+//! summary and frames, refuses to overwrite and `--force` keeps the user's
+//! files; the same seed gives the same bits on 1 and 2 threads; `bench
+//! --lammps-data` writes its prepared state and keeps existing files; a
+//! negative or non-finite near fraction is refused.
 
-use binary::{scree, stderr, write};
+mod support;
+
 use std::path::PathBuf;
+use support::binary::{arg, failed_with, scree, scree_ok, stderr, stdout, write};
+use support::scenarios::{BOX, box_with};
 
 fn tmpdir(tag: &str) -> PathBuf {
-    binary::tmpdir("cli", tag)
+    support::binary::tmpdir("cli", tag)
 }
-
-/// A small box of 40 spheres falling onto a floor.
-const BOX: &str = r#"[run]
-duration = 0.02
-dt = 2e-5
-
-[contact]
-kn = 1.0e4
-ks = 3.0e3
-eta_r = 1.0
-
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-mu_r = 0.1
-mu_t = 0.1
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[output]
-series_interval = 0.005
-frame_interval = 0.01
-
-[[particles]]
-count = 40
-density = 2500.0
-radius = { distribution = "uniform", min = 0.004, max = 0.005 }
-region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-"#;
 
 #[test]
 fn check_prints_drum_quantities() {
-    let o = scree(&["check", "scenarios/drum-60.toml"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = String::from_utf8_lossy(&o.stdout);
+    let o = scree_ok(&["check", "scenarios/drum-60.toml"]);
+    let s = stdout(&o);
     assert!(s.contains("placed 1606 particles"), "{s}");
     // eq. 28 with R = 0.1485 m and the mean radius ~7 mm: ~79.5 rpm; Fr = w^2 R / g = 0.598
     let w = 2.0 * std::f64::consts::PI;
@@ -77,14 +52,13 @@ fn check_json_has_contact_duration() {
     let beta = scree::contact::damping::beta_from_restitution(0.02);
     let s = (1.0 - beta * beta).sqrt();
     for (damping, form) in [("rd", 0), ("nrd", 1)] {
-        let o = scree(&[
+        let o = scree_ok(&[
             "check",
             "scenarios/drum-60.toml",
             "--json",
             "--set",
             &format!("contact.damping={damping}"),
         ]);
-        assert!(o.status.success());
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         assert_eq!(v["particles"].as_u64(), Some(1606));
         let m =
@@ -107,14 +81,13 @@ fn misspelt_key_is_named_with_suggestion_and_location() {
     let f = write(
         &d,
         "s.toml",
-        &BOX.replace(
+        &box_with(&[(
             "restitution = 0.5\nmu_s = 0.5\nmu_r",
             "restitution = 0.5\nmu_ss = 0.5\nmu_r",
-        ),
+        )]),
     );
-    let o = scree(&["check", f.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let o = scree(&["check", arg(&f)]);
+    let e = failed_with(&o, 2);
     assert!(e.contains("s.toml:12:1:"), "{e}");
     assert!(
         e.contains("`contact.pp.mu_ss`") && e.contains("did you mean `mu_s`"),
@@ -128,14 +101,13 @@ fn out_of_range_value_names_key_value_range_and_line() {
     let f = write(
         &d,
         "s.toml",
-        &BOX.replace(
+        &box_with(&[(
             "restitution = 0.5\nmu_s = 0.5\nmu_r",
             "restitution = 1.5\nmu_s = 0.5\nmu_r",
-        ),
+        )]),
     );
-    let o = scree(&["check", f.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let o = scree(&["check", arg(&f)]);
+    let e = failed_with(&o, 2);
     assert!(
         e.contains("s.toml:11:15")
             && e.contains("`contact.pp.restitution`")
@@ -153,13 +125,12 @@ fn set_overrides_are_checked_like_the_file() {
         "--set",
         "contact.damping=xx",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let e = failed_with(&o, 2);
     assert!(
         e.contains("--set contact.damping=xx") && e.contains("\"rd\", \"nrd\""),
         "{e}"
     );
-    let o = scree(&[
+    let o = scree_ok(&[
         "check",
         "scenarios/drum-60.toml",
         "--set",
@@ -167,21 +138,19 @@ fn set_overrides_are_checked_like_the_file() {
         "--set",
         "contact.damping=rd",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = String::from_utf8_lossy(&o.stdout);
+    let s = stdout(&o);
     assert!(s.contains("100.00 rpm") && s.contains("damping Rd"), "{s}");
 }
 
 #[test]
 fn too_large_dt_is_refused_with_the_fix() {
     let o = scree(&["check", "scenarios/drum-60.toml", "--set", "run.dt=1e-3"]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let e = failed_with(&o, 2);
     assert!(
         e.contains("`run.dt`") && e.contains("set run.dt <=") && e.contains("allow_large_dt"),
         "{e}"
     );
-    let o = scree(&[
+    scree_ok(&[
         "check",
         "scenarios/drum-60.toml",
         "--set",
@@ -189,7 +158,6 @@ fn too_large_dt_is_refused_with_the_fix() {
         "--set",
         "run.allow_large_dt=true",
     ]);
-    assert!(o.status.success());
 }
 
 #[test]
@@ -200,8 +168,7 @@ fn region_too_small_fails_clearly() {
         "--set",
         "particles.0.count=9000",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let e = failed_with(&o, 2);
     assert!(
         e.contains("could hold only") && e.contains("of the 9000 particles asked"),
         "{e}"
@@ -213,8 +180,7 @@ fn region_too_small_fails_clearly() {
         "--set",
         "particles.0.count=100000",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    let e = stderr(&o);
+    let e = failed_with(&o, 2);
     assert!(
         e.contains("densest packing") && e.contains("allowed: at most 9877"),
         "{e}"
@@ -226,16 +192,15 @@ fn run_writes_outputs_and_refuses_to_overwrite() {
     let d = tmpdir("run");
     let f = write(&d, "s.toml", BOX);
     let out = d.join("out");
-    let o = scree(&[
+    scree_ok(&[
         "run",
-        f.to_str().unwrap(),
+        arg(&f),
         "--out",
-        out.to_str().unwrap(),
+        arg(&out),
         "--quiet",
         "--threads",
         "1",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
     let mut lines = series.lines();
     assert!(lines.next().unwrap().starts_with(
@@ -253,15 +218,14 @@ fn run_writes_outputs_and_refuses_to_overwrite() {
     // a second run into the same directory is refused and leaves it untouched
     let o = scree(&[
         "run",
-        f.to_str().unwrap(),
+        arg(&f),
         "--out",
-        out.to_str().unwrap(),
+        arg(&out),
         "--quiet",
         "--set",
         "run.duration=0.01",
     ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--force"));
+    assert!(failed_with(&o, 2).contains("--force"));
     assert_eq!(
         std::fs::read_to_string(out.join("series.csv")).unwrap(),
         series
@@ -269,17 +233,16 @@ fn run_writes_outputs_and_refuses_to_overwrite() {
 
     // --force replaces scree's files, keeps the user's
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
-    let o = scree(&[
+    scree_ok(&[
         "run",
-        f.to_str().unwrap(),
+        arg(&f),
         "--out",
-        out.to_str().unwrap(),
+        arg(&out),
         "--quiet",
         "--force",
         "--set",
         "run.duration=0.01",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["steps"].as_u64(), Some(500));
@@ -296,16 +259,15 @@ fn same_seed_same_bits_any_thread_count() {
     let mut series = Vec::new();
     for t in ["1", "2"] {
         let out = d.join(format!("out{t}"));
-        let o = scree(&[
+        scree_ok(&[
             "run",
-            f.to_str().unwrap(),
+            arg(&f),
             "--out",
-            out.to_str().unwrap(),
+            arg(&out),
             "--quiet",
             "--threads",
             t,
         ]);
-        assert!(o.status.success(), "{}", stderr(&o));
         series.push(std::fs::read_to_string(out.join("series.csv")).unwrap());
     }
     assert_eq!(series[0], series[1]);
@@ -315,7 +277,7 @@ fn same_seed_same_bits_any_thread_count() {
 fn bench_writes_lammps_data_of_its_prepared_state_and_keeps_existing_files() {
     let dir = tmpdir("lammps-data");
     let out = dir.join("data");
-    let d = out.to_str().unwrap();
+    let d = arg(&out);
     // the bench's drum case with 40 particles: prepared to t = 0.6 s in a second
     let args = [
         "bench",
@@ -326,8 +288,7 @@ fn bench_writes_lammps_data_of_its_prepared_state_and_keeps_existing_files() {
         "--lammps-data",
         d,
     ];
-    let o = scree(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let o = scree_ok(&args);
     let path = out.join("drum.data");
     assert!(stderr(&o).contains("-var halflen 0.1"), "{}", stderr(&o));
     let text = std::fs::read_to_string(&path).unwrap();
@@ -371,8 +332,8 @@ fn bench_writes_lammps_data_of_its_prepared_state_and_keeps_existing_files() {
     }
     // a second export refuses, names the file, and leaves it as it was
     let o = scree(&args);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("drum.data exists"), "{}", stderr(&o));
+    let e = failed_with(&o, 1);
+    assert!(e.contains("drum.data exists"), "{e}");
     assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
 }
 

@@ -2,45 +2,26 @@
 //! with the key, value, allowed range and line:column; and a bounded fuzz
 //! of scenario texts and checkpoint bytes never panics or hangs.
 
+//!
+//! Facts checked: each impossible input (negative or inverted sizes,
+//! restitution outside (0, 1], negative friction, NaN or infinite numbers,
+//! a region too small, more particles than the densest packing holds, a
+//! non-finite wall normal) is refused naming the key, the value, the
+//! allowed range and the place; a misspelt key gets the nearest valid one
+//! and its place; particles placed outside a drum are refused, inside it
+//! accepted; fuzzed scenario texts and checkpoint bytes never panic, and a
+//! mutated scenario is handled within 10 s.
+
+mod support;
+
 use proptest::prelude::*;
 use scree::checkpoint::Checkpoint;
 use scree::scenario::Loaded;
-
-const DRUM: &str = include_str!("../scenarios/drum-60.toml");
-
-const BOX: &str = r#"[run]
-duration = 0.02
-dt = 2e-5
-
-[contact]
-kn = 1.0e4
-ks = 3.0e3
-
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[[particles]]
-count = 40
-density = 2500.0
-radius = { distribution = "uniform", min = 0.004, max = 0.005 }
-region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-"#;
+use support::scenarios::{BOX, DRUM, edit};
 
 /// The error text of `text` with `from` replaced by `to` (load or prepare).
 fn refused(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "{from}");
-    let t = text.replacen(from, to, 1);
+    let t = edit(text, from, to);
     match Loaded::from_text("s.toml", &t, &[]).and_then(|l| l.prepare().map(|_| ())) {
         Ok(()) => panic!("accepted: {from} -> {to}"),
         Err(e) => e.to_string(),
@@ -54,7 +35,7 @@ fn impossible_inputs_are_refused_with_key_value_range_and_place() {
             "min = 0.004",
             "min = -0.004",
             "particles[0].radius.min",
-            &["-0.004", "(0, inf)", "s.toml:20:44"],
+            &["-0.004", "(0, inf)", "s.toml:27:44"],
         ),
         (
             "density = 2500.0",
@@ -129,7 +110,7 @@ fn impossible_inputs_are_refused_with_key_value_range_and_place() {
     // a misspelt key: the nearest valid one is suggested, with its place
     let e = refused(BOX, "restitution = 0.5", "restitutoin = 0.5");
     assert!(
-        e.contains("did you mean `restitution`") && e.contains("s.toml:10:1"),
+        e.contains("did you mean `restitution`") && e.contains("s.toml:11:1"),
         "{e}"
     );
 }

@@ -4,26 +4,23 @@
 //! report files, the PNGs, the report.json keys and the analyze keys, with
 //! finite values, and that --jobs does not change the results.
 
+//!
+//! Facts checked: the drum report names its combinations and every finding
+//! holds or does not; report.json has eight combinations with finite
+//! measures, three findings and PNG plots and pictures; `analyze` gives the
+//! same keys; `--jobs 1` gives the same numbers as `--jobs 2`; a second run
+//! into the directory is refused and `--report-only` redoes the report; the
+//! ledge has nine combinations, the halved one with half the coefficients;
+//! the shipped scenarios check, the ledge with 1670 particles.
+
+mod support;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-const BIN: &str = env!("CARGO_BIN_EXE_scree");
-
-fn scree(args: &[&str]) -> Output {
-    let o = Command::new(BIN).args(args).output().expect("scree starts");
-    assert!(
-        o.status.success(),
-        "scree {args:?} failed:\n{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    o
-}
+use support::binary::{failed_with, scree, scree_ok};
 
 fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("scree-repro-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    support::binary::scratch("repro", tag)
 }
 
 fn assert_png(path: &Path) {
@@ -87,7 +84,7 @@ fn drum_reproduction_end_to_end() {
         "-q",
     ];
     args.extend(DRUM_SETS);
-    scree(&args);
+    scree_ok(&args);
 
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("| NRD SSR Twist (`nrd-ssr-twist`) |"), "{md}");
@@ -135,7 +132,7 @@ fn drum_reproduction_end_to_end() {
     assert_png(&out.join("pictures/nrd-ssr-twist_t0.10.png"));
 
     // analyze on one of the run directories
-    let a = scree(&[
+    let a = scree_ok(&[
         "analyze",
         out.join("nrd-rsr-twist").to_str().unwrap(),
         "--json",
@@ -145,7 +142,7 @@ fn drum_reproduction_end_to_end() {
     for k in DRUM_KEYS {
         finite(&m, k);
     }
-    let text = scree(&["analyze", out.join("nrd-rsr-twist").to_str().unwrap()]);
+    let text = scree_ok(&["analyze", out.join("nrd-rsr-twist").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&text.stdout).contains("bed_angle_deg"));
 
     // --jobs 1 gives the same numbers for a combination
@@ -153,7 +150,7 @@ fn drum_reproduction_end_to_end() {
     let o1 = one.to_str().unwrap();
     let mut args = vec!["reproduce", "drum-60", "--out", o1, "--jobs", "1", "-q"];
     args.extend(DRUM_SETS);
-    scree(&args);
+    scree_ok(&args);
     let r1: Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("report.json")).unwrap()).unwrap();
     for (a, b) in combos.iter().zip(r1["combinations"].as_array().unwrap()) {
@@ -163,15 +160,12 @@ fn drum_reproduction_end_to_end() {
     }
 
     // a second run into the same directory is refused; --report-only redoes the report
-    let again = Command::new(BIN)
-        .args(["reproduce", "drum-60", "--out", o, "-q"])
-        .output()
-        .unwrap();
-    assert_eq!(again.status.code(), Some(2));
+    let again = scree(&["reproduce", "drum-60", "--out", o, "-q"]);
+    failed_with(&again, 2);
     std::fs::remove_file(out.join("report.md")).unwrap();
     let mut args = vec!["reproduce", "drum-60", "--out", o, "--report-only", "-q"];
     args.extend(DRUM_SETS);
-    scree(&args);
+    scree_ok(&args);
     assert!(out.join("report.md").is_file());
 }
 
@@ -179,7 +173,7 @@ fn drum_reproduction_end_to_end() {
 fn ledge_reproduction_end_to_end() {
     let out = tmpdir("ledge");
     let o = out.to_str().unwrap();
-    scree(&[
+    scree_ok(&[
         "reproduce",
         "ledge",
         "--out",
@@ -219,7 +213,7 @@ fn ledge_reproduction_end_to_end() {
     .unwrap();
     assert_eq!(s["scenario"]["contact"]["pp"]["mu_r"], 0.05);
     assert_eq!(s["scenario"]["contact"]["wp"]["mu_t"], 0.025);
-    let a = scree(&[
+    let a = scree_ok(&[
         "analyze",
         out.join("nrd-ssr-twist").to_str().unwrap(),
         "--json",
@@ -242,9 +236,9 @@ fn scenarios_check() {
         "scenarios/drum-100.toml",
         "scenarios/ledge.toml",
     ] {
-        scree(&["check", s]);
+        scree_ok(&["check", s]);
     }
-    let c = scree(&["check", "scenarios/ledge.toml", "--json"]);
+    let c = scree_ok(&["check", "scenarios/ledge.toml", "--json"]);
     let d: Value = serde_json::from_slice(&c.stdout).unwrap();
     assert_eq!(d["particles"], 1670);
 }

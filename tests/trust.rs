@@ -1,17 +1,28 @@
 //! Trusting a long run: checkpoints and exact resume, stopping on signals,
 //! surviving SIGKILL at any moment with only complete files, blow-up
 //! detection, unwritable outputs, and nothing written outside the run dir.
+//!
+//! Facts checked: a run split by a checkpoint and resumed on another thread
+//! count gives byte-identical outputs and checkpoints (torn rows and stale
+//! frames after the checkpoint dropped; two checkpoints kept); damaged,
+//! truncated and edited checkpoints are refused with the reason and the
+//! older checkpoint or differing key named; SIGTERM/SIGINT stop with a
+//! checkpoint, the advice and 143/130, SIGKILL at random moments leaves only
+//! complete files, and both resume exactly; a huge dt blows up with the
+//! step, the particle, the cause and one inspection checkpoint; an injected
+//! NaN is caught within one scan interval and named; an unwritable output
+//! is a clear error and a full disk keeps the old checkpoint.
 
-mod binary;
+mod support;
 
-use binary::{BIN, scree, stderr, write};
 use scree::checkpoint::{self, Checkpoint};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
+use support::binary::{BIN, arg, failed_with, scree, scree_ok, stderr, write};
 
 fn tmpdir(tag: &str) -> PathBuf {
-    binary::tmpdir("trust", tag)
+    support::binary::tmpdir("trust", tag)
 }
 
 /// Spheres falling into a corner between a floor and a slanted side wall,
@@ -66,10 +77,6 @@ normal = [1.0, 0.3, 0.2]
     )
 }
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 /// Every output file of `dir` byte for byte equal to `reference`'s (summary and checkpoints aside).
 fn assert_same_outputs(reference: &Path, dir: &Path) {
     for f in ["series.csv", "particles.pvd", "walls.pvd"] {
@@ -107,28 +114,25 @@ fn resume_is_bit_identical_and_drops_rows_after_the_checkpoint() {
     let d = tmpdir("resume");
     let sc = write(&d, "s.toml", &scenario(80, 1.0));
     let (a, b) = (d.join("straight"), d.join("split"));
-    let o = scree(&["run", s(&sc), "--out", s(&a), "--threads", "2", "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = scree(&[
+    scree_ok(&["run", arg(&sc), "--out", arg(&a), "--threads", "2", "-q"]);
+    scree_ok(&[
         "run",
-        s(&sc),
+        arg(&sc),
         "--out",
-        s(&b),
+        arg(&b),
         "--threads",
         "1",
         "-q",
         "--set",
         "run.duration=0.5",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     assert!(b.join("scenario.toml").is_file());
     // what a crash after the checkpoint leaves: later rows (one torn), a later frame
     let mut csv = std::fs::read_to_string(b.join("series.csv")).unwrap();
     csv.push_str("0.51,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21\n0.52,1,2");
     std::fs::write(b.join("series.csv"), csv).unwrap();
     std::fs::write(b.join("frames/particles_000099.vtu"), "stale").unwrap();
-    let o = scree(&["resume", s(&b), "--until", "1.0", "--threads", "2", "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    scree_ok(&["resume", arg(&b), "--until", "1.0", "--threads", "2", "-q"]);
     assert_same_outputs(&a, &b);
     let (ca, cb) = (newest_checkpoint(&a), newest_checkpoint(&b));
     assert_eq!(ca.meta.step, 10_000);
@@ -146,8 +150,7 @@ fn damaged_foreign_and_edited_checkpoints_are_refused() {
     let d = tmpdir("refuse");
     let sc = write(&d, "s.toml", &scenario(40, 0.3));
     let run = d.join("run");
-    let o = scree(&["run", s(&sc), "--out", s(&run), "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    scree_ok(&["run", arg(&sc), "--out", arg(&run), "-q"]);
     let list = checkpoint::list(&checkpoint::dir_of(&run));
     assert_eq!(list.len(), 2);
     let (newest, older) = (&list[0].1, &list[1].1);
@@ -158,21 +161,19 @@ fn damaged_foreign_and_edited_checkpoints_are_refused() {
     let k = bad.len() / 2;
     bad[k] ^= 0x40;
     std::fs::write(newest, &bad).unwrap();
-    let o = scree(&["resume", s(&run), "--until", "0.4", "-q"]);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
+    let o = scree(&["resume", arg(&run), "--until", "0.4", "-q"]);
+    let e = failed_with(&o, 2);
     assert!(e.contains("checksum mismatch"), "{e}");
     let older_name = older.file_name().unwrap().to_str().unwrap();
     assert!(e.contains(&format!("--from {older_name}")), "{e}");
 
     // truncated
     std::fs::write(newest, &good[..good.len() - 7]).unwrap();
-    let e = stderr(&scree(&["resume", s(&run), "-q"]));
+    let e = stderr(&scree(&["resume", arg(&run), "-q"]));
     assert!(e.contains("truncated") && e.contains(older_name), "{e}");
 
     // the offered one works
-    let o = scree(&["resume", s(&run), "--from", older_name, "-q"]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    scree_ok(&["resume", arg(&run), "--from", older_name, "-q"]);
 
     // an edited scenario: the differing key is named
     let text = std::fs::read_to_string(run.join("scenario.toml")).unwrap();
@@ -181,9 +182,8 @@ fn damaged_foreign_and_edited_checkpoints_are_refused() {
         text.replace("kn = 600.0", "kn = 700.0"),
     )
     .unwrap();
-    let o = scree(&["resume", s(&run), "--until", "0.4", "-q"]);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
+    let o = scree(&["resume", arg(&run), "--until", "0.4", "-q"]);
+    let e = failed_with(&o, 2);
     assert!(e.contains("contact.kn: checkpoint 600.0, now 700.0"), "{e}");
 }
 
@@ -291,16 +291,15 @@ fn signals_and_kills_leave_complete_files_and_resume_exactly() {
     let sc = write(&d, "s.toml", &scenario(150, 1.5));
     let reference = d.join("reference");
     let t0 = Instant::now();
-    let o = scree(&[
+    scree_ok(&[
         "run",
-        s(&sc),
+        arg(&sc),
         "--out",
-        s(&reference),
+        arg(&reference),
         "-q",
         "--threads",
         "1",
     ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     let full = t0.elapsed().as_secs_f64();
     check_files(&reference);
     let mut files = Vec::new();
@@ -314,7 +313,7 @@ fn signals_and_kills_leave_complete_files_and_resume_exactly() {
     for (sig, code) in [(libc::SIGTERM, 143), (libc::SIGINT, 130)] {
         let dir = d.join(format!("signal-{sig}"));
         let child = Command::new(BIN)
-            .args(["run", s(&sc), "--out", s(&dir), "-q", "--threads", "1"])
+            .args(["run", arg(&sc), "--out", arg(&dir), "-q", "--threads", "1"])
             .stderr(Stdio::piped())
             .spawn()
             .unwrap();
@@ -332,8 +331,7 @@ fn signals_and_kills_leave_complete_files_and_resume_exactly() {
             "{e}"
         );
         check_files(&dir);
-        let o = scree(&["resume", s(&dir), "-q", "--threads", "2"]);
-        assert!(o.status.success(), "{}", stderr(&o));
+        scree_ok(&["resume", arg(&dir), "-q", "--threads", "2"]);
         assert_same_outputs(&reference, &dir);
     }
 
@@ -346,7 +344,7 @@ fn signals_and_kills_leave_complete_files_and_resume_exactly() {
         let frac = (seed >> 11) as f64 / (1u64 << 53) as f64;
         let dir = d.join(format!("kill-{k}"));
         let mut child = Command::new(BIN)
-            .args(["run", s(&sc), "--out", s(&dir), "-q", "--threads", "1"])
+            .args(["run", arg(&sc), "--out", arg(&dir), "-q", "--threads", "1"])
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
@@ -360,7 +358,7 @@ fn signals_and_kills_leave_complete_files_and_resume_exactly() {
         if checkpoint::list(&checkpoint::dir_of(&dir)).is_empty() {
             continue; // killed before the first checkpoint
         }
-        let o = scree(&["resume", s(&dir), "-q"]);
+        let o = scree(&["resume", arg(&dir), "-q"]);
         assert!(o.status.success(), "kill {k} at {frac:.2}: {}", stderr(&o));
         assert_same_outputs(&reference, &dir);
         check_files(&dir);
@@ -373,9 +371,8 @@ fn huge_dt_blows_up_with_step_cause_and_inspection_files() {
     let text = scenario(60, 1.0).replace("dt = 1e-4", "dt = 4e-3\nallow_large_dt = true");
     let sc = write(&d, "s.toml", &text);
     let dir = d.join("run");
-    let o = scree(&["run", s(&sc), "--out", s(&dir), "-q"]);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(3), "{e}");
+    let o = scree(&["run", arg(&sc), "--out", arg(&dir), "-q"]);
+    let e = failed_with(&o, 3);
     assert!(e.contains("blow-up at step "), "{e}");
     assert!(e.contains("particle"), "{e}");
     assert!(
@@ -431,9 +428,8 @@ fn unwritable_output_is_a_clear_error_and_keeps_old_checkpoints() {
     let sc = write(&d, "s.toml", &scenario(20, 0.05));
     // a path below a regular file: ENOTDIR (chmod does not stop root)
     let file = write(&d, "a_file", "");
-    let o = scree(&["run", s(&sc), "--out", s(&file.join("out")), "-q"]);
-    let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
+    let o = scree(&["run", arg(&sc), "--out", arg(&file.join("out")), "-q"]);
+    let e = failed_with(&o, 2);
     assert!(e.contains("cannot") && e.contains("a_file"), "{e}");
 
     // a full disk while writing a checkpoint: its temp file is /dev/full
