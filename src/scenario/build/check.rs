@@ -1,0 +1,118 @@
+//! The collector of problems that every section validator writes to, and
+//! its checks of single values (ranges, choices, required keys, vectors).
+
+use super::Issue;
+use crate::scenario::load::Seg;
+use glam::DVec3;
+
+/// Problems found so far; validators add to it and carry on, so that one
+/// run reports every problem of a scenario.
+#[derive(Default)]
+pub(super) struct Check {
+    pub(super) issues: Vec<Issue>,
+}
+
+/// The key path `a.b.c`.
+pub(super) fn p(parts: &[&str]) -> Vec<Seg> {
+    parts.iter().map(|s| Seg::Key(s.to_string())).collect()
+}
+
+/// `base` followed by the keys `more`.
+pub(super) fn join(base: &[Seg], more: &[&str]) -> Vec<Seg> {
+    let mut v = base.to_vec();
+    v.extend(more.iter().map(|s| Seg::Key(s.to_string())));
+    v
+}
+
+/// The path of element `i` of the list `key`.
+pub(super) fn item(key: &str, i: usize) -> Vec<Seg> {
+    vec![Seg::Key(key.into()), Seg::Index(i)]
+}
+
+impl Check {
+    pub(super) fn bad(&mut self, path: Vec<Seg>, msg: impl Into<String>) {
+        self.issues.push((path, msg.into()));
+    }
+
+    /// `lo < x` (or `lo <= x`) and `x <= hi`, finite.
+    pub(super) fn range(
+        &mut self,
+        path: Vec<Seg>,
+        x: f64,
+        lo: f64,
+        lo_open: bool,
+        hi: f64,
+        unit: &str,
+    ) -> f64 {
+        let ok = x.is_finite() && (if lo_open { x > lo } else { x >= lo }) && x <= hi;
+        if !ok {
+            let l = if lo_open { "(" } else { "[" };
+            let h = if hi.is_infinite() {
+                "inf)".to_string()
+            } else {
+                format!("{hi}]")
+            };
+            self.bad(
+                path,
+                format!("value {x} is out of range; allowed: {l}{lo}, {h}{unit}"),
+            );
+        }
+        x
+    }
+
+    pub(super) fn positive(&mut self, path: Vec<Seg>, x: f64, unit: &str) -> f64 {
+        self.range(path, x, 0.0, true, f64::INFINITY, unit)
+    }
+
+    pub(super) fn non_negative(&mut self, path: Vec<Seg>, x: f64, unit: &str) -> f64 {
+        self.range(path, x, 0.0, false, f64::INFINITY, unit)
+    }
+
+    pub(super) fn choice<T: Copy>(
+        &mut self,
+        path: Vec<Seg>,
+        s: &str,
+        options: &[(&str, T)],
+    ) -> Option<T> {
+        let found = options.iter().find(|(n, _)| *n == s).map(|(_, v)| *v);
+        if found.is_none() {
+            let names: Vec<String> = options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            self.bad(
+                path,
+                format!(
+                    "value \"{s}\" is not allowed; allowed: {}",
+                    names.join(", ")
+                ),
+            );
+        }
+        found
+    }
+
+    pub(super) fn required<T: Copy>(
+        &mut self,
+        path: Vec<Seg>,
+        v: Option<T>,
+        why: &str,
+    ) -> Option<T> {
+        if v.is_none() {
+            self.bad(path, format!("missing; required {why}"));
+        }
+        v
+    }
+
+    pub(super) fn vec3(&mut self, path: Vec<Seg>, v: [f64; 3]) -> DVec3 {
+        if v.iter().any(|c| !c.is_finite()) {
+            self.bad(path, format!("value {v:?} must be finite"));
+        }
+        DVec3::from_array(v)
+    }
+
+    pub(super) fn direction(&mut self, path: Vec<Seg>, v: [f64; 3]) -> DVec3 {
+        let d = self.vec3(path.clone(), v);
+        if d.length() < 1e-12 || !d.is_finite() {
+            self.bad(path, format!("value {v:?} must be a non-zero direction"));
+            return DVec3::Z;
+        }
+        d.normalize()
+    }
+}

@@ -1,0 +1,79 @@
+//! From a parsed [`Scenario`] to the engine's types, checking every value
+//! on the way (ranges, required keys of each kind, consistency).
+//!
+//! One validator per section; each records its problems in a shared
+//! collector and goes on, so that all problems are reported together.
+
+mod check;
+mod contact;
+mod particles;
+mod placement;
+mod sections;
+mod walls;
+
+use super::load::Seg;
+use super::schema::Scenario;
+use crate::contact::{ContactLaw, PairCoeffs};
+use crate::insert::Group;
+use crate::sim::SimParams;
+use crate::walls::Wall;
+use check::Check;
+
+/// Everything needed to start a simulation, before particles are placed.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    pub params: SimParams,
+    pub law: ContactLaw,
+    pub pp: PairCoeffs,
+    pub wp: PairCoeffs,
+    pub walls: Vec<Wall>,
+    pub groups: Vec<Group>,
+    pub duration: f64,
+    pub seed: u64,
+    /// Skin was given explicitly (otherwise derived from the smallest radius).
+    pub skin_given: bool,
+}
+
+/// A problem with one key.
+pub type Issue = (Vec<Seg>, String);
+
+/// Largest `max_attempts` accepted (placement tries per particle).
+pub const MAX_ATTEMPTS: u64 = 1_000_000;
+
+/// Checks every value and converts. All problems are returned at once.
+pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
+    let mut c = Check::default();
+    let run = sections::run(&mut c, &s.run);
+    sections::neighbor(&mut c, &s.neighbor);
+    let contact = contact::contact(&mut c, &s.contact);
+    sections::output(&mut c, &s.output);
+    sections::checkpoint(&mut c, &s.checkpoint);
+    sections::checks(&mut c, &s.checks);
+    let walls = walls::walls(&mut c, &s.walls);
+    let groups = particles::particles(&mut c, &s.particles, &walls);
+    if !c.issues.is_empty() {
+        return Err(c.issues);
+    }
+    let rmin = groups
+        .iter()
+        .map(|g| g.radius.bounds().0)
+        .fold(f64::INFINITY, f64::min);
+    Ok(Setup {
+        params: SimParams {
+            dt: run.dt,
+            gravity: run.gravity,
+            skin: s.neighbor.skin.unwrap_or(0.5 * rmin),
+            reorder_interval: s.neighbor.reorder_interval,
+        },
+        law: contact
+            .law
+            .expect("a model name that is not allowed is an issue"),
+        pp: contact.pp,
+        wp: contact.wp,
+        walls,
+        groups,
+        duration: run.duration,
+        seed: s.run.seed,
+        skin_given: s.neighbor.skin.is_some(),
+    })
+}

@@ -1,0 +1,205 @@
+//! The validator of `[[particles]]`: how many (count or mass), density,
+//! velocity, the radius distribution and the insertion region of each group.
+
+use super::MAX_ATTEMPTS;
+use super::check::{Check, item, join, p};
+use super::placement::{fits, inside_drums};
+use crate::insert::{Group, RadiusDist, Region, Target};
+use crate::scenario::load::Seg;
+use crate::scenario::schema::{Insert, RadiusSpec, RegionSpec};
+use crate::walls::Wall;
+
+/// A region's `kind`.
+#[derive(Clone, Copy)]
+enum RegionKind {
+    Box,
+    Cylinder,
+}
+
+/// A radius `distribution`.
+#[derive(Clone, Copy)]
+enum Distribution {
+    Fixed,
+    Uniform,
+    Normal,
+    Lognormal,
+}
+
+/// The groups that pass; at least one is required. `walls` are the walls
+/// that passed, which a group's region must not straddle.
+pub(super) fn particles(c: &mut Check, specs: &[Insert], walls: &[Wall]) -> Vec<Group> {
+    if specs.is_empty() {
+        c.bad(
+            p(&["particles"]),
+            "no [[particles]] group: a scenario needs at least one",
+        );
+    }
+    specs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, g)| group(c, &item("particles", i), g, walls))
+        .collect()
+}
+
+fn group(c: &mut Check, base: &[Seg], g: &Insert, walls: &[Wall]) -> Option<Group> {
+    let target = target(c, base, g);
+    let density = c.positive(join(base, &["density"]), g.density, " kg/m^3");
+    let velocity = c.vec3(join(base, &["velocity"]), g.velocity);
+    if g.max_attempts == 0 || g.max_attempts > MAX_ATTEMPTS {
+        c.bad(
+            join(base, &["max_attempts"]),
+            format!(
+                "value {} is out of range; allowed: [1, {MAX_ATTEMPTS}]",
+                g.max_attempts
+            ),
+        );
+    }
+    let rad = radius(c, &join(base, &["radius"]), &g.radius);
+    let reg = region(c, &join(base, &["region"]), &g.region);
+    let (target, radius, region) = (target?, rad?, reg?);
+    fits(c, base, target, density, radius, region);
+    inside_drums(c, base, region, walls);
+    Some(Group {
+        target,
+        density,
+        velocity,
+        radius,
+        region,
+        max_attempts: g.max_attempts,
+    })
+}
+
+/// Exactly one of `count` and `mass`.
+fn target(c: &mut Check, base: &[Seg], g: &Insert) -> Option<Target> {
+    match (g.count, g.mass) {
+        (Some(n), None) => {
+            if n == 0 || n > u32::MAX as u64 / 2 {
+                c.bad(
+                    join(base, &["count"]),
+                    format!("value {n} is out of range; allowed: [1, {}]", u32::MAX / 2),
+                );
+            }
+            Some(Target::Count(n))
+        }
+        (None, Some(m)) => Some(Target::Mass(c.positive(join(base, &["mass"]), m, " kg"))),
+        _ => {
+            c.bad(
+                join(base, &["count"]),
+                "give exactly one of `count` and `mass`",
+            );
+            None
+        }
+    }
+}
+
+/// `[particles.region]`: a box (min below max) or a cylinder.
+fn region(c: &mut Check, base: &[Seg], r: &RegionSpec) -> Option<Region> {
+    let kind = c.choice(
+        join(base, &["kind"]),
+        &r.kind,
+        &[("box", RegionKind::Box), ("cylinder", RegionKind::Cylinder)],
+    )?;
+    let why = |k: &str| format!("for region kind = \"{k}\"");
+    match kind {
+        RegionKind::Box => {
+            let min = c.required(join(base, &["min"]), r.min, &why("box"))?;
+            let max = c.required(join(base, &["max"]), r.max, &why("box"))?;
+            let (min, max) = (
+                c.vec3(join(base, &["min"]), min),
+                c.vec3(join(base, &["max"]), max),
+            );
+            if min.cmpge(max).any() {
+                c.bad(
+                    join(base, &["max"]),
+                    format!(
+                        "value {:?} must exceed min = {:?} in every coordinate",
+                        max.to_array(),
+                        min.to_array()
+                    ),
+                );
+            }
+            Some(Region::Box { min, max })
+        }
+        RegionKind::Cylinder => {
+            let center = c.required(join(base, &["center"]), r.center, &why("cylinder"))?;
+            let axis = c.required(join(base, &["axis"]), r.axis, &why("cylinder"))?;
+            let radius = c.required(join(base, &["radius"]), r.radius, &why("cylinder"))?;
+            let length = c.required(join(base, &["length"]), r.length, &why("cylinder"))?;
+            Some(Region::Cylinder {
+                center: c.vec3(join(base, &["center"]), center),
+                axis: c.direction(join(base, &["axis"]), axis),
+                radius: c.positive(join(base, &["radius"]), radius, " m"),
+                half_length: 0.5 * c.positive(join(base, &["length"]), length, " m"),
+            })
+        }
+    }
+}
+
+/// `[particles.radius]`: a fixed radius or a distribution truncated to [min, max].
+fn radius(c: &mut Check, base: &[Seg], r: &RadiusSpec) -> Option<RadiusDist> {
+    let kind = c.choice(
+        join(base, &["distribution"]),
+        &r.distribution,
+        &[
+            ("fixed", Distribution::Fixed),
+            ("uniform", Distribution::Uniform),
+            ("normal", Distribution::Normal),
+            ("lognormal", Distribution::Lognormal),
+        ],
+    )?;
+    let why = format!("for distribution = \"{}\"", r.distribution);
+    let pos = |c: &mut Check, key: &str, v: Option<f64>| -> Option<f64> {
+        let v = c.required(join(base, &[key]), v, &why)?;
+        Some(c.positive(join(base, &[key]), v, " m"))
+    };
+    // the truncation bounds of every distribution but `fixed`
+    let bounds = |c: &mut Check| -> Option<(f64, f64)> {
+        let min = pos(c, "min", r.min)?;
+        let max = pos(c, "max", r.max)?;
+        if min > max {
+            c.bad(
+                join(base, &["min"]),
+                format!("value {min} must not exceed max = {max}"),
+            );
+            return None;
+        }
+        Some((min, max))
+    };
+    Some(match kind {
+        Distribution::Fixed => RadiusDist::Fixed(pos(c, "value", r.value)?),
+        Distribution::Uniform => {
+            let (min, max) = bounds(c)?;
+            RadiusDist::Uniform { min, max }
+        }
+        Distribution::Normal => {
+            let (min, max) = bounds(c)?;
+            let mean = pos(c, "mean", r.mean)?;
+            let std = pos(c, "std", r.std)?;
+            if mean + 3.0 * std < min || mean - 3.0 * std > max {
+                c.bad(join(base, &["mean"]), format!("value {mean} with std = {std} puts almost no mass inside [min, max] = [{min}, {max}]"));
+            }
+            RadiusDist::Normal {
+                mean,
+                std,
+                min,
+                max,
+            }
+        }
+        Distribution::Lognormal => {
+            let (min, max) = bounds(c)?;
+            let median = pos(c, "median", r.median)?;
+            let sigma = c.required(join(base, &["sigma"]), r.sigma, &why)?;
+            let sigma = c.positive(join(base, &["sigma"]), sigma, "");
+            let (l, h) = ((min / median).ln() / sigma, (max / median).ln() / sigma);
+            if h < -3.0 || l > 3.0 {
+                c.bad(join(base, &["median"]), format!("value {median} with sigma = {sigma} puts almost no mass inside [min, max] = [{min}, {max}]"));
+            }
+            RadiusDist::LogNormal {
+                median,
+                sigma,
+                min,
+                max,
+            }
+        }
+    })
+}

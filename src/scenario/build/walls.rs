@@ -1,0 +1,199 @@
+//! The validator of `[[walls]]`: unique names, the keys each wall kind
+//! needs, end caps, the prescribed rotation and the removal time.
+
+use super::check::{Check, item, join};
+use crate::scenario::load::Seg;
+use crate::scenario::schema::{RotationSpec, WallSpec};
+use crate::walls::{Cylinder, Disk, Plane, Plate, Rotation, Shape, Wall};
+use glam::DVec3;
+
+/// A wall's `kind`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum WallKind {
+    Plane,
+    Plate,
+    Cylinder,
+}
+
+/// The walls that pass; each one that does not leaves its problems in `c`.
+pub(super) fn walls(c: &mut Check, specs: &[WallSpec]) -> Vec<Wall> {
+    let mut walls = Vec::new();
+    for (i, w) in specs.iter().enumerate() {
+        let base = item("walls", i);
+        if specs[..i].iter().any(|o| o.name == w.name) {
+            c.bad(
+                join(&base, &["name"]),
+                format!(
+                    "value \"{}\" is used by an earlier wall; names must be unique",
+                    w.name
+                ),
+            );
+        }
+        if let Some(w) = wall(c, &base, w) {
+            walls.push(w);
+        }
+    }
+    walls
+}
+
+/// Shapes of a wall, with the centre and axis a rotation defaults to.
+struct Shapes {
+    shapes: Vec<Shape>,
+    center: DVec3,
+    default_axis: DVec3,
+}
+
+fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
+    if w.name.is_empty()
+        || !w
+            .name
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-')
+    {
+        c.bad(
+            join(base, &["name"]),
+            format!(
+                "value \"{}\" is not allowed; use letters, digits, '_' or '-'",
+                w.name
+            ),
+        );
+    }
+    let kind = c.choice(
+        join(base, &["kind"]),
+        &w.kind,
+        &[
+            ("plane", WallKind::Plane),
+            ("plate", WallKind::Plate),
+            ("cylinder", WallKind::Cylinder),
+        ],
+    )?;
+    let why = format!("for wall kind = \"{}\"", w.kind);
+    let Shapes {
+        shapes,
+        center,
+        default_axis,
+    } = match kind {
+        WallKind::Plane => plane(c, base, w, &why)?,
+        WallKind::Plate => plate(c, base, w, &why)?,
+        WallKind::Cylinder => cylinder(c, base, w, &why)?,
+    };
+    if w.caps && kind != WallKind::Cylinder {
+        c.bad(join(base, &["caps"]), "only a cylinder has end caps");
+    }
+    let rotation = w
+        .rotation
+        .as_ref()
+        .map(|r| rotation(c, &join(base, &["rotation"]), r, center, default_axis));
+    let remove_at = w
+        .remove_at
+        .map(|t| c.non_negative(join(base, &["remove_at"]), t, " s"));
+    Some(Wall {
+        name: w.name.clone(),
+        shapes,
+        rotation,
+        remove_at,
+    })
+}
+
+/// `kind = "plane"`: a point and the normal into the domain.
+fn plane(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shapes> {
+    let point = c.required(join(base, &["point"]), w.point, why)?;
+    let normal = c.required(join(base, &["normal"]), w.normal, why)?;
+    let center = c.vec3(join(base, &["point"]), point);
+    let normal = c.direction(join(base, &["normal"]), normal);
+    Some(Shapes {
+        shapes: vec![Shape::Plane(Plane {
+            point: center,
+            normal,
+        })],
+        center,
+        default_axis: normal,
+    })
+}
+
+/// `kind = "plate"`: a rectangle with a side along `u` (projected into the
+/// plate's plane).
+fn plate(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shapes> {
+    let ctr = c.required(join(base, &["center"]), w.center, why)?;
+    let normal = c.required(join(base, &["normal"]), w.normal, why)?;
+    let u = c.required(join(base, &["u"]), w.u, why)?;
+    let size = c.required(join(base, &["size"]), w.size, why)?;
+    let center = c.vec3(join(base, &["center"]), ctr);
+    let normal = c.direction(join(base, &["normal"]), normal);
+    let u = c.direction(join(base, &["u"]), u);
+    let u_in = u - u.dot(normal) * normal;
+    if u_in.length() < 1e-6 {
+        c.bad(join(base, &["u"]), "must not be parallel to normal");
+        return None;
+    }
+    let sx = c.positive(join(base, &["size"]), size[0], " m");
+    let sy = c.positive(join(base, &["size"]), size[1], " m");
+    Some(Shapes {
+        shapes: vec![Shape::Plate(Plate {
+            center,
+            normal,
+            u: u_in.normalize(),
+            half: [0.5 * sx, 0.5 * sy],
+        })],
+        center,
+        default_axis: normal,
+    })
+}
+
+/// `kind = "cylinder"`: the inner surface of a finite tube, with flat end
+/// caps when `caps`.
+fn cylinder(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shapes> {
+    let ctr = c.required(join(base, &["center"]), w.center, why)?;
+    let axis = c.required(join(base, &["axis"]), w.axis, why)?;
+    let radius = c.required(join(base, &["radius"]), w.radius, why)?;
+    let length = c.required(join(base, &["length"]), w.length, why)?;
+    let center = c.vec3(join(base, &["center"]), ctr);
+    let axis = c.direction(join(base, &["axis"]), axis);
+    let radius = c.positive(join(base, &["radius"]), radius, " m");
+    let half_length = 0.5 * c.positive(join(base, &["length"]), length, " m");
+    let mut shapes = vec![Shape::Cylinder(Cylinder {
+        center,
+        axis,
+        radius,
+        half_length,
+    })];
+    if w.caps {
+        for s in [-1.0, 1.0] {
+            shapes.push(Shape::Disk(Disk {
+                center: center + s * half_length * axis,
+                normal: -s * axis,
+                radius,
+            }));
+        }
+    }
+    Some(Shapes {
+        shapes,
+        center,
+        default_axis: axis,
+    })
+}
+
+/// `[walls.rotation]`: speed, axis and point (defaults from the shape), start and ramp.
+fn rotation(
+    c: &mut Check,
+    rb: &[Seg],
+    r: &RotationSpec,
+    center: DVec3,
+    default_axis: DVec3,
+) -> Rotation {
+    let rpm = c.range(join(rb, &["rpm"]), r.rpm, -1e6, false, 1e6, " rev/min");
+    let axis = match r.axis {
+        Some(a) => c.direction(join(rb, &["axis"]), a),
+        None => default_axis,
+    };
+    let point = r
+        .point
+        .map_or(center, |pt| c.vec3(join(rb, &["point"]), pt));
+    Rotation {
+        point,
+        axis,
+        omega: rpm * std::f64::consts::TAU / 60.0,
+        start: c.non_negative(join(rb, &["start"]), r.start, " s"),
+        ramp: c.non_negative(join(rb, &["ramp"]), r.ramp, " s"),
+    }
+}
