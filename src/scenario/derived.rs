@@ -100,8 +100,8 @@ pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_spee
     let mut notes = Vec::new();
     if setup.law.rolling == crate::contact::Rolling::Cdt {
         notes.push(format!(
-            "contact.rolling = \"cdt\" acts on w_i - w_j (eq. 5): contact.bending = \"{:?}\" does not apply to it",
-            setup.law.bending
+            "contact.rolling = \"cdt\" acts on w_i - w_j (eq. 5): contact.bending = \"{}\" does not apply to it",
+            super::names::name_of(&setup.law.bending)
         ));
     }
     if setup.law.rolling == crate::contact::Rolling::None

@@ -4,6 +4,7 @@
 pub mod build;
 pub mod derived;
 pub mod load;
+pub mod names;
 pub mod schema;
 
 pub use build::Setup;

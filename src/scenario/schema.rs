@@ -2,8 +2,10 @@
 //!
 //! Sections map one-to-one onto TOML tables; docs/scenario.md documents each
 //! key. Shapes and distributions are flat tables with a `kind` (or
-//! `distribution`) string, so every error can name the exact key.
+//! `distribution`) string, so every error can name the exact key. The
+//! contact models' defaults are those of [`ContactLaw::default`].
 
+use crate::contact::ContactLaw;
 use serde::{Deserialize, Serialize};
 
 /// A whole scenario.
@@ -155,7 +157,7 @@ pub struct Contact {
     #[serde(default = "default_bending")]
     pub bending: String,
     /// Elastic-plastic twisting friction on or off.
-    #[serde(default = "default_true")]
+    #[serde(default = "default_twisting")]
     pub twisting: bool,
     /// Normal stiffness k_n (N/m), Hooke.
     pub kn: Option<f64>,
@@ -359,19 +361,19 @@ fn default_reorder() -> u64 {
     1000
 }
 fn default_normal() -> String {
-    "hooke".into()
+    super::names::name_of(&ContactLaw::default().normal)
 }
 fn default_damping() -> String {
-    "nrd".into()
+    super::names::name_of(&ContactLaw::default().damping)
 }
 fn default_rolling() -> String {
-    "epsd".into()
+    super::names::name_of(&ContactLaw::default().rolling)
 }
 fn default_bending() -> String {
-    "ssr".into()
+    super::names::name_of(&ContactLaw::default().bending)
 }
-fn default_true() -> bool {
-    true
+fn default_twisting() -> bool {
+    ContactLaw::default().twisting
 }
 fn default_cdt_threshold() -> f64 {
     crate::contact::DEFAULT_CDT_THRESHOLD

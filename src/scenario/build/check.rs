@@ -3,7 +3,9 @@
 
 use super::Issue;
 use crate::scenario::load::Seg;
+use crate::scenario::names;
 use glam::DVec3;
+use serde::de::DeserializeOwned;
 
 /// Problems found so far; validators add to it and carry on, so that one
 /// run reports every problem of a scenario.
@@ -68,20 +70,19 @@ impl Check {
         self.range(path, x, 0.0, false, f64::INFINITY, unit)
     }
 
-    pub(super) fn choice<T: Copy>(
-        &mut self,
-        path: Vec<Seg>,
-        s: &str,
-        options: &[(&str, T)],
-    ) -> Option<T> {
-        let found = options.iter().find(|(n, _)| *n == s).map(|(_, v)| *v);
+    /// The variant of `T` named `s`; the allowed names are `T`'s serde names.
+    pub(super) fn choice<T: DeserializeOwned>(&mut self, path: Vec<Seg>, s: &str) -> Option<T> {
+        let found = names::parse(s);
         if found.is_none() {
-            let names: Vec<String> = options.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            let allowed: Vec<String> = names::names::<T>()
+                .iter()
+                .map(|n| format!("\"{n}\""))
+                .collect();
             self.bad(
                 path,
                 format!(
                     "value \"{s}\" is not allowed; allowed: {}",
-                    names.join(", ")
+                    allowed.join(", ")
                 ),
             );
         }

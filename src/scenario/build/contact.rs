@@ -15,35 +15,10 @@ pub(super) struct ContactValues {
 
 /// `[contact]` with its pair tables.
 pub(super) fn contact(c: &mut Check, k: &schema::Contact) -> ContactValues {
-    let normal = c.choice(
-        p(&["contact", "normal"]),
-        &k.normal,
-        &[("hooke", NormalModel::Hooke), ("hertz", NormalModel::Hertz)],
-    );
-    let damping = c.choice(
-        p(&["contact", "damping"]),
-        &k.damping,
-        &[("rd", Damping::Rd), ("nrd", Damping::Nrd)],
-    );
-    let rolling = c.choice(
-        p(&["contact", "rolling"]),
-        &k.rolling,
-        &[
-            ("epsd", Rolling::Epsd),
-            ("cdt", Rolling::Cdt),
-            ("viscous", Rolling::Viscous),
-            ("none", Rolling::None),
-        ],
-    );
-    let bending = c.choice(
-        p(&["contact", "bending"]),
-        &k.bending,
-        &[
-            ("rsr", Bending::Rsr),
-            ("ssr", Bending::Ssr),
-            ("objective", Bending::Objective),
-        ],
-    );
+    let normal = c.choice::<NormalModel>(p(&["contact", "normal"]), &k.normal);
+    let damping = c.choice::<Damping>(p(&["contact", "damping"]), &k.damping);
+    let rolling = c.choice::<Rolling>(p(&["contact", "rolling"]), &k.rolling);
+    let bending = c.choice::<Bending>(p(&["contact", "bending"]), &k.bending);
     let mut pp = pair_coeffs(c, "pp", &k.pp);
     let mut wp = pair_coeffs(c, "wp", &k.wp);
     match normal {

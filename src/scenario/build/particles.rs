@@ -6,24 +6,9 @@ use super::check::{Check, item, join, p};
 use super::placement::{fits, inside_drums};
 use crate::insert::{Group, RadiusDist, Region, Target};
 use crate::scenario::load::Seg;
+use crate::scenario::names::{Distribution, RegionKind};
 use crate::scenario::schema::{Insert, RadiusSpec, RegionSpec};
 use crate::walls::Wall;
-
-/// A region's `kind`.
-#[derive(Clone, Copy)]
-enum RegionKind {
-    Box,
-    Cylinder,
-}
-
-/// A radius `distribution`.
-#[derive(Clone, Copy)]
-enum Distribution {
-    Fixed,
-    Uniform,
-    Normal,
-    Lognormal,
-}
 
 /// The groups that pass; at least one is required. `walls` are the walls
 /// that passed, which a group's region must not straddle.
@@ -94,11 +79,7 @@ fn target(c: &mut Check, base: &[Seg], g: &Insert) -> Option<Target> {
 
 /// `[particles.region]`: a box (min below max) or a cylinder.
 fn region(c: &mut Check, base: &[Seg], r: &RegionSpec) -> Option<Region> {
-    let kind = c.choice(
-        join(base, &["kind"]),
-        &r.kind,
-        &[("box", RegionKind::Box), ("cylinder", RegionKind::Cylinder)],
-    )?;
+    let kind = c.choice::<RegionKind>(join(base, &["kind"]), &r.kind)?;
     let why = |k: &str| format!("for region kind = \"{k}\"");
     match kind {
         RegionKind::Box => {
@@ -137,16 +118,7 @@ fn region(c: &mut Check, base: &[Seg], r: &RegionSpec) -> Option<Region> {
 
 /// `[particles.radius]`: a fixed radius or a distribution truncated to [min, max].
 fn radius(c: &mut Check, base: &[Seg], r: &RadiusSpec) -> Option<RadiusDist> {
-    let kind = c.choice(
-        join(base, &["distribution"]),
-        &r.distribution,
-        &[
-            ("fixed", Distribution::Fixed),
-            ("uniform", Distribution::Uniform),
-            ("normal", Distribution::Normal),
-            ("lognormal", Distribution::Lognormal),
-        ],
-    )?;
+    let kind = c.choice::<Distribution>(join(base, &["distribution"]), &r.distribution)?;
     let why = format!("for distribution = \"{}\"", r.distribution);
     let pos = |c: &mut Check, key: &str, v: Option<f64>| -> Option<f64> {
         let v = c.required(join(base, &[key]), v, &why)?;

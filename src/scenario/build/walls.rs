@@ -3,17 +3,10 @@
 
 use super::check::{Check, item, join};
 use crate::scenario::load::Seg;
+use crate::scenario::names::WallKind;
 use crate::scenario::schema::{RotationSpec, WallSpec};
 use crate::walls::{Cylinder, Disk, Plane, Plate, Rotation, Shape, Wall};
 use glam::DVec3;
-
-/// A wall's `kind`.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum WallKind {
-    Plane,
-    Plate,
-    Cylinder,
-}
 
 /// The walls that pass; each one that does not leaves its problems in `c`.
 pub(super) fn walls(c: &mut Check, specs: &[WallSpec]) -> Vec<Wall> {
@@ -58,15 +51,7 @@ fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
             ),
         );
     }
-    let kind = c.choice(
-        join(base, &["kind"]),
-        &w.kind,
-        &[
-            ("plane", WallKind::Plane),
-            ("plate", WallKind::Plate),
-            ("cylinder", WallKind::Cylinder),
-        ],
-    )?;
+    let kind = c.choice::<WallKind>(join(base, &["kind"]), &w.kind)?;
     let why = format!("for wall kind = \"{}\"", w.kind);
     let Shapes {
         shapes,
