@@ -152,11 +152,19 @@ fn set_path(cur: &mut Value, path: &[Seg], value: &Value) -> Result<(), String> 
             set_path(next, rest, value)
         }
         (Seg::Key(key), Value::Array(a)) => {
-            let e = a
-                .iter_mut()
-                .find(|e| e.get("name").and_then(Value::as_str) == Some(key.as_str()))
-                .ok_or_else(|| format!("no element named `{key}` in this list"))?;
-            set_path(e, rest, value)
+            let name = |e: &Value| e.get("name").and_then(Value::as_str).map(str::to_owned);
+            let Some(k) = a
+                .iter()
+                .position(|e| name(e).as_deref() == Some(key.as_str()))
+            else {
+                let names: Vec<String> = a.iter().filter_map(name).collect();
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                return Err(format!(
+                    "no element named `{key}` in this list{}",
+                    did_you_mean(key, &names)
+                ));
+            };
+            set_path(&mut a[k], rest, value)
         }
         (Seg::Index(i), Value::Array(a)) => {
             let len = a.len();
@@ -252,14 +260,24 @@ fn levenshtein(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
-/// The closest of `options` to `word`, if reasonably close.
+/// The closest of `options` to `word`, if reasonably close: one that
+/// differs only in case, else the nearest in edit distance that keeps at
+/// least one of its characters.
 pub fn suggest<'a>(word: &str, options: &[&'a str]) -> Option<&'a str> {
+    if let Some(o) = options.iter().find(|o| o.eq_ignore_ascii_case(word)) {
+        return Some(o);
+    }
     options
         .iter()
         .map(|o| (levenshtein(word, o), *o))
-        .filter(|(d, o)| *d <= 2.max(o.len() / 3))
+        .filter(|(d, o)| *d <= 2.max(o.len() / 3) && *d < o.chars().count())
         .min()
         .map(|(_, o)| o)
+}
+
+/// ` (did you mean `x`?)` for the closest of `options` to `word`, or nothing.
+pub fn did_you_mean(word: &str, options: &[&str]) -> String {
+    suggest(word, options).map_or(String::new(), |s| format!(" (did you mean `{s}`?)"))
 }
 
 /// Parses text plus overrides into a [`Scenario`] (no range checks yet).
@@ -310,14 +328,17 @@ pub fn parse(
                     path.push(Seg::Key(field.to_string()));
                 }
                 at_key = true;
-                message = format!("unknown key; allowed keys here: {}", options.join(", "));
-                if let Some(s) = suggest(field, &options) {
-                    message.push_str(&format!(" (did you mean `{s}`?)"));
-                }
+                message = format!(
+                    "unknown key; allowed keys here: {}{}",
+                    options.join(", "),
+                    did_you_mean(field, &options)
+                );
             }
+            let whole = super::build::integer_range(&path)
+                .map_or("a whole number".to_string(), |r| r.describe());
             message = message
                 .replace("expected f64", "expected a number")
-                .replace("expected u64", "expected a whole number");
+                .replace("expected u64", &format!("expected {whole}"));
             if message.starts_with("missing field `") {
                 message = format!("{message} (this table needs it)");
             }

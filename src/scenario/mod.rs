@@ -142,3 +142,6 @@ pub struct Prepared {
     /// Set when dt is too large but `run.allow_large_dt` let it through.
     pub dt_warning: Option<String>,
 }
+
+#[cfg(test)]
+mod tests;

@@ -2,7 +2,7 @@
 //! its checks of single values (ranges, choices, required keys, vectors).
 
 use super::Issue;
-use crate::scenario::load::Seg;
+use crate::scenario::load::{Seg, did_you_mean};
 use crate::scenario::names;
 use glam::DVec3;
 use serde::de::DeserializeOwned;
@@ -24,6 +24,31 @@ pub(super) fn join(base: &[Seg], more: &[&str]) -> Vec<Seg> {
     let mut v = base.to_vec();
     v.extend(more.iter().map(|s| Seg::Key(s.to_string())));
     v
+}
+
+/// The allowed values of an integer key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct IntRange {
+    pub lo: u64,
+    pub hi: u64,
+    /// What is counted, in the plural (`steps`), or empty.
+    pub unit: &'static str,
+}
+
+impl IntRange {
+    /// `a whole number >= 1 (at most 1000)`; `a whole number of steps >= 0`.
+    pub(crate) fn describe(&self) -> String {
+        let mut s = String::from("a whole number");
+        if !self.unit.is_empty() {
+            s.push_str(" of ");
+            s.push_str(self.unit);
+        }
+        s.push_str(&format!(" >= {}", self.lo));
+        if self.hi != u64::MAX {
+            s.push_str(&format!(" (at most {})", self.hi));
+        }
+        s
+    }
 }
 
 /// The path of element `i` of the list `key`.
@@ -70,6 +95,17 @@ impl Check {
         self.range(path, x, 0.0, false, f64::INFINITY, unit)
     }
 
+    /// `x` within `r`.
+    pub(super) fn int(&mut self, path: Vec<Seg>, x: u64, r: IntRange) -> u64 {
+        if !(r.lo..=r.hi).contains(&x) {
+            self.bad(
+                path,
+                format!("value {x} is out of range; allowed: {}", r.describe()),
+            );
+        }
+        x
+    }
+
     /// The variant of `T` named `s`; the allowed names are `T`'s serde names.
     pub(super) fn choice<T: DeserializeOwned>(&mut self, path: Vec<Seg>, s: &str) -> Option<T> {
         let found = names::parse(s);
@@ -81,8 +117,9 @@ impl Check {
             self.bad(
                 path,
                 format!(
-                    "value \"{s}\" is not allowed; allowed: {}",
-                    allowed.join(", ")
+                    "value \"{s}\" is not allowed; allowed: {}{}",
+                    allowed.join(", "),
+                    did_you_mean(s, names::names::<T>())
                 ),
             );
         }

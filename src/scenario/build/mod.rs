@@ -17,7 +17,7 @@ use crate::contact::{ContactLaw, PairCoeffs};
 use crate::insert::Group;
 use crate::sim::SimParams;
 use crate::walls::Wall;
-use check::Check;
+use check::{Check, IntRange};
 
 /// Everything needed to start a simulation, before particles are placed.
 #[derive(Clone, Debug)]
@@ -39,6 +39,64 @@ pub type Issue = (Vec<Seg>, String);
 
 /// Largest `max_attempts` accepted (placement tries per particle).
 pub const MAX_ATTEMPTS: u64 = 1_000_000;
+
+/// `particles.count`: at least one, and few enough for 32-bit particle ids.
+const COUNT: IntRange = IntRange {
+    lo: 1,
+    hi: u32::MAX as u64 / 2,
+    unit: "",
+};
+/// `particles.max_attempts`.
+const ATTEMPTS: IntRange = IntRange {
+    lo: 1,
+    hi: MAX_ATTEMPTS,
+    unit: "",
+};
+/// `checkpoint.keep`.
+const KEEP: IntRange = IntRange {
+    lo: 1,
+    hi: 1000,
+    unit: "",
+};
+/// `checks.scan_interval`.
+const SCAN_INTERVAL: IntRange = IntRange {
+    lo: 1,
+    hi: 1_000_000,
+    unit: "steps",
+};
+/// `run.seed`.
+const SEED: IntRange = IntRange {
+    lo: 0,
+    hi: u64::MAX,
+    unit: "",
+};
+/// `neighbor.reorder_interval` (0: never).
+const REORDER_INTERVAL: IntRange = IntRange {
+    lo: 0,
+    hi: u64::MAX,
+    unit: "steps",
+};
+
+/// The allowed values of the integer key at `path` (list indices aside),
+/// for messages about values that are not whole numbers of that range.
+pub(crate) fn integer_range(path: &[Seg]) -> Option<IntRange> {
+    let keys: Vec<&str> = path
+        .iter()
+        .filter_map(|s| match s {
+            Seg::Key(k) => Some(k.as_str()),
+            Seg::Index(_) => None,
+        })
+        .collect();
+    Some(match keys.as_slice() {
+        ["run", "seed"] => SEED,
+        ["neighbor", "reorder_interval"] => REORDER_INTERVAL,
+        ["checkpoint", "keep"] => KEEP,
+        ["checks", "scan_interval"] => SCAN_INTERVAL,
+        ["particles", "count"] => COUNT,
+        ["particles", "max_attempts"] => ATTEMPTS,
+        _ => return None,
+    })
+}
 
 /// Checks every value and converts. All problems are returned at once.
 pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {

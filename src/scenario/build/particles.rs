@@ -1,9 +1,9 @@
 //! The validator of `[[particles]]`: how many (count or mass), density,
 //! velocity, the radius distribution and the insertion region of each group.
 
-use super::MAX_ATTEMPTS;
 use super::check::{Check, item, join, p};
 use super::placement::{fits, inside_drums};
+use super::{ATTEMPTS, COUNT};
 use crate::insert::{Group, RadiusDist, Region, Target};
 use crate::scenario::load::Seg;
 use crate::scenario::names::{Distribution, RegionKind};
@@ -30,15 +30,7 @@ fn group(c: &mut Check, base: &[Seg], g: &Insert, walls: &[Wall]) -> Option<Grou
     let target = target(c, base, g);
     let density = c.positive(join(base, &["density"]), g.density, " kg/m^3");
     let velocity = c.vec3(join(base, &["velocity"]), g.velocity);
-    if g.max_attempts == 0 || g.max_attempts > MAX_ATTEMPTS {
-        c.bad(
-            join(base, &["max_attempts"]),
-            format!(
-                "value {} is out of range; allowed: [1, {MAX_ATTEMPTS}]",
-                g.max_attempts
-            ),
-        );
-    }
+    c.int(join(base, &["max_attempts"]), g.max_attempts, ATTEMPTS);
     let rad = radius(c, &join(base, &["radius"]), &g.radius);
     let reg = region(c, &join(base, &["region"]), &g.region);
     let (target, radius, region) = (target?, rad?, reg?);
@@ -57,15 +49,7 @@ fn group(c: &mut Check, base: &[Seg], g: &Insert, walls: &[Wall]) -> Option<Grou
 /// Exactly one of `count` and `mass`.
 fn target(c: &mut Check, base: &[Seg], g: &Insert) -> Option<Target> {
     match (g.count, g.mass) {
-        (Some(n), None) => {
-            if n == 0 || n > u32::MAX as u64 / 2 {
-                c.bad(
-                    join(base, &["count"]),
-                    format!("value {n} is out of range; allowed: [1, {}]", u32::MAX / 2),
-                );
-            }
-            Some(Target::Count(n))
-        }
+        (Some(n), None) => Some(Target::Count(c.int(join(base, &["count"]), n, COUNT))),
         (None, Some(m)) => Some(Target::Mass(c.positive(join(base, &["mass"]), m, " kg"))),
         _ => {
             c.bad(

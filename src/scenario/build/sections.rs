@@ -2,6 +2,7 @@
 //! `[checkpoint]` and `[checks]`.
 
 use super::check::{Check, p};
+use super::{KEEP, SCAN_INTERVAL};
 use crate::scenario::schema;
 use glam::DVec3;
 
@@ -61,12 +62,7 @@ pub(super) fn output(c: &mut Check, o: &schema::Output) {
 pub(super) fn checkpoint(c: &mut Check, ck: &schema::CheckpointSpec) {
     c.non_negative(p(&["checkpoint", "interval"]), ck.interval, " s");
     c.non_negative(p(&["checkpoint", "wall_interval"]), ck.wall_interval, " s");
-    if !(1..=1000).contains(&ck.keep) {
-        c.bad(
-            p(&["checkpoint", "keep"]),
-            format!("value {} is out of range; allowed: [1, 1000]", ck.keep),
-        );
-    }
+    c.int(p(&["checkpoint", "keep"]), ck.keep, KEEP);
 }
 
 /// `[checks]`: the blow-up thresholds and the scan interval.
@@ -80,13 +76,9 @@ pub(super) fn checks(c: &mut Check, ch: &schema::Checks) {
         "",
     );
     c.positive(p(&["checks", "energy_growth"]), ch.energy_growth, "");
-    if ch.scan_interval == 0 || ch.scan_interval > 1_000_000 {
-        c.bad(
-            p(&["checks", "scan_interval"]),
-            format!(
-                "value {} is out of range; allowed: [1, 1000000] steps",
-                ch.scan_interval
-            ),
-        );
-    }
+    c.int(
+        p(&["checks", "scan_interval"]),
+        ch.scan_interval,
+        SCAN_INTERVAL,
+    );
 }

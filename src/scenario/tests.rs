@@ -1,0 +1,288 @@
+//! Messages of refused scenarios: the key, the value, what is allowed and
+//! where, from the file or from `--set`.
+
+use super::Loaded;
+use crate::contact::ContactLaw;
+
+/// A small box of spheres over a floor.
+const BOX: &str = r#"[run]
+duration = 0.02
+dt = 2e-5
+
+[contact]
+kn = 1.0e4
+ks = 3.0e3
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[[particles]]
+count = 40
+density = 2500.0
+radius = { distribution = "uniform", min = 0.004, max = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+
+/// The error text of `text` with `sets`, which must be refused.
+fn refused(text: &str, sets: &[&str]) -> String {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match Loaded::from_text("s.toml", text, &sets) {
+        Ok(_) => panic!("accepted: {sets:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// BOX with `from` replaced by `to`, and `file:line:col` of where `to` starts
+/// plus `col` characters (the start of its value).
+fn edited(from: &str, to: &str, col: usize) -> (String, String) {
+    assert!(BOX.contains(from), "{from}");
+    let at = BOX.find(from).unwrap();
+    let line = BOX[..at].matches('\n').count() + 1;
+    let start = at - BOX[..at].rfind('\n').map_or(0, |k| k + 1) + 1;
+    (
+        BOX.replacen(from, to, 1),
+        format!("s.toml:{line}:{}", start + col),
+    )
+}
+
+fn has(e: &str, needles: &[&str]) {
+    for n in needles {
+        assert!(e.contains(n), "missing {n:?} in {e}");
+    }
+}
+
+#[test]
+fn scenario_box_loads_with_the_default_contact_law() {
+    let l = Loaded::from_text("s.toml", BOX, &[]).unwrap();
+    assert_eq!(l.setup.law, ContactLaw::default());
+    assert_eq!(l.scenario.contact.damping, "nrd");
+    assert_eq!(l.scenario.contact.rolling, "epsd");
+}
+
+#[test]
+fn scenario_negative_count_says_a_whole_number_of_at_least_one() {
+    let e = refused(BOX, &["particles.0.count=-3"]);
+    has(
+        &e,
+        &[
+            "--set particles.0.count=-3",
+            "`particles[0].count`",
+            "`-3`",
+            "expected a whole number >= 1 (at most 2147483647)",
+        ],
+    );
+    // the same in the file, with its place
+    let (text, place) = edited("count = 40", "count = -3", 8);
+    let e = refused(&text, &[]);
+    has(
+        &e,
+        &[
+            &format!("{place}: `particles[0].count`"),
+            "`-3`",
+            "a whole number >= 1 (at most 2147483647)",
+        ],
+    );
+    // not a whole number at all
+    let e = refused(BOX, &["particles.0.count=1.5"]);
+    has(&e, &["`1.5`", "expected a whole number >= 1"]);
+    // zero is refused with the same range
+    let e = refused(BOX, &["particles.0.count=0"]);
+    has(
+        &e,
+        &[
+            "`particles[0].count`",
+            "value 0 is out of range; allowed: a whole number >= 1 (at most 2147483647)",
+        ],
+    );
+}
+
+#[test]
+fn scenario_every_integer_key_states_its_range() {
+    let cases = [
+        ("run.seed=-1", "`run.seed`", "a whole number >= 0"),
+        (
+            "neighbor.reorder_interval=-1",
+            "`neighbor.reorder_interval`",
+            "a whole number of steps >= 0",
+        ),
+        (
+            "checkpoint.keep=-1",
+            "`checkpoint.keep`",
+            "a whole number >= 1 (at most 1000)",
+        ),
+        (
+            "checkpoint.keep=1001",
+            "`checkpoint.keep`",
+            "value 1001 is out of range; allowed: a whole number >= 1 (at most 1000)",
+        ),
+        (
+            "checks.scan_interval=-1",
+            "`checks.scan_interval`",
+            "a whole number of steps >= 1 (at most 1000000)",
+        ),
+        (
+            "checks.scan_interval=0",
+            "`checks.scan_interval`",
+            "value 0 is out of range; allowed: a whole number of steps >= 1 (at most 1000000)",
+        ),
+        (
+            "particles.0.max_attempts=-1",
+            "`particles[0].max_attempts`",
+            "a whole number >= 1 (at most 1000000)",
+        ),
+        (
+            "particles.0.max_attempts=1000001",
+            "`particles[0].max_attempts`",
+            "value 1000001 is out of range; allowed: a whole number >= 1 (at most 1000000)",
+        ),
+    ];
+    for (set, key, allowed) in cases {
+        let e = refused(BOX, &[set]);
+        has(&e, &[&format!("--set {set}"), key, allowed]);
+    }
+    // the seed is not a whole number, in the file: the same range, with its place
+    let (text, place) = edited("dt = 2e-5", "seed = 0.5\ndt = 2e-5", 7);
+    let e = refused(&text, &[]);
+    has(
+        &e,
+        &[
+            &format!("{place}: `run.seed`"),
+            "`0.5`",
+            "expected a whole number >= 0",
+        ],
+    );
+}
+
+#[test]
+fn scenario_misspelt_value_gets_a_suggestion_in_set_and_file() {
+    let e = refused(BOX, &["contact.damping=nrdd"]);
+    has(
+        &e,
+        &[
+            "--set contact.damping=nrdd",
+            "`contact.damping`",
+            "value \"nrdd\" is not allowed; allowed: \"rd\", \"nrd\" (did you mean `nrd`?)",
+        ],
+    );
+    let (text, place) = edited("kn = 1.0e4", "damping = \"nrdd\"\nkn = 1.0e4", 10);
+    let e = refused(&text, &[]);
+    has(
+        &e,
+        &[
+            &format!("{place}: `contact.damping`"),
+            "\"nrdd\"",
+            "(did you mean `nrd`?)",
+        ],
+    );
+    // every choice, in the file
+    let cases = [
+        (
+            "kind = \"plane\"",
+            "kind = \"plnae\"",
+            7,
+            "walls[0].kind",
+            "plane",
+        ),
+        (
+            "distribution = \"uniform\"",
+            "distribution = \"unifrom\"",
+            15,
+            "particles[0].radius.distribution",
+            "uniform",
+        ),
+        (
+            "kind = \"box\"",
+            "kind = \"bxo\"",
+            7,
+            "particles[0].region.kind",
+            "box",
+        ),
+        (
+            "kn = 1.0e4",
+            "bending = \"SSR\"\nkn = 1.0e4",
+            10,
+            "contact.bending",
+            "ssr",
+        ),
+        (
+            "kn = 1.0e4",
+            "rolling = \"epds\"\nkn = 1.0e4",
+            10,
+            "contact.rolling",
+            "epsd",
+        ),
+        (
+            "kn = 1.0e4",
+            "normal = \"hooek\"\nkn = 1.0e4",
+            9,
+            "contact.normal",
+            "hooke",
+        ),
+    ];
+    for (from, to, col, key, meant) in cases {
+        let (text, place) = edited(from, to, col);
+        let e = refused(&text, &[]);
+        has(
+            &e,
+            &[
+                &format!("{place}: `{key}`"),
+                "is not allowed; allowed: ",
+                &format!("(did you mean `{meant}`?)"),
+            ],
+        );
+    }
+}
+
+#[test]
+fn scenario_unlike_value_gets_no_suggestion() {
+    let e = refused(BOX, &["contact.damping=xx"]);
+    has(
+        &e,
+        &["value \"xx\" is not allowed; allowed: \"rd\", \"nrd\""],
+    );
+    assert!(!e.contains("did you mean"), "{e}");
+}
+
+#[test]
+fn scenario_misspelt_list_element_name_gets_a_suggestion() {
+    let e = refused(BOX, &["walls.flor.normal=[0, 0, 1]"]);
+    has(
+        &e,
+        &[
+            "--set walls.flor.normal=[0, 0, 1]",
+            "no element named `flor` in this list (did you mean `floor`?)",
+        ],
+    );
+}
+
+#[test]
+fn scenario_value_and_range_problems_are_reported_together() {
+    let e = refused(
+        BOX,
+        &[
+            "contact.damping=nrdd",
+            "contact.pp.restitution=1.5",
+            "checkpoint.keep=0",
+        ],
+    );
+    assert_eq!(e.lines().count(), 3, "{e}");
+    has(
+        &e,
+        &[
+            "(did you mean `nrd`?)",
+            "`contact.pp.restitution`",
+            "`checkpoint.keep`",
+        ],
+    );
+}
