@@ -4,6 +4,7 @@
 pub mod build;
 pub mod derived;
 pub mod load;
+pub mod names;
 pub mod schema;
 
 pub use build::Setup;
@@ -141,3 +142,6 @@ pub struct Prepared {
     /// Set when dt is too large but `run.allow_large_dt` let it through.
     pub dt_warning: Option<String>,
 }
+
+#[cfg(test)]
+mod tests;
