@@ -13,17 +13,21 @@
 //!   particle ranges over threads;
 //! - [`integrate`]: velocity Verlet;
 //! - [`sim`]: the step loop tying them together;
+//! - [`driver`]: a run to its end: outputs, checkpoints, blow-up checks, signals;
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
 //! - [`checkpoint`]: complete run state for `scree resume`;
 //! - [`analysis`]: metrics of finished runs (drum, ledge);
 //! - [`render`]: pictures of particle frames and plots;
+//! - [`error`]: what commands fail with, their messages and exit statuses;
 //! - [`cli`]: the `scree` command line.
 
 pub mod analysis;
 pub mod checkpoint;
 pub mod cli;
 pub mod contact;
+pub mod driver;
+pub mod error;
 pub mod forces;
 pub mod insert;
 pub mod integrate;

@@ -397,7 +397,7 @@ fn huge_dt_blows_up_with_step_cause_and_inspection_files() {
 
 #[test]
 fn injected_nan_is_caught_and_named() {
-    use scree::cli::run::{Control, Failure, Plan, advance_with};
+    use scree::driver::{Control, Failure, Plan, advance_with};
     let d = tmpdir("nan");
     let loaded = scree::scenario::Loaded::from_text("s.toml", &scenario(30, 0.01), &[]).unwrap();
     let mut sim = loaded.prepare().unwrap().sim;

@@ -9,6 +9,7 @@
 pub mod drum;
 pub mod frames;
 pub mod ledge;
+pub mod paper;
 pub mod series;
 pub mod stats;
 
@@ -71,8 +72,9 @@ impl RunDir {
         let table: toml::Table = serde_json::from_value(summary["scenario"].clone())
             .map_err(|e| format!("{}: `scenario`: {e}", sp.display()))?;
         let toml_text = toml::to_string(&table).map_err(|e| format!("{}: {e}", sp.display()))?;
+        // the problems one a line, without the `error:` the command adds
         let loaded = Loaded::from_text(&format!("{} (scenario)", sp.display()), &toml_text, &[])
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| crate::error::Error::from(e).to_string())?;
         Ok(RunDir {
             frames: frames::frame_index(dir)?,
             series: Table::read(&dir.join("series.csv"))?,

@@ -2,6 +2,7 @@
 
 use super::AnalyzeArgs;
 use crate::analysis::{Metrics, RunDir};
+use crate::error::{Error, failed, input};
 
 /// Human-readable lines of the metrics.
 pub fn text(m: &Metrics) -> String {
@@ -29,25 +30,13 @@ pub fn text(m: &Metrics) -> String {
     out
 }
 
-pub fn analyze(a: &AnalyzeArgs) -> i32 {
-    let run = match RunDir::open(&a.dir) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 2;
-        }
-    };
-    let m = match run.metrics() {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return 1;
-        }
-    };
+pub fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
+    let run = RunDir::open(&a.dir).map_err(input)?;
+    let m = run.metrics().map_err(failed)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default());
     } else {
         print!("{}", text(&m));
     }
-    0
+    Ok(())
 }

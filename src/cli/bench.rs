@@ -1,22 +1,27 @@
 //! `scree bench`: whole-run throughput on fixed cases, for 1 and N threads.
 //!
-//! Each case is a scenario file in `bench/`. The bench prepares the case's
+//! Each case is a scenario file of `bench/` (or `scenarios/`), built into
+//! the binary so that the bench runs from any directory. The bench prepares the case's
 //! starting state once (fill, settle, start turning), then times a fixed
 //! number of steps from a clone of it under each thread count, so every
 //! thread count measures the same physics.
 
 use crate::checkpoint::{self, Checkpoint};
+use crate::error::{Error, failed, input};
 use crate::scenario::Loaded;
 use crate::sim::Simulation;
 use glam::DVec3;
 use serde::Serialize;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// One benchmark case.
 pub struct Case {
     pub name: &'static str,
+    /// The scenario's path in the repository, for messages and the cache key.
     pub file: &'static str,
+    /// The scenario's text, built in.
+    pub text: &'static str,
     /// Simulated time (s) the preparation runs to before timing starts.
     pub prepare_until: f64,
     /// Copies of the prepared bed along the drum axis (the long drum).
@@ -24,10 +29,13 @@ pub struct Case {
     pub default_steps: u64,
 }
 
+const DRUM: &str = include_str!("../../bench/drum.toml");
+
 pub const CASES: &[Case] = &[
     Case {
         name: "drum",
         file: "bench/drum.toml",
+        text: DRUM,
         prepare_until: 0.6,
         copies: 1,
         default_steps: 5000,
@@ -35,6 +43,7 @@ pub const CASES: &[Case] = &[
     Case {
         name: "long-drum",
         file: "bench/drum.toml",
+        text: DRUM,
         prepare_until: 0.6,
         copies: 30,
         default_steps: 500,
@@ -42,6 +51,7 @@ pub const CASES: &[Case] = &[
     Case {
         name: "ledge",
         file: "scenarios/ledge.toml",
+        text: include_str!("../../scenarios/ledge.toml"),
         // the outer sections go at 0.5 s: the window has the pile on the
         // ledge and the material over the removed sections falling
         prepare_until: 0.55,
@@ -51,6 +61,7 @@ pub const CASES: &[Case] = &[
     Case {
         name: "box-2m",
         file: "bench/box-2m.toml",
+        text: include_str!("../../bench/box-2m.toml"),
         prepare_until: 0.002,
         copies: 1,
         default_steps: 20,
@@ -184,17 +195,24 @@ fn replicate(sim: Simulation, copies: usize) -> Simulation {
 /// (2: runs start in cell order), so that no stale cached state is timed.
 const PREPARATION: u32 = 2;
 
+/// Where prepared states are cached: `target/bench-cache/` in a directory
+/// with a `target/` (the repository), else `scree-bench-cache/` in the
+/// system's temporary directory, so that a bench run elsewhere leaves no
+/// `target/` behind.
+fn cache_dir() -> PathBuf {
+    if Path::new("target").is_dir() {
+        PathBuf::from("target/bench-cache")
+    } else {
+        std::env::temp_dir().join("scree-bench-cache")
+    }
+}
+
 /// Prepares a case's starting state, or reads it from the cache
-/// (`target/bench-cache/`, a scree checkpoint keyed by the scenario text,
+/// ([`cache_dir`], a scree checkpoint keyed by the scenario text,
 /// the overrides, the preparation time, the scree version and
 /// `PREPARATION`).
-pub fn prepare(
-    case: &Case,
-    root: &Path,
-    threads: usize,
-    sets: &[String],
-) -> Result<Simulation, String> {
-    let loaded = Loaded::from_file(&root.join(case.file), sets).map_err(|e| e.to_string())?;
+pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulation, Error> {
+    let loaded = Loaded::from_text(case.file, case.text, sets)?;
     let key = format!(
         "{}|{}|{}|{}|{}",
         loaded.text,
@@ -203,7 +221,7 @@ pub fn prepare(
         env!("CARGO_PKG_VERSION"),
         PREPARATION
     );
-    let cache = root.join("target/bench-cache").join(format!(
+    let cache = cache_dir().join(format!(
         "{}-{:016x}.bin",
         case.file.replace(['/', '.'], "_"),
         checkpoint::scenario_hash(&key)
@@ -225,12 +243,9 @@ pub fn prepare(
         drop(ck);
         return Ok(replicate(sim, case.copies));
     }
-    let mut prep = loaded.prepare().map_err(|e| e.to_string())?;
+    let mut prep = loaded.prepare()?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| e.to_string())?;
+    let pool = crate::driver::pool(Some(threads))?;
     pool.install(|| {
         while prep.sim.step < target {
             prep.sim.step();
@@ -253,16 +268,16 @@ fn export_lammps(
     dir: &Path,
     threads: usize,
     sets: &[String],
-) -> Result<String, String> {
+) -> Result<String, Error> {
     use crate::output::{atomic::AtomicFile, lammps};
     let path = dir.join(format!("{}.data", case.name));
     if path.exists() {
-        return Err(format!(
+        return Err(failed(format!(
             "{} exists; it is kept: remove it or name another directory",
             path.display()
-        ));
+        )));
     }
-    let sim = prepare(case, Path::new("."), threads, sets)?;
+    let sim = prepare(case, threads, sets)?;
     let p = &sim.particles;
     // the box takes in the walls (as drawn for ParaView) and a margin of two
     // diameters, so that no sphere touching a wall is outside it
@@ -278,12 +293,12 @@ fn export_lammps(
         sim.time(),
         sim.step
     );
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(failed)?;
     let write = || -> std::io::Result<()> {
         let f = AtomicFile::create(&path)?;
         lammps::write_data(f, p, &title, lo, hi)?.commit()
     };
-    write().map_err(|e| format!("{}: {e}", path.display()))?;
+    write().map_err(|e| failed(format!("{}: {e}", path.display())))?;
     let mut msg = format!(
         "wrote {} ({} particles at t = {} s)",
         path.display(),
@@ -332,11 +347,8 @@ pub fn measure(
     mut sim: Simulation,
     threads: usize,
     steps: u64,
-) -> Result<BenchRow, String> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| e.to_string())?;
+) -> Result<BenchRow, Error> {
+    let pool = crate::driver::pool(Some(threads))?;
     // one warm-up step outside the timed window (lists built, pages touched)
     pool.install(|| sim.step());
     let probe0 = clock_probe();
@@ -379,7 +391,7 @@ pub fn measure(
     })
 }
 
-pub fn bench(a: &super::BenchArgs) -> i32 {
+pub fn bench(a: &super::BenchArgs) -> Result<(), Error> {
     let names: Vec<&str> = if a.case.is_empty() {
         DEFAULT_CASES.to_vec()
     } else {
@@ -388,28 +400,24 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
     if let Some(f) = a.near_fraction
         && !(f.is_finite() && f >= 0.0)
     {
-        eprintln!("error: --near-fraction {f}: must be a number >= 0 (0: near lists off)");
-        return 2;
+        return Err(input(format!(
+            "--near-fraction {f}: must be a number >= 0 (0: near lists off)"
+        )));
     }
     let mut rows = Vec::new();
     let max_threads = a.threads.iter().copied().max().unwrap_or(1);
     for name in names {
         let Some(case) = CASES.iter().find(|c| c.name == name) else {
             let all: Vec<&str> = CASES.iter().map(|c| c.name).collect();
-            eprintln!(
-                "error: --case {name}: unknown case; allowed: {}",
+            return Err(input(format!(
+                "--case {name}: unknown case; allowed: {}",
                 all.join(", ")
-            );
-            return 2;
+            )));
         };
         if let Some(dir) = &a.lammps_data {
-            match export_lammps(case, dir, max_threads, &a.set) {
-                Ok(msg) => eprintln!("{msg}"),
-                Err(e) => {
-                    eprintln!("error: --lammps-data {}: {e}", dir.display());
-                    return 1;
-                }
-            }
+            let msg = export_lammps(case, dir, max_threads, &a.set)
+                .map_err(|e| failed(format!("--lammps-data {}: {e}", dir.display())))?;
+            eprintln!("{msg}");
             continue;
         }
         if !a.json {
@@ -422,73 +430,81 @@ pub fn bench(a: &super::BenchArgs) -> i32 {
             // a fresh start (from the cache after the first) for each thread
             // count, so that each row's peak memory is that of one run
             reset_peak_rss();
-            let start = match prepare(case, Path::new("."), max_threads, &a.set) {
-                Ok(mut s) => {
-                    s.batch_pairs = !a.scalar_kernel;
-                    if a.serial_forces {
-                        s.parallel_min_pairs = usize::MAX;
-                    }
-                    if let Some(f) = a.near_fraction {
-                        s.near_fraction = f;
-                        s.near_tuned = false;
-                    }
-                    s
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return 1;
-                }
-            };
-            match measure(case.name, start, t, a.steps.unwrap_or(case.default_steps)) {
-                Ok(r) => {
-                    if !a.json {
-                        eprintln!(
-                            "  {} threads: {:.3e} particle-steps/s",
-                            t, r.particle_steps_per_second
-                        );
-                    }
-                    rows.push(r)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return 1;
-                }
+            let start = prepare(case, max_threads, &a.set).map_err(as_failure)?;
+            let r = measure(
+                case.name,
+                tuned(start, a),
+                t,
+                a.steps.unwrap_or(case.default_steps),
+            )?;
+            if !a.json {
+                eprintln!(
+                    "  {} threads: {:.3e} particle-steps/s",
+                    t, r.particle_steps_per_second
+                );
             }
+            rows.push(r);
         }
     }
-    if a.lammps_data.is_some() {
-        return 0;
+    if a.lammps_data.is_none() {
+        print_rows(&rows, a.json);
     }
-    if a.json {
+    Ok(())
+}
+
+/// A case that cannot be prepared fails the bench (exit 1), as a timing
+/// failure does, whatever the reason.
+fn as_failure(e: Error) -> Error {
+    match e {
+        Error::Input(_) | Error::Scenario(_) => Error::Failed(e.to_string()),
+        e => e,
+    }
+}
+
+/// The prepared state with the comparison switches of the command line.
+fn tuned(mut s: Simulation, a: &super::BenchArgs) -> Simulation {
+    s.batch_pairs = !a.scalar_kernel;
+    if a.serial_forces {
+        s.parallel_min_pairs = usize::MAX;
+    }
+    if let Some(f) = a.near_fraction {
+        s.near_fraction = f;
+        s.near_tuned = false;
+    }
+    s
+}
+
+/// The rows as a JSON list or as a markdown table on stdout.
+fn print_rows(rows: &[BenchRow], json: bool) {
+    if json {
         println!(
             "{}",
             serde_json::to_string_pretty(&rows).unwrap_or_default()
         );
-    } else {
-        println!(
-            "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | pairs listed / tested | near skin | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
-        );
-        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-        for r in &rows {
-            println!(
-                "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.0} / {:.0} | {:.3} | {:.1} | {:.1} | {:.0} | {:.3} |",
-                r.case,
-                r.threads,
-                r.particles,
-                r.steps,
-                r.particle_steps_per_second,
-                r.particle_steps_per_cpu_second,
-                r.ns_per_contact,
-                r.contacts_mean,
-                r.pairs_listed_mean,
-                r.pairs_tested_mean,
-                r.near_fraction,
-                r.rebuilds_per_1000_steps,
-                r.peak_rss_bytes as f64 / 1e6,
-                r.bytes_per_particle,
-                r.clock_probe_gops
-            );
-        }
+        return;
     }
-    0
+    println!(
+        "| case | threads | particles | steps | particle-steps/s | per CPU-second | ns/contact | contacts | pairs listed / tested | near skin | rebuilds/1000 steps | peak RSS (MB) | bytes/particle | clock probe (G/s) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {} | {} | {:.3e} | {:.3e} | {:.1} | {:.0} | {:.0} / {:.0} | {:.3} | {:.1} | {:.1} | {:.0} | {:.3} |",
+            r.case,
+            r.threads,
+            r.particles,
+            r.steps,
+            r.particle_steps_per_second,
+            r.particle_steps_per_cpu_second,
+            r.ns_per_contact,
+            r.contacts_mean,
+            r.pairs_listed_mean,
+            r.pairs_tested_mean,
+            r.near_fraction,
+            r.rebuilds_per_1000_steps,
+            r.peak_rss_bytes as f64 / 1e6,
+            r.bytes_per_particle,
+            r.clock_probe_gops
+        );
+    }
 }

@@ -1,5 +1,7 @@
 //! `scree check`: validate a scenario and print what follows from it.
 
+use super::CheckArgs;
+use crate::error::Error;
 use crate::scenario::{Loaded, Prepared};
 
 /// Human-readable report of a prepared scenario.
@@ -70,4 +72,19 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
         line(format!("warning: run.dt: {w} (run.allow_large_dt = true)"));
     }
     out
+}
+
+/// `scree check`: validates and prints the report (or its JSON).
+pub fn check(a: &CheckArgs) -> Result<(), Error> {
+    let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
+    let prep = loaded.prepare()?;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&prep.derived).unwrap_or_default()
+        );
+    } else {
+        print!("{}", report(&loaded, &prep));
+    }
+    Ok(())
 }

@@ -169,40 +169,22 @@ pub struct ReproduceArgs {
     pub quiet: bool,
 }
 
-/// Runs the parsed command line; returns the process exit code.
+/// Runs the parsed command line; returns the process exit code. The one
+/// place where a command's [`crate::error::Error`] becomes a message on stderr.
 pub fn main_with(cli: Cli) -> i32 {
-    match cli.command {
+    let result = match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Resume(a) => run::resume(&a),
-        Command::Check(a) => check_cmd(&a),
+        Command::Check(a) => check::check(&a),
         Command::Analyze(a) => analyze::analyze(&a),
         Command::Reproduce(a) => reproduce::reproduce(&a),
         Command::Bench(a) => bench::bench(&a),
-    }
-}
-
-fn check_cmd(a: &CheckArgs) -> i32 {
-    let loaded = match crate::scenario::Loaded::from_file(&a.scenario.scenario, &a.scenario.set) {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("{e}");
-            return 2;
-        }
     };
-    let prep = match loaded.prepare() {
-        Ok(p) => p,
+    match result {
+        Ok(()) => 0,
         Err(e) => {
-            eprintln!("{e}");
-            return 2;
+            eprintln!("{}", e.report());
+            e.exit_code()
         }
-    };
-    if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&prep.derived).unwrap_or_default()
-        );
-    } else {
-        print!("{}", check::report(&loaded, &prep));
     }
-    0
 }

@@ -6,7 +6,10 @@
 //!   discs in painter's order (far first), coloured by W = |angular
 //!   velocity| with a colour bar, the walls outlined;
 //! - [`line_plot`]: curves against time (the kinetic-energy figures);
-//! - [`histogram_plot`]: step histograms overlaid.
+//! - [`histogram_plot`]: step histograms overlaid;
+//! - [`figures`]: the plots and pictures of a reproduced case.
+
+pub mod figures;
 
 use crate::analysis::Frame;
 use crate::walls::WallSet;

@@ -1,0 +1,274 @@
+//! The blow-up checks of a run and the messages that name what went wrong.
+
+use super::Control;
+use crate::checkpoint;
+use crate::output::OutputDir;
+use crate::scenario::Loaded;
+use crate::sim::Simulation;
+use crate::state::Particles;
+use crate::walls::WallSet;
+
+/// The state kept for blow-up detection: energy baseline and the last
+/// scanned-good particles.
+pub(super) struct Monitor {
+    e0: Option<f64>,
+    scale: f64,
+    good: Particles,
+    good_step: u64,
+    pub(super) last_frame_step: Option<u64>,
+}
+
+impl Monitor {
+    /// A monitor whose last good state is `sim`'s present one.
+    pub(super) fn new(sim: &Simulation) -> Self {
+        Monitor {
+            e0: None,
+            scale: 0.0,
+            good: sim.particles.clone(),
+            good_step: sim.step,
+            last_frame_step: None,
+        }
+    }
+}
+
+/// The blow-up checks; `full` adds the array scan, `energy` the energy balance.
+pub(super) fn check(
+    sim: &Simulation,
+    ctl: &Control,
+    mon: &mut Monitor,
+    full: bool,
+    energy: bool,
+) -> Result<(), String> {
+    let r = sim.max_overlap_ratio;
+    if r.is_nan() || r > ctl.max_overlap_ratio {
+        return Err(format!(
+            "overlap of {r:.4} times the smaller radius (limit checks.max_overlap_ratio = {}): {}",
+            ctl.max_overlap_ratio,
+            worst_overlap(sim)
+        ));
+    }
+    if !full {
+        return Ok(());
+    }
+    let p = &sim.particles;
+    let bad: Vec<usize> = (0..p.len())
+        .filter(|&k| !(p.x[k].is_finite() && p.v[k].is_finite() && p.w[k].is_finite()))
+        .collect();
+    if !bad.is_empty() {
+        let list: Vec<String> = bad
+            .iter()
+            .take(5)
+            .map(|&k| {
+                format!(
+                    "particle {} at {:?} with velocity {:?}",
+                    p.id[k],
+                    p.x[k].to_array(),
+                    p.v[k].to_array()
+                )
+            })
+            .collect();
+        return Err(format!(
+            "non-finite position or velocity of {} particle(s): {}",
+            bad.len(),
+            list.join("; ")
+        ));
+    }
+    if energy && let Some(limit) = ctl.energy_growth {
+        let kin = p.kinetic_translational() + p.kinetic_rotational();
+        let spring = sim.spring_energy();
+        let g = sim.params.gravity;
+        let pot: f64 = p.x.iter().zip(&p.mass).map(|(x, m)| -m * g.dot(*x)).sum();
+        let e = kin + spring + pot;
+        mon.scale = mon.scale.max(kin + spring);
+        let e0 = *mon.e0.get_or_insert(e);
+        if e - e0 > limit * mon.scale && mon.scale > 0.0 {
+            return Err(format!(
+                "the energy of this undamped run grew by {:.4e} J from {e0:.4e} J, more than checks.energy_growth = {limit} of the largest kinetic + spring energy {:.4e} J",
+                e - e0,
+                mon.scale
+            ));
+        }
+    }
+    // the inspection snapshot is kept at series rows only: a copy of every
+    // particle each scan would cost O(N) memory traffic every few steps
+    if energy {
+        mon.good.clone_from(&sim.particles);
+        mon.good_step = sim.step;
+    }
+    Ok(())
+}
+
+/// The deepest contact of the last evaluation, described with ids and positions.
+fn worst_overlap(sim: &Simulation) -> String {
+    let p = &sim.particles;
+    let mut best = (f64::NEG_INFINITY, String::new());
+    for pr in &sim.nl.pairs {
+        let (a, b) = (pr[0] as usize, pr[1] as usize);
+        let d = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).length();
+        let r = d / p.radius[a].min(p.radius[b]);
+        if r > best.0 || r.is_nan() {
+            best = (
+                r,
+                format!(
+                    "particles {} at {:?} and {} at {:?}",
+                    p.id[a],
+                    p.x[a].to_array(),
+                    p.id[b],
+                    p.x[b].to_array()
+                ),
+            );
+        }
+    }
+    for c in &sim.nl.walls {
+        let k = c.particle as usize;
+        let s = &sim.walls.surfaces[c.surface as usize];
+        if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
+            let r = hit.overlap / p.radius[k];
+            if r > best.0 {
+                let wall = &sim.walls.walls[s.wall as usize].name;
+                best = (
+                    r,
+                    format!(
+                        "particle {} at {:?} against wall `{wall}`{}",
+                        p.id[k],
+                        p.x[k].to_array(),
+                        if sim.step <= 10 {
+                            " (so early that the particle was probably inserted inside or behind the wall)"
+                        } else {
+                            ""
+                        }
+                    ),
+                );
+            }
+        }
+    }
+    best.1
+}
+
+/// Writes the last good frame and an inspection checkpoint; builds the message.
+pub(super) fn blow_up(
+    sim: &Simulation,
+    out: &mut OutputDir,
+    ctl: &Control,
+    mon: &Monitor,
+    what: String,
+) -> super::Failure {
+    let mut notes = Vec::new();
+    if mon.last_frame_step != Some(mon.good_step) {
+        let t = crate::sim::time_of(mon.good_step, sim.params.dt);
+        let mut walls = WallSet::new(sim.walls.walls.clone());
+        walls.update(t);
+        match out.write_frame_of(t, &mon.good, &walls) {
+            Ok(()) => notes.push(format!(
+                "the last good state (step {}, t = {t} s) is frame {}",
+                mon.good_step,
+                out.frames_written() - 1
+            )),
+            Err(e) => notes.push(format!("could not write the last good frame: {e}")),
+        }
+    }
+    if let Some(dir) = &ctl.checkpoint_dir {
+        let path = dir.join(format!("blowup-{:012}.bin", sim.step));
+        let snap = checkpoint::Snapshot::of(sim, out.state(), &ctl.scenario);
+        let r = std::fs::create_dir_all(dir).and_then(|_| snap.save(&path));
+        match r {
+            Ok(()) => notes.push(format!(
+                "the state at detection is in {} for inspection",
+                path.display()
+            )),
+            Err(e) => notes.push(format!("could not write {}: {e}", path.display())),
+        }
+    }
+    super::Failure::BlowUp(format!(
+        "blow-up at step {} (t = {} s): {what}. Likely cause: {}. {}",
+        sim.step,
+        sim.time(),
+        if ctl.dt_note.is_empty() {
+            "dt too large for the stiffness and the smallest mass".to_string()
+        } else {
+            ctl.dt_note.clone()
+        },
+        notes.join("; ")
+    ))
+}
+
+/// The numbers behind "dt too large" for a blow-up message.
+pub(super) fn dt_note(loaded: &Loaded, sim: &Simulation) -> String {
+    let p = &sim.particles;
+    let mmin = p.mass.iter().cloned().fold(f64::INFINITY, f64::min);
+    let d = crate::scenario::derived::derive(
+        &loaded.setup,
+        p,
+        loaded.scenario.run.max_dt_fraction,
+        loaded.scenario.run.reference_speed,
+    );
+    let stiff = match loaded.setup.law.normal {
+        crate::contact::NormalModel::Hooke => format!("k_n = {} N/m", sim.pp.kn),
+        crate::contact::NormalModel::Hertz => format!("E* = {:.4e} Pa", sim.pp.e_star),
+    };
+    format!(
+        "dt too large: dt = {} s is {:.3} of the critical time {:.4e} s ({stiff}, smallest mass {mmin:.4e} kg); \
+         keep dt below {:.4e} s (run.max_dt_fraction = {}); or a particle inserted inside a wall",
+        sim.params.dt,
+        d.dt_fraction,
+        d.critical_time,
+        d.dt_max,
+        loaded.scenario.run.max_dt_fraction
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An undamped, frictionless box: the energy check accepts the run as it
+    /// is and stops it once its mechanical energy grows by more than the limit.
+    #[test]
+    fn energy_growth_in_an_undamped_run_is_a_blow_up() {
+        let text = r#"[run]
+duration = 0.1
+dt = 1e-5
+[contact]
+kn = 1e4
+ks = 3e3
+[contact.pp]
+restitution = 1.0
+[contact.wp]
+restitution = 1.0
+[[particles]]
+count = 30
+density = 2500.0
+radius = { distribution = "fixed", value = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.06, 0.06, 0.06] }
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+        let loaded = Loaded::from_text("s.toml", text, &[]).unwrap();
+        let mut sim = loaded.prepare().unwrap().sim;
+        let ctl = Control {
+            energy_growth: Some(0.05),
+            ..Control::default()
+        };
+        let mut mon = Monitor::new(&sim);
+        for _ in 0..2000 {
+            sim.step();
+        }
+        check(&sim, &ctl, &mut mon, true, true).expect("baseline");
+        for _ in 0..2000 {
+            sim.step();
+        }
+        // free fall and elastic bounces conserve kinetic + spring + potential energy
+        check(&sim, &ctl, &mut mon, true, true).expect("conserved within 5 %");
+        assert_eq!(mon.good_step, 4000, "snapshot taken at the passing check");
+        // 20 % more speed: the kinetic energy grows by 44 %
+        for v in sim.particles.v.iter_mut() {
+            *v *= 1.2;
+        }
+        let e = check(&sim, &ctl, &mut mon, true, true).unwrap_err();
+        assert!(e.contains("energy of this undamped run grew"), "{e}");
+        assert_eq!(mon.good_step, 4000, "the last good state is kept");
+    }
+}

@@ -1,0 +1,212 @@
+//! A run directory with its simulation: started from a scenario or resumed
+//! from a checkpoint, then advanced to its end with a summary.
+
+use super::{Outcome, Plan, advance_with, control_for, pick_checkpoint, scenario_text};
+use crate::checkpoint;
+use crate::error::{Error, failed, input};
+use crate::output::{OutputDir, Summary};
+use crate::scenario::Loaded;
+use crate::sim::Simulation;
+use crate::walls::WallSet;
+use rayon::ThreadPool;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A run being written into its directory.
+pub struct Run {
+    pub loaded: Loaded,
+    pub sim: Simulation,
+    pub out: OutputDir,
+    pub dir: PathBuf,
+    pub plan: Plan,
+    /// The resolved scenario text of `DIR/scenario.toml` and the checkpoints.
+    pub scenario_text: String,
+}
+
+/// Where a resumed run starts.
+#[derive(Clone, Debug)]
+pub struct Resumed {
+    /// The checkpoint file.
+    pub path: PathBuf,
+    pub step: u64,
+    pub time: f64,
+}
+
+/// A run that reached its last step, with its summary written.
+#[derive(Clone, Debug)]
+pub struct Finished {
+    pub summary: Summary,
+    /// Wall-clock seconds of the stepping.
+    pub wall_seconds: f64,
+}
+
+/// A rayon pool of `threads` workers (`None`: all cores).
+pub fn pool(threads: Option<usize>) -> Result<ThreadPool, Error> {
+    let n = threads.unwrap_or(0);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .map_err(|e| failed(format!("cannot start {n} threads: {e}")))
+}
+
+impl Run {
+    /// A fresh run of `sim` (prepared from `loaded`) into `dir`: creates the
+    /// output directory and writes `scenario.toml`.
+    pub fn create(loaded: Loaded, sim: Simulation, dir: &Path, force: bool) -> Result<Run, Error> {
+        let out = OutputDir::create(dir, force, loaded.scenario.output.plane_display_half)
+            .map_err(input)?;
+        let text = scenario_text(&loaded);
+        out.write_scenario(&text).map_err(input)?;
+        Ok(Run {
+            plan: Plan::new(&loaded),
+            loaded,
+            sim,
+            out,
+            dir: dir.to_path_buf(),
+            scenario_text: text,
+        })
+    }
+
+    /// The run in `dir` continued from checkpoint `from` (a file name in
+    /// `DIR/checkpoints` or a path; `None`: the newest) to `until` seconds
+    /// (`None`: the scenario's duration).
+    pub fn resume(
+        dir: &Path,
+        from: Option<&Path>,
+        until: Option<f64>,
+    ) -> Result<(Run, Resumed), Error> {
+        let spath = dir.join("scenario.toml");
+        let text = std::fs::read_to_string(&spath).map_err(|e| {
+            input(format!(
+                "cannot read {}: {e} (is {} a scree run directory?)",
+                spath.display(),
+                dir.display()
+            ))
+        })?;
+        let loaded = Loaded::from_text(&spath.display().to_string(), &text, &[])?;
+        let (path, mut ck) = pick_checkpoint(dir, from)?;
+        if let Err(e) = ck.check_scenario(&text) {
+            return Err(input(format!(
+                "checkpoint {} does not belong to {}: {e}",
+                path.display(),
+                spath.display()
+            )));
+        }
+        let plan = resume_plan(&loaded, until, &ck)?;
+        let setup = &loaded.setup;
+        let walls = WallSet::new(setup.walls.clone());
+        let b = &ck.body;
+        if b.last.wall_force.len() != walls.walls.len()
+            || b.particles
+                .id
+                .iter()
+                .any(|&i| i as usize >= b.particles.len())
+        {
+            return Err(input(format!(
+                "checkpoint {} does not match the scenario's walls or particles",
+                path.display()
+            )));
+        }
+        let sim = Simulation::restore(
+            setup.params,
+            setup.law,
+            setup.pp,
+            setup.wp,
+            std::mem::take(&mut ck.body.particles),
+            walls,
+            ck.meta.step,
+            &ck.body.pair_hist,
+            &ck.body.wall_hist,
+            ck.body.last.clone(),
+        );
+        let names: Vec<&str> = setup.walls.iter().map(|w| w.name.as_str()).collect();
+        let out = OutputDir::resume(
+            dir,
+            loaded.scenario.output.plane_display_half,
+            &ck.body.outputs,
+            &names,
+        )
+        .map_err(input)?;
+        let at = Resumed {
+            path,
+            step: ck.meta.step,
+            time: ck.meta.time,
+        };
+        let run = Run {
+            loaded,
+            sim,
+            out,
+            dir: dir.to_path_buf(),
+            plan,
+            scenario_text: text,
+        };
+        Ok((run, at))
+    }
+
+    /// Steps the run to its last step on `pool` with checkpoints, blow-up
+    /// checks and SIGINT/SIGTERM handling, calling `progress` every 64
+    /// steps; writes `summary.json` at the end.
+    pub fn advance(
+        &mut self,
+        pool: &ThreadPool,
+        progress: impl FnMut(&Simulation) + Send,
+    ) -> Result<Finished, Error> {
+        let ctl = control_for(&self.loaded, &self.dir, &self.scenario_text, &self.sim);
+        let start_step = self.sim.step;
+        let t0 = Instant::now();
+        let (sim, out, plan) = (&mut self.sim, &mut self.out, self.plan);
+        let outcome = pool.install(|| advance_with(sim, plan, out, &ctl, progress))?;
+        let wall = t0.elapsed().as_secs_f64();
+        if let Outcome::Interrupted { signal } = outcome {
+            return Err(Error::Interrupted {
+                signal,
+                step: self.sim.step,
+                time: self.sim.time(),
+                checkpoint: checkpoint::dir_of(&self.dir)
+                    .join(checkpoint::file_name(self.sim.step)),
+                dir: self.dir.clone(),
+            });
+        }
+        let scenario =
+            serde_json::to_value(&self.loaded.resolved).unwrap_or(serde_json::Value::Null);
+        let summary = Summary::new(
+            self.sim.particles.len(),
+            self.sim.step - start_step,
+            self.sim.time(),
+            wall,
+            pool.current_num_threads(),
+            scenario,
+        );
+        self.out.write_summary(&summary).map_err(failed)?;
+        Ok(Finished {
+            summary,
+            wall_seconds: wall,
+        })
+    }
+}
+
+/// The plan of a resumed run: to `until` if given, never behind the checkpoint.
+fn resume_plan(
+    loaded: &Loaded,
+    until: Option<f64>,
+    ck: &checkpoint::Checkpoint,
+) -> Result<Plan, Error> {
+    let dt = loaded.setup.params.dt;
+    let mut plan = Plan::new(loaded);
+    if let Some(until) = until {
+        if !until.is_finite() || until <= 0.0 {
+            return Err(input(format!(
+                "--until {until}: must be a positive number of seconds"
+            )));
+        }
+        plan.total_steps = (until / dt).round() as u64;
+    }
+    if plan.total_steps < ck.meta.step {
+        return Err(input(format!(
+            "the checkpoint is at t = {} s, past the end {} s; pass --until to go further",
+            ck.meta.time,
+            crate::sim::time_of(plan.total_steps, dt)
+        )));
+    }
+    Ok(plan)
+}

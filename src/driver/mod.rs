@@ -1,0 +1,128 @@
+//! The run driver: steps a [`Simulation`] to the end of its run with the
+//! outputs, checkpoints, blow-up checks and stop requests that `scree run`,
+//! `scree resume` and `scree reproduce` share (see docs/checkpoints.md).
+//!
+//! - [`advance_with`] (in `run_loop`): the loop itself;
+//! - `checks`: the blow-up checks and their messages;
+//! - `control`: a run's [`Control`] from its scenario, and the signal handlers;
+//! - `checkpoints`: choosing the checkpoint to resume from;
+//! - [`Run`] (in `job`): a run directory with its simulation, started or resumed.
+
+mod checkpoints;
+mod checks;
+mod control;
+mod job;
+mod run_loop;
+mod signals;
+
+pub use checkpoints::pick_checkpoint;
+pub use control::{control_for, scenario_text};
+pub use job::{Finished, Resumed, Run, pool};
+pub use run_loop::advance_with;
+
+use crate::scenario::Loaded;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicUsize;
+
+#[cfg(doc)]
+use crate::sim::Simulation;
+
+/// Output cadence in steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Plan {
+    /// Last step of the run.
+    pub total_steps: u64,
+    /// A series row every this many steps.
+    pub series_every: u64,
+    /// A frame every this many steps (0: first and last only).
+    pub frame_every: u64,
+}
+
+impl Plan {
+    pub fn new(loaded: &Loaded) -> Self {
+        let dt = loaded.setup.params.dt;
+        let o = &loaded.scenario.output;
+        let steps = |t: f64| ((t / dt).round() as u64).max(1);
+        Plan {
+            total_steps: (loaded.setup.duration / dt).round() as u64,
+            series_every: steps(o.series_interval),
+            frame_every: if o.frame_interval > 0.0 {
+                steps(o.frame_interval)
+            } else {
+                0
+            },
+        }
+    }
+}
+
+/// Checkpoints, stop requests and blow-up checks of a run (see docs/checkpoints.md).
+#[derive(Clone, Debug)]
+pub struct Control {
+    /// `DIR/checkpoints`; `None`: no checkpoints are written.
+    pub checkpoint_dir: Option<PathBuf>,
+    /// A checkpoint every this many steps (0: none by step count).
+    pub checkpoint_every: u64,
+    /// A checkpoint after this many wall-clock seconds since the last (0: never).
+    pub checkpoint_wall: f64,
+    /// Regular checkpoints kept.
+    pub keep: usize,
+    /// The resolved scenario text stored in (and hashed into) checkpoints.
+    pub scenario: String,
+    /// Stop when an overlap exceeds this fraction of the smaller radius.
+    pub max_overlap_ratio: f64,
+    /// Undamped run: the relative energy growth that stops it; `None` when damped.
+    pub energy_growth: Option<f64>,
+    /// Scan positions and velocities every this many steps.
+    pub scan_interval: u64,
+    /// Set by a signal handler to the signal number; checked every step.
+    pub stop: Option<Arc<AtomicUsize>>,
+    /// The time-step numbers for a blow-up message.
+    pub dt_note: String,
+}
+
+impl Default for Control {
+    fn default() -> Self {
+        Control {
+            checkpoint_dir: None,
+            checkpoint_every: 0,
+            checkpoint_wall: 0.0,
+            keep: 2,
+            scenario: String::new(),
+            max_overlap_ratio: 0.5,
+            energy_growth: None,
+            scan_interval: 16,
+            stop: None,
+            dt_note: String::new(),
+        }
+    }
+}
+
+/// How a run loop ended without error.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Reached the plan's last step.
+    Finished,
+    /// Stopped by this signal after a checkpoint at the current step.
+    Interrupted { signal: i32 },
+}
+
+/// Why a run loop stopped early.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Failure {
+    /// Writing an output or checkpoint failed.
+    #[error("{0}")]
+    Output(String),
+    /// The state became unphysical; the message names step, time, particles and cause.
+    #[error("{0}")]
+    BlowUp(String),
+}
+
+impl From<Failure> for crate::error::Error {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::Output(m) => crate::error::Error::Failed(m),
+            Failure::BlowUp(m) => crate::error::Error::BlowUp(m),
+        }
+    }
+}
