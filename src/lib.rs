@@ -19,10 +19,12 @@
 //! - [`checkpoint`]: complete run state for `scree resume`;
 //! - [`analysis`]: metrics of finished runs (drum, ledge);
 //! - [`render`]: pictures of particle frames and plots;
+//! - [`bench`](mod@bench): the fixed benchmark cases and their timing;
 //! - [`error`]: what commands fail with, their messages and exit statuses;
 //! - [`cli`]: the `scree` command line.
 
 pub mod analysis;
+pub mod bench;
 pub mod checkpoint;
 pub mod cli;
 pub mod contact;

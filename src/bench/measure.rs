@@ -1,0 +1,140 @@
+//! Timing a prepared case, with the machine's state around the window.
+
+use crate::error::Error;
+use crate::sim::Simulation;
+use serde::Serialize;
+use std::time::Instant;
+
+/// One measured row.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    pub case: String,
+    pub threads: usize,
+    pub particles: usize,
+    pub steps: u64,
+    pub wall_seconds: f64,
+    pub particle_steps_per_second: f64,
+    /// CPU seconds of all threads in the timed window.
+    pub cpu_seconds: f64,
+    /// Particle-steps per CPU-second per thread: what a quiet machine would give.
+    pub particle_steps_per_cpu_second: f64,
+    /// Wall time per contact evaluated (pairs and walls in contact), ns.
+    pub ns_per_contact: f64,
+    pub contacts_mean: f64,
+    /// Listed pairs (contacts plus skin candidates), mean over the window.
+    pub pairs_listed_mean: f64,
+    /// Listed pairs whose distance was tested per step (the near lists).
+    pub pairs_tested_mean: f64,
+    /// Near skin / Verlet skin at the end of the window (tuned unless
+    /// `--near-fraction` fixed it; 0: near lists off).
+    pub near_fraction: f64,
+    pub rebuilds_per_1000_steps: f64,
+    pub peak_rss_bytes: u64,
+    /// State bytes per particle (particle arrays + its share of lists and histories).
+    pub bytes_per_particle: f64,
+    /// [`clock_probe`] around the timed window (mean of before and after),
+    /// billions of dependent shift-xor-multiply steps per second.
+    pub clock_probe_gops: f64,
+}
+
+/// CPU time (s) used so far by all threads of this process, from
+/// /proc/self/task/*/schedstat (ns resolution). On a loaded machine it
+/// measures the work better than wall time does.
+pub fn cpu_seconds() -> f64 {
+    let Ok(dir) = std::fs::read_dir("/proc/self/task") else {
+        return 0.0;
+    };
+    dir.filter_map(|e| e.ok())
+        .filter_map(|e| std::fs::read_to_string(e.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .sum::<f64>()
+        * 1e-9
+}
+
+/// Starts the peak resident set size afresh (Linux `clear_refs`), so that
+/// each row reports its own peak; without it the peak is the process's.
+pub fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// Peak resident set size of this process (bytes), from /proc.
+pub fn peak_rss_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
+}
+
+/// How fast this core runs right now on a chain of dependent 64-bit
+/// shift-xor-multiply steps, in billions of steps per second (each step
+/// needs the one before, and two cannot be folded into one as affine
+/// steps can; on x86 a step is 5 cycles of latency, so 5x this is the
+/// clock the chain saw, in GHz). It catches a core clocked down or
+/// time-sliced away; it barely sees other tenants sharing the core's
+/// caches and execution units, which slow the bench's memory-bound
+/// stepping far more. Rows are only comparable at similar probes, and even
+/// then only roughly.
+pub fn clock_probe() -> f64 {
+    let n = 4_000_000u64;
+    let t0 = Instant::now();
+    let mut x = std::hint::black_box(0x2545_F491_4F6C_DD1Du64);
+    for _ in 0..n {
+        x = (x ^ (x >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+    std::hint::black_box(x);
+    n as f64 / t0.elapsed().as_secs_f64() / 1e9
+}
+
+/// Times `steps` steps of `sim` on `threads` threads.
+pub fn measure(
+    case: &str,
+    mut sim: Simulation,
+    threads: usize,
+    steps: u64,
+) -> Result<BenchRow, Error> {
+    let pool = crate::driver::pool(Some(threads))?;
+    // one warm-up step outside the timed window (lists built, pages touched)
+    pool.install(|| sim.step());
+    let probe0 = clock_probe();
+    let builds0 = sim.nl.builds;
+    let mut contacts = 0u64;
+    let mut listed = 0u64;
+    let mut tested = 0u64;
+    let t0 = Instant::now();
+    let c0 = cpu_seconds();
+    pool.install(|| {
+        sim.steps_while(steps, |sim| {
+            contacts += sim.contacts as u64;
+            listed += sim.nl.pairs.len() as u64;
+            tested += sim.pairs_tested() as u64;
+            true
+        });
+    });
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds() - c0;
+    let probe = 0.5 * (probe0 + clock_probe());
+    let n = sim.particles.len();
+    Ok(BenchRow {
+        case: case.to_string(),
+        threads,
+        particles: n,
+        steps,
+        wall_seconds: wall,
+        particle_steps_per_second: n as f64 * steps as f64 / wall,
+        cpu_seconds: cpu,
+        particle_steps_per_cpu_second: n as f64 * steps as f64 / cpu.max(1e-9),
+        ns_per_contact: wall * 1e9 / contacts.max(1) as f64,
+        contacts_mean: contacts as f64 / steps as f64,
+        pairs_listed_mean: listed as f64 / steps as f64,
+        pairs_tested_mean: tested as f64 / steps as f64,
+        near_fraction: sim.near_fraction_now(),
+        rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
+        peak_rss_bytes: peak_rss_bytes(),
+        bytes_per_particle: sim.state_bytes() as f64 / n as f64,
+        clock_probe_gops: probe,
+    })
+}

@@ -1,0 +1,134 @@
+//! A case's starting state: prepared once, cached as a checkpoint.
+
+use super::Case;
+use crate::checkpoint::{self, Checkpoint};
+use crate::error::Error;
+use crate::scenario::Loaded;
+use crate::sim::Simulation;
+use glam::DVec3;
+use std::path::{Path, PathBuf};
+
+/// Copies the bed of a prepared drum `copies` times along its axis into a
+/// drum `copies` times as long (ids renumbered; histories start afresh),
+/// stored in cell order, as a run keeps it (`neighbor.reorder_interval`),
+/// not copy by copy.
+fn replicate(sim: Simulation, copies: usize) -> Simulation {
+    if copies <= 1 {
+        return sim;
+    }
+    let mut walls = sim.walls.walls.clone();
+    let (axis, len) = match walls[0].shapes[0] {
+        crate::walls::Shape::Cylinder(c) => (c.axis, 2.0 * c.half_length),
+        _ => (DVec3::Y, 0.0),
+    };
+    let total = len * copies as f64;
+    let shift0 = -0.5 * (copies as f64 - 1.0) * len;
+    for s in walls[0].shapes.iter_mut() {
+        match s {
+            crate::walls::Shape::Cylinder(c) => c.half_length = 0.5 * total,
+            crate::walls::Shape::Disk(d) => {
+                let side = d.normal.dot(axis).signum();
+                d.center = -side * 0.5 * total * axis;
+            }
+            _ => {}
+        }
+    }
+    let src = &sim.particles;
+    let mut p = crate::state::Particles::default();
+    for c in 0..copies {
+        let off = axis * (shift0 + c as f64 * len);
+        for k in 0..src.len() {
+            let id = p.len() as u32;
+            p.push(
+                id,
+                src.x[k] + off,
+                src.v[k],
+                src.w[k],
+                src.radius[k],
+                src.mass[k],
+                src.inertia[k],
+            );
+        }
+    }
+    let mut out = Simulation::new(
+        sim.params,
+        sim.law,
+        sim.pp,
+        sim.wp,
+        p,
+        crate::walls::WallSet::new(walls),
+    );
+    out.step = sim.step;
+    out.walls.update(out.time());
+    out.reorder();
+    out
+}
+
+/// Changed whenever the same scenario prepares to a different state
+/// (2: runs start in cell order), so that no stale cached state is timed.
+const PREPARATION: u32 = 2;
+
+/// Where prepared states are cached: `target/bench-cache/` in a directory
+/// with a `target/` (the repository), else `scree-bench-cache/` in the
+/// system's temporary directory, so that a bench run elsewhere leaves no
+/// `target/` behind.
+fn cache_dir() -> PathBuf {
+    if Path::new("target").is_dir() {
+        PathBuf::from("target/bench-cache")
+    } else {
+        std::env::temp_dir().join("scree-bench-cache")
+    }
+}
+
+/// Prepares a case's starting state, or reads it from the cache
+/// (`cache_dir()`, a scree checkpoint keyed by the scenario text,
+/// the overrides, the preparation time, the scree version and
+/// `PREPARATION`).
+pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulation, Error> {
+    let loaded = Loaded::from_text(case.file, case.text, sets)?;
+    let key = format!(
+        "{}|{}|{}|{}|{}",
+        loaded.text,
+        sets.join("|"),
+        case.prepare_until,
+        env!("CARGO_PKG_VERSION"),
+        PREPARATION
+    );
+    let cache = cache_dir().join(format!(
+        "{}-{:016x}.bin",
+        case.file.replace(['/', '.'], "_"),
+        checkpoint::scenario_hash(&key)
+    ));
+    if let Ok(mut ck) = Checkpoint::read(&cache) {
+        let s = &loaded.setup;
+        let sim = Simulation::restore(
+            s.params,
+            s.law,
+            s.pp,
+            s.wp,
+            std::mem::take(&mut ck.body.particles),
+            crate::walls::WallSet::new(s.walls.clone()),
+            ck.meta.step,
+            &ck.body.pair_hist,
+            &ck.body.wall_hist,
+            ck.body.last.clone(),
+        );
+        drop(ck);
+        return Ok(replicate(sim, case.copies));
+    }
+    let mut prep = loaded.prepare()?;
+    let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
+    let pool = crate::driver::pool(Some(threads))?;
+    pool.install(|| {
+        while prep.sim.step < target {
+            prep.sim.step();
+        }
+    });
+    let snap = checkpoint::Snapshot::of(&prep.sim, checkpoint::OutputState::default(), &key);
+    if let Some(dir) = cache.parent() {
+        // a failed cache write only costs the next run its preparation
+        let _ = std::fs::create_dir_all(dir).and_then(|_| snap.save(&cache));
+    }
+    drop(snap);
+    Ok(replicate(prep.sim, case.copies))
+}
