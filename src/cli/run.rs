@@ -77,9 +77,9 @@ fn go(run: &mut Run, threads: Option<usize>, quiet: bool) -> Result<(), Error> {
     if !quiet {
         eprintln!(
             "done: {} steps in {:.1} s, {:.3e} particle-steps/s; results in {}",
-            done.summary.steps,
+            done.steps,
             done.wall_seconds,
-            done.summary.particle_steps_per_second,
+            done.particle_steps_per_second,
             run.dir.display()
         );
     }

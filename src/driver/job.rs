@@ -32,14 +32,6 @@ pub struct Resumed {
     pub time: f64,
 }
 
-/// A run that reached its last step, with its summary written.
-#[derive(Clone, Debug)]
-pub struct Finished {
-    pub summary: Summary,
-    /// Wall-clock seconds of the stepping.
-    pub wall_seconds: f64,
-}
-
 /// A rayon pool of `threads` workers (`None`: all cores).
 pub fn pool(threads: Option<usize>) -> Result<ThreadPool, Error> {
     let n = threads.unwrap_or(0);
@@ -145,12 +137,12 @@ impl Run {
 
     /// Steps the run to its last step on `pool` with checkpoints, blow-up
     /// checks and SIGINT/SIGTERM handling, calling `progress` every 64
-    /// steps; writes `summary.json` at the end.
+    /// steps; writes `summary.json` at the end and returns it.
     pub fn advance(
         &mut self,
         pool: &ThreadPool,
         progress: impl FnMut(&Simulation) + Send,
-    ) -> Result<Finished, Error> {
+    ) -> Result<Summary, Error> {
         let ctl = control_for(&self.loaded, &self.dir, &self.scenario_text, &self.sim);
         let start_step = self.sim.step;
         let t0 = Instant::now();
@@ -178,10 +170,7 @@ impl Run {
             scenario,
         );
         self.out.write_summary(&summary).map_err(failed)?;
-        Ok(Finished {
-            summary,
-            wall_seconds: wall,
-        })
+        Ok(summary)
     }
 }
 

@@ -17,7 +17,7 @@ mod signals;
 
 pub use checkpoints::pick_checkpoint;
 pub use control::{control_for, scenario_text};
-pub use job::{Finished, Resumed, Run, pool};
+pub use job::{Resumed, Run, pool};
 pub use run_loop::advance_with;
 
 use crate::scenario::Loaded;
