@@ -38,7 +38,7 @@
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
 use crate::contact::{self, ContactLaw, ContactOut, Geometry, History, PairConst, PairTable};
-use crate::integrate;
+use crate::integrate::{self, Closing, ClosingOut, FusedKicks};
 use crate::neighbor::{NO_SLOT, NeighborList, WallCandidate, pair_const};
 use crate::state::Particles;
 use crate::team::Team;
@@ -95,16 +95,9 @@ pub struct ForcePass {
     /// Listed pairs whose distance the last pass tested (entries walked,
     /// a cross-range pair counting twice).
     tested: usize,
-    /// Kicked velocities (m/s) and angular velocities (rad/s), swapped with
-    /// the particles' after a pass that kicks ([`PassOptions::kick`]).
-    kicked: (Vec<DVec3>, Vec<DVec3>),
-    /// The next step's drift done ahead ([`PassOptions::drift`]): positions
-    /// (m), velocities (m/s), angular velocities (rad/s), for
-    /// [`ForcePass::take_drift`].
-    ahead: (Vec<DVec3>, Vec<DVec3>, Vec<DVec3>),
-    /// What that drift measured (as [`crate::integrate::kick_drift`]
-    /// returns it), while it waits to be taken.
-    ahead_moved2: Option<(f64, Option<f64>)>,
+    /// The scratch arrays of the kicks that end a pass
+    /// ([`PassOptions::kick`], [`PassOptions::drift`]).
+    fused: FusedKicks,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -158,13 +151,8 @@ impl ForcePass {
             .iter()
             .map(|l| l.capacity() * size_of::<u32>())
             .sum::<usize>()
-            + (self.near_from.capacity()
-                + self.kicked.0.capacity()
-                + self.kicked.1.capacity()
-                + self.ahead.0.capacity()
-                + self.ahead.1.capacity()
-                + self.ahead.2.capacity())
-                * size_of::<DVec3>()
+            + self.near_from.capacity() * size_of::<DVec3>()
+            + self.fused.bytes()
             + self.bounds.capacity() * size_of::<usize>()
             + self
                 .bufs
@@ -202,7 +190,7 @@ impl ForcePass {
 
     /// Forgets the drift the last pass did ahead.
     pub fn drop_drift(&mut self) {
-        self.ahead_moved2 = None;
+        self.fused.drop_drift();
     }
 
     /// Puts the drift that the last pass did ahead ([`PassOptions::drift`])
@@ -210,11 +198,7 @@ impl ForcePass {
     /// measured, as [`crate::integrate::kick_drift`] would have; `None` (and
     /// nothing changed) if there is none.
     pub fn take_drift(&mut self, p: &mut Particles) -> Option<(f64, Option<f64>)> {
-        let moved2 = self.ahead_moved2.take()?;
-        std::mem::swap(&mut p.x, &mut self.ahead.0);
-        std::mem::swap(&mut p.v, &mut self.ahead.1);
-        std::mem::swap(&mut p.w, &mut self.ahead.2);
-        Some(moved2)
+        self.fused.take_drift(p)
     }
 
     /// Splits the particles into `ranges` ranges (`balance`: one range per
@@ -507,14 +491,8 @@ struct Shared<'a> {
     walls: &'a WallSet,
     dt: f64,
     gravity: DVec3,
-    /// The closing kick's `h` (s), if the pass kicks.
-    kick: Option<f64>,
-    /// The next step's `dt` (s), if the pass drifts ahead.
-    drift: Option<f64>,
-    /// Positions to measure the drift ahead from: the list build's and
-    /// the near lists' (each empty: not measured).
-    since: &'a [DVec3],
-    near_from: &'a [DVec3],
+    /// The kicks that end each range's sweep, if the pass kicks.
+    closing: Option<Closing<'a>>,
     batched: bool,
     x: &'a [DVec3],
     v: &'a [DVec3],
@@ -529,19 +507,15 @@ struct Shared<'a> {
     nslots: usize,
 }
 
-/// A range's particles `lo..lo + f.len()` and their wall candidates.
+/// A range's particles `lo..lo + f.len()`, their wall candidates and their
+/// part of the kicks' scratch arrays.
 struct Range<'a> {
     lo: usize,
     f: &'a mut [DVec3],
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
     cands: &'a mut [WallCandidate],
-    /// Kicked velocities and angular velocities of the range's particles
-    /// (empty unless the pass kicks).
-    kicked: (&'a mut [DVec3], &'a mut [DVec3]),
-    /// The range's positions, velocities and angular velocities after the
-    /// drift ahead (empty unless the pass drifts ahead).
-    ahead: (&'a mut [DVec3], &'a mut [DVec3], &'a mut [DVec3]),
+    closing: ClosingOut<'a>,
 }
 
 /// Touching pairs waiting for their batch, in list order.
@@ -588,7 +562,8 @@ pub struct PassOptions<'t> {
     /// their forces are complete, into scratch arrays that replace the
     /// particles' after the pass (other ranges read the old velocities
     /// until then). The same operations as [`crate::integrate::kick`], so
-    /// the same bits, without a pass and a dispatch of its own.
+    /// the same bits, without a pass and a dispatch of its own
+    /// (`integrate::close_range`).
     pub kick: Option<f64>,
     /// With `kick`, also the next step's opening kick and drift
     /// (`v += f/m h`, `w += t/I h`, `x += v dt` for this `dt`, s), done
@@ -655,21 +630,9 @@ pub fn compute(
         _ => pass.lists.iter().map(Vec::len).sum(),
     };
     let n = p.len();
-    let drift = drift.filter(|_| kick.is_some());
-    // scratch arrays: one entry per particle where used, else empty
-    let (kv, kw) = &mut pass.kicked;
-    let (kick_on, ahead_on) = (kick.is_some(), drift.is_some());
-    let (mut kv, mut kw) = (sized(kv, n, kick_on), sized(kw, n, kick_on));
-    pass.ahead_moved2 = None;
-    let (xa, va, wa) = &mut pass.ahead;
-    let (mut xa, mut va, mut wa) = (
-        sized(xa, n, ahead_on),
-        sized(va, n, ahead_on),
-        sized(wa, n, ahead_on),
-    );
     // the drift ahead measures as `integrate::kick_drift` does
-    let (since, near_from) = integrate::measured_from(n, &nl.x_build, &pass.near_from);
-    let near_measured = !near_from.is_empty();
+    let moves = (&nl.x_build[..], &pass.near_from[..]);
+    let (closing, mut scratch) = pass.fused.begin(n, (kick, drift), moves);
     let Particles {
         id,
         x,
@@ -691,10 +654,7 @@ pub fn compute(
             walls,
             dt,
             gravity,
-            kick,
-            drift,
-            since,
-            near_from,
+            closing,
             batched: batched && batch::supports(law),
             x,
             v,
@@ -715,18 +675,13 @@ pub fn compute(
         for k in 0..nranges {
             let (lo, hi) = (pass.bounds[k], pass.bounds[k + 1]);
             let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
-            let (nk, na) = (
-                if kick_on { hi - lo } else { 0 },
-                if ahead_on { hi - lo } else { 0 },
-            );
             ranges.push(Range {
                 lo,
                 f: cut(&mut f, hi - lo),
                 t: cut(&mut t, hi - lo),
                 coord: cut(&mut coord, hi - lo),
                 cands: cut(&mut cands, nw),
-                kicked: (cut(&mut kv, nk), cut(&mut kw, nk)),
-                ahead: (cut(&mut xa, na), cut(&mut va, na), cut(&mut wa, na)),
+                closing: scratch.next(hi - lo),
             });
         }
         match team {
@@ -801,32 +756,9 @@ pub fn compute(
             nl.slot[k as usize] = s;
         }
     }
-    if kick.is_some() {
-        std::mem::swap(v, &mut pass.kicked.0);
-        std::mem::swap(w, &mut pass.kicked.1);
-    }
-    if drift.is_some() {
-        // the largest over the ranges: the same whichever range found it
-        let (mut m0, mut m1) = (0.0f64, 0.0f64);
-        for b in pass.bufs.iter().take(ranges) {
-            (m0, m1) = (
-                integrate::raised(m0, b.moved2[0]),
-                integrate::raised(m1, b.moved2[1]),
-            );
-        }
-        pass.ahead_moved2 = Some((m0, near_measured.then_some(m1)));
-    }
+    let moved2 = pass.bufs.iter().take(ranges).map(|b| b.moved2);
+    pass.fused.end((v, w), moved2);
     (contacts, ratio)
-}
-
-/// `a` with one entry per particle (`n`) if `on`, else none of it.
-fn sized(a: &mut Vec<DVec3>, n: usize, on: bool) -> &mut [DVec3] {
-    if on {
-        a.resize(n, DVec3::ZERO);
-        &mut a[..]
-    } else {
-        &mut a[..0]
-    }
 }
 
 /// The first `k` items of `s`, leaving the rest in `s`.
@@ -853,8 +785,7 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         t,
         coord,
         cands,
-        kicked: (kv, kw),
-        ahead,
+        closing,
     } = rg;
     let mut acc = Acc {
         lo,
@@ -943,32 +874,11 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
         *fk += sh.gravity * *m;
     }
-    if let Some(h) = sh.kick {
+    if let Some(c) = &sh.closing {
         // the particles' forces are complete: the closing kick, and the
         // next step's kick and drift if asked for
-        let hi = lo + n;
-        let (m, inertia) = (&sh.m[lo..hi], &sh.inertia[lo..hi]);
-        let (v, w) = (&sh.v[lo..hi], &sh.w[lo..hi]);
-        if let Some(dt) = sh.drift {
-            let measure = (sh.since.get(lo..hi), sh.near_from.get(lo..hi));
-            let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
-            let state = (&sh.x[lo..hi], v, w);
-            buf.moved2 = integrate::kick_then_kick_drift(
-                (kv, kw),
-                ahead,
-                state,
-                (f, t),
-                (m, inertia),
-                (h, dt),
-                measure,
-            );
-        } else {
-            let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
-            let body = (v.iter().zip(w)).zip(m.iter().zip(inertia));
-            for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
-                (*kv, *kw) = integrate::kicked((*v, *w), (*f, *t), (*m, *i), h);
-            }
-        }
+        let state = (sh.x, sh.v, sh.w);
+        buf.moved2 = integrate::close_range(c, closing, lo, state, (f, t), (sh.m, sh.inertia));
     }
     buf.contacts = contacts;
     buf.ratio = ratio;

@@ -12,6 +12,15 @@
 //! neighbour-list build (the Verlet rebuild test) and since the last build
 //! of the force pass's near lists, while it has the positions in hand: the
 //! tests are then no separate passes over the state.
+//!
+//! The force pass ends with the step's closing kick and, in a span of
+//! steps, the next step's opening kick and drift, range by range
+//! (`fused.rs`): the same operations, so the same bits, in the pass's own
+//! parallel region.
+
+mod fused;
+
+pub(crate) use fused::{Closing, ClosingOut, FusedKicks, close_range};
 
 use crate::state::Particles;
 use crate::team::Team;
@@ -19,9 +28,8 @@ use glam::DVec3;
 
 /// Particles from which a pass is split over the team's threads. The
 /// drum and the ledge (1,600-1,700 particles) gain from the split on two
-/// threads (median 1.07x and 1.10x whole-run, six interleaved pairs of
-/// runs against 4096 here; docs/performance.md): a dispatch costs a few
-/// microseconds, half a pass of theirs about ten.
+/// threads against a threshold of 4096 (docs/performance.md): a dispatch
+/// costs less than the half of a pass it saves them.
 pub const PARALLEL_MIN: usize = 1024;
 
 /// One thread's share of the particle arrays.
@@ -149,7 +157,7 @@ impl<'a> Part<'a> {
 /// One particle's kick, `v += f/m h` and `w += t/I h`: the operations of
 /// every kick, the force pass's included, so each gives the same bits.
 #[inline(always)]
-pub(crate) fn kicked(
+fn kicked(
     (v, w): (DVec3, DVec3),
     (f, t): (DVec3, DVec3),
     (m, i): (f64, f64),
@@ -180,7 +188,7 @@ pub(crate) fn raised(m: f64, d: f64) -> f64 {
 /// The positions a drift of `n` particles measures from: the list build's
 /// `since` if it holds one per particle, the near lists' `near` too if so
 /// (each empty when not measured).
-pub(crate) fn measured_from<'a>(
+fn measured_from<'a>(
     n: usize,
     since: &'a [DVec3],
     near: &'a [DVec3],
@@ -192,88 +200,6 @@ pub(crate) fn measured_from<'a>(
         &[]
     };
     (since, near)
-}
-
-/// A step's closing kick and the next step's kick and drift, for
-/// particles `(x, v, w)` under forces and torques `(f, t)` with masses and
-/// inertias `(m, I)`: writes the kicked velocities to `kicked` and the
-/// kicked-again velocities and drifted positions to `ahead`, leaving the
-/// inputs as they are. The same bits as [`kicked`] followed by
-/// [`kick_drift`] (the same forces kick twice, so `h/m` and `h/I` are
-/// divided out once). `since` and `near` are the positions to measure the
-/// displacements from, each empty or one per particle as
-/// [`measured_from`] gives them; returns the two largest squared
-/// displacements (m^2; 0 where not measured).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn kick_then_kick_drift(
-    (kv, kw): (&mut [DVec3], &mut [DVec3]),
-    (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
-    (x, v, w): (&[DVec3], &[DVec3], &[DVec3]),
-    (f, t): (&[DVec3], &[DVec3]),
-    (mass, inertia): (&[f64], &[f64]),
-    (h, dt): (f64, f64),
-    (since, near): (&[DVec3], &[DVec3]),
-) -> [f64; 2] {
-    let (s, m) = (!since.is_empty(), !near.is_empty());
-    let out = ((kv, kw), (xa, va, wa));
-    let inp = ((x, v, w), (f, t), (mass, inertia));
-    let zero = || std::iter::repeat(&DVec3::ZERO);
-    match (s, m) {
-        (true, true) => twice::<true, true>(out, inp, (h, dt), since.iter(), near.iter()),
-        (true, false) => twice::<true, false>(out, inp, (h, dt), since.iter(), zero()),
-        _ => twice::<false, false>(out, inp, (h, dt), zero(), zero()),
-    }
-}
-
-/// Particles whose kick factors [`twice`] divides out in one loop.
-const KICK_CHUNK: usize = 64;
-
-/// [`kick_then_kick_drift`], measuring from `since` (with `S`) and `near`
-/// (with `N`).
-#[allow(clippy::type_complexity)]
-#[inline(always)]
-fn twice<'s, const S: bool, const N: bool>(
-    ((kv, kw), (xa, va, wa)): (
-        (&mut [DVec3], &mut [DVec3]),
-        (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
-    ),
-    ((x, v, w), (f, t), (mass, inertia)): (
-        (&[DVec3], &[DVec3], &[DVec3]),
-        (&[DVec3], &[DVec3]),
-        (&[f64], &[f64]),
-    ),
-    (h, dt): (f64, f64),
-    since: impl Iterator<Item = &'s DVec3>,
-    near: impl Iterator<Item = &'s DVec3>,
-) -> [f64; 2] {
-    let out = (kv.iter_mut().zip(kw.iter_mut())).zip(xa.iter_mut().zip(va.iter_mut().zip(wa)));
-    let body = (x.iter().zip(v.iter().zip(w))).zip(f.iter().zip(t));
-    let mut it = out.zip(body).zip(since.zip(near));
-    let (mut m0, mut m1) = (0.0f64, 0.0f64);
-    // the factors h/m and h/I a chunk at a time, in a loop of their own
-    // that the compiler turns into packed divisions
-    let (mut qm, mut qi) = ([0.0; KICK_CHUNK], [0.0; KICK_CHUNK]);
-    for (mc, ic) in mass.chunks(KICK_CHUNK).zip(inertia.chunks(KICK_CHUNK)) {
-        for ((qm, qi), (m, i)) in qm.iter_mut().zip(qi.iter_mut()).zip(mc.iter().zip(ic)) {
-            (*qm, *qi) = (h / *m, h / *i);
-        }
-        let chunk = it.by_ref().take(mc.len()).zip(qm.iter().zip(&qi));
-        for ((((kvw, (xa, (va, wa))), ((x, (v, w)), (f, t))), (x0, x1)), (qm, qi)) in chunk {
-            let q = (*qm, *qi);
-            let (v1, w1) = kicked_by((*v, *w), (*f, *t), q);
-            (*kvw.0, *kvw.1) = (v1, w1);
-            let (v2, w2) = kicked_by((v1, w1), (*f, *t), q);
-            let xn = *x + v2 * dt;
-            (*xa, *va, *wa) = (xn, v2, w2);
-            if S {
-                m0 = raised(m0, (xn - *x0).length_squared());
-            }
-            if N {
-                m1 = raised(m1, (xn - *x1).length_squared());
-            }
-        }
-    }
-    [m0, m1]
 }
 
 /// Runs the pass; returns the largest squared displacements from `since`
@@ -358,7 +284,7 @@ mod tests {
     use super::*;
 
     /// Particles with distinct, awkward values in every array.
-    fn bed(n: usize) -> Particles {
+    pub(super) fn bed(n: usize) -> Particles {
         let mut p = Particles::default();
         for k in 0..n {
             let s = k as f64;
@@ -436,45 +362,6 @@ mod tests {
                     .1
                     .is_none()
             );
-        }
-    }
-
-    #[test]
-    fn the_fused_kicks_give_the_bits_of_a_kick_then_a_kick_and_drift() {
-        let n = 300;
-        let (h, dt) = (5e-6, 1e-5);
-        let since = bed(n).x;
-        let near: Vec<DVec3> = since.iter().map(|x| *x * 0.999).collect();
-        for (s, m) in [
-            (&since[..], &near[..]),
-            (&since[..], &[][..]),
-            (&[][..], &[][..]),
-        ] {
-            // reference: the closing kick in place, then the next kick and drift
-            let mut want = bed(n);
-            kick(&mut want, h, None);
-            let kicked = (want.v.clone(), want.w.clone());
-            let moved = kick_drift(&mut want, h, dt, s, m, None);
-
-            let p = bed(n);
-            let zero = || vec![DVec3::splat(f64::NAN); n];
-            let (mut kv, mut kw, mut xa, mut va, mut wa) = (zero(), zero(), zero(), zero(), zero());
-            let got = kick_then_kick_drift(
-                (&mut kv, &mut kw),
-                (&mut xa, &mut va, &mut wa),
-                (&p.x, &p.v, &p.w),
-                (&p.f, &p.t),
-                (&p.mass, &p.inertia),
-                (h, dt),
-                measured_from(n, s, m),
-            );
-            assert_eq!((kv, kw), kicked);
-            assert_eq!((xa, va, wa), (want.x, want.v, want.w));
-            assert_eq!(got[0].to_bits(), moved.0.to_bits());
-            assert_eq!(got[1].to_bits(), moved.1.unwrap_or(0.0).to_bits());
-            assert_eq!(got[0] > 0.0, !s.is_empty());
-            // the inputs are left as they were
-            assert_eq!(p, bed(n));
         }
     }
 }
