@@ -1,0 +1,348 @@
+//! The force pass of a step: every touching particle pair (the packed
+//! kernel, [`LANES`](batch::LANES) at a time), then per particle its wall contacts in
+//! surface order (touching ones through the packed kernel too), then
+//! gravity; then, if asked ([`PassOptions::kick`], [`PassOptions::drift`]),
+//! the step's closing kick and the next step's opening kick and drift of
+//! each range's particles, whose forces are complete by then.
+//!
+//! [`compute`] runs it as a list of stages, each in the file named:
+//!
+//! 1. `partition`: the particles cut into ranges, and each range's list of
+//!    the pairs it sweeps (anew at each list build only);
+//! 2. `near`: whether the sweeps walk their near lists, build them, or walk
+//!    the whole lists;
+//! 3. the sweeps, one per range, dispatched to the step's thread team:
+//!    `pairs` (the pair sweep, its batches and the history pointers), then
+//!    `walls` (wall candidates and their loads), gravity, and the kicks of
+//!    `integrate::close_range`;
+//! 4. serially, range by range: the new histories kept (`pairs`), the wall
+//!    loads summed (`walls`), the kicked velocities put in place
+//!    ([`crate::integrate`]).
+//!
+//! **Summation order.** Each particle adds its pair contributions in the
+//! order of the pair list, which is sorted by pair key, so a particle sees
+//! its partners in ascending global id; then its walls; then gravity. That
+//! order does not depend on the thread count, hence the same bits on any.
+//!
+//! **Parallel.** The particles are split into contiguous storage ranges
+//! by a cost model: one range per thread, its share corrected at each list
+//! build from the measured times, or, from [`SHARE_MIN`] particles,
+//! [`RANGES_PER_THREAD`] equal ranges per thread handed out to whichever
+//! thread is free. The sweep of a range walks, in key order, every pair
+//! with a body in the range and adds forces to the range's particles only:
+//! a pair across two ranges is evaluated by both sweeps from the same
+//! stored history (the same bits twice); the range of its lower-id body
+//! owns it and keeps the new history. Histories of pairs inside a range
+//! are written in place by its sweep; those of cross pairs, and of pairs
+//! that start or stop touching (which take or give back a store slot),
+//! after the pass, serially, range by range. One dispatch to the step's
+//! thread team ([`crate::team`]) per step, no atomics, no per-pair result
+//! buffer. On one thread the same sweep runs over all pairs. Which range a
+//! particle falls in never changes a bit.
+//!
+//! **Near lists.** Between their builds a sweep walks only the entries of
+//! its list that were closer than a near skin (a fraction of the Verlet
+//! skin) or held a history when it last walked the whole list, until a
+//! particle has moved half the near skin (the drift measures the
+//! displacements, [`PassOptions::near_moved2`]): the pairs that can touch,
+//! in list order, so the same bits with fewer distance tests.
+
+mod near;
+mod pairs;
+mod partition;
+mod sweep;
+mod walls;
+
+pub use near::{NEAR_FRACTION, NearTune};
+pub use partition::{RANGES_PER_THREAD, SHARE_MIN};
+
+use crate::contact::batch;
+use crate::contact::{ContactLaw, History, PairConst, PairTable};
+use crate::integrate::{Closing, FusedKicks};
+use crate::neighbor::NeighborList;
+use crate::state::Particles;
+use crate::team::Team;
+use crate::walls::WallSet;
+use glam::DVec3;
+use pairs::Hist;
+use sweep::{Range, RangeBuf};
+
+/// Scratch and per-range work of the force pass, kept between steps so
+/// that a step allocates only the short list of per-range slices.
+#[derive(Clone, Debug, Default)]
+pub struct ForcePass {
+    /// `NeighborList::builds`, range count and particle count the
+    /// partition was made for.
+    made_for: Option<(u64, usize, usize)>,
+    /// Range `r` holds particles `bounds[r]..bounds[r + 1]`.
+    bounds: Vec<usize>,
+    /// Per range, its pairs in key order with `SIDE_I` / `SIDE_J` flags.
+    lists: Vec<Vec<u32>>,
+    /// Per range, what the pass leaves to do afterwards.
+    bufs: Vec<RangeBuf>,
+    /// Per range, the share of the cost model's total weight it gets at
+    /// the next partition (equal, or with one range per thread from the
+    /// measured times).
+    shares: Vec<f64>,
+    /// Per range, its cost model weight at the last partition.
+    weights: Vec<f64>,
+    /// Positions (m) at the last build of the near lists.
+    near_from: Vec<DVec3>,
+    /// The ranges' near lists were built since the last partition.
+    near_valid: bool,
+    /// The near skin (m) they were built with.
+    near_built: f64,
+    /// The near skin's fraction of the Verlet skin, tuned at each near build.
+    near_tune: NearTune,
+    /// Listed pairs whose distance the last pass tested (entries walked,
+    /// a cross-range pair counting twice).
+    tested: usize,
+    /// The scratch arrays of the kicks that end a pass
+    /// ([`PassOptions::kick`], [`PassOptions::drift`]).
+    fused: FusedKicks,
+}
+
+impl ForcePass {
+    /// Bytes held by the per-thread lists and buffers.
+    pub fn bytes(&self) -> usize {
+        self.lists
+            .iter()
+            .map(|l| l.capacity() * size_of::<u32>())
+            .sum::<usize>()
+            + self.near_from.capacity() * size_of::<DVec3>()
+            + self.fused.bytes()
+            + self.bounds.capacity() * size_of::<usize>()
+            + self
+                .bufs
+                .iter()
+                .map(|b| {
+                    (b.births.capacity() + b.deferred.capacity()) * size_of::<(u32, History)>()
+                        + b.deaths.capacity() * size_of::<u32>()
+                        + b.loads.capacity() * size_of::<(u32, DVec3, DVec3)>()
+                        + b.near.capacity() * size_of::<u32>()
+                })
+                .sum::<usize>()
+    }
+
+    /// Listed pairs whose distance the last pass tested.
+    pub fn tested(&self) -> usize {
+        self.tested
+    }
+
+    /// The near skin's fraction of the Verlet skin that the near lists in
+    /// use were built with (0 before any).
+    pub fn near_fraction(&self) -> f64 {
+        if self.near_valid {
+            self.near_tune.f
+        } else {
+            0.0
+        }
+    }
+
+    /// Positions (m) at the last build of the near lists (empty: none
+    /// built), for the drift to measure the displacements from
+    /// ([`crate::integrate::kick_drift`]).
+    pub fn near_positions(&self) -> &[DVec3] {
+        &self.near_from
+    }
+
+    /// Forgets the drift the last pass did ahead.
+    pub fn drop_drift(&mut self) {
+        self.fused.drop_drift();
+    }
+
+    /// Puts the drift that the last pass did ahead ([`PassOptions::drift`])
+    /// into the particles' positions and velocities and returns what it
+    /// measured, as [`crate::integrate::kick_drift`] would have; `None` (and
+    /// nothing changed) if there is none.
+    pub fn take_drift(&mut self, p: &mut Particles) -> Option<(f64, Option<f64>)> {
+        self.fused.take_drift(p)
+    }
+}
+
+/// What every thread reads.
+struct Shared<'a> {
+    law: ContactLaw,
+    tp: &'a PairTable,
+    tw: &'a PairTable,
+    walls: &'a WallSet,
+    dt: f64,
+    gravity: DVec3,
+    /// The kicks that end each range's sweep, if the pass kicks.
+    closing: Option<Closing<'a>>,
+    batched: bool,
+    x: &'a [DVec3],
+    v: &'a [DVec3],
+    w: &'a [DVec3],
+    r: &'a [f64],
+    m: &'a [f64],
+    inertia: &'a [f64],
+    pairs: &'a [[u32; 2]],
+    slot: &'a [u32],
+    pconst: &'a [PairConst],
+    hist: Hist,
+    nslots: usize,
+}
+
+/// How one force pass runs. No choice here changes a bit of the result;
+/// `near_moved2` must be what the drift measured (or `None`).
+#[derive(Clone, Copy, Debug)]
+pub struct PassOptions<'t> {
+    /// The threads to split it over (`None`: the calling thread).
+    pub team: Option<&'t Team>,
+    /// Evaluate pairs with the packed kernel where the law allows it.
+    pub batched: bool,
+    /// Particles from which the pass is cut into several ranges per thread.
+    pub share_min: usize,
+    /// Near skin as a fraction of the Verlet skin (0: no near lists), the
+    /// start of its tuning if `near_tuned`.
+    pub near_fraction: f64,
+    /// Tune the near skin at every near-list build ([`NearTune`]).
+    pub near_tuned: bool,
+    /// Largest squared displacement (m^2) since the near lists were built,
+    /// if the drift measured it ([`ForcePass::near_positions`]).
+    pub near_moved2: Option<f64>,
+    /// Ends the pass with the step's closing kick `v += f/m h`,
+    /// `w += t/I h` for this `h` (s): each range kicks its particles once
+    /// their forces are complete, into scratch arrays that replace the
+    /// particles' after the pass (other ranges read the old velocities
+    /// until then). The same operations as [`crate::integrate::kick`], so
+    /// the same bits, without a pass and a dispatch of its own
+    /// (`integrate::close_range`).
+    pub kick: Option<f64>,
+    /// With `kick`, also the next step's opening kick and drift
+    /// (`v += f/m h`, `w += t/I h`, `x += v dt` for this `dt`, s), done
+    /// ahead in scratch arrays together with its displacement measures
+    /// (those of [`crate::integrate::kick_drift`], from the list build's
+    /// positions `since` and the near lists'); the particles keep this
+    /// step's state until [`ForcePass::take_drift`]. The same operations,
+    /// so the same bits, with one pass and dispatch per step fewer.
+    pub drift: Option<f64>,
+}
+
+/// Evaluates all contact forces, and the total force (N) and torque (N m)
+/// on each wall into `wall_load` (indexed like `WallSet::walls`); returns
+/// (contacts, largest overlap ratio).
+#[allow(clippy::too_many_arguments)]
+pub fn compute(
+    pass: &mut ForcePass,
+    law: ContactLaw,
+    tables: (&PairTable, &PairTable),
+    step: (f64, DVec3),
+    opt: PassOptions,
+    p: &mut Particles,
+    nl: &mut NeighborList,
+    walls: &WallSet,
+    wall_load: (&mut [DVec3], &mut [DVec3]),
+) -> (usize, f64) {
+    let threads = opt.team.map_or(1, Team::threads);
+    let ranges = partition::range_count(threads, p.len(), opt.share_min);
+    pass.partition(nl, &p.coordination, ranges, ranges == threads);
+    let near = pass.near_for(nl, &p.x, &opt);
+    {
+        let ForcePass {
+            bounds,
+            lists,
+            bufs,
+            fused,
+            near_from,
+            ..
+        } = &mut *pass;
+        let scratch = (&bounds[..], fused, &near_from[..]);
+        let (shared, parts) = views(law, tables, walls, step, &opt, scratch, p, nl);
+        sweep::sweep_all(opt.team, &shared, parts, lists, bufs, near);
+    }
+    pass.near_counted(near);
+    pairs::keep_histories(&pass.bufs, nl, p);
+    walls::add_loads(&pass.bufs, wall_load);
+    let moved2 = pass.bufs.iter().map(|b| b.moved2);
+    pass.fused.end((&mut p.v, &mut p.w), moved2);
+    totals(&pass.bufs)
+}
+
+/// What every range reads ([`Shared`]), and each range's own part, which
+/// only its sweep writes: its particles' forces, torques and contact
+/// counts, their wall candidates and their part of the kicks' scratch.
+#[allow(clippy::too_many_arguments)]
+fn views<'a>(
+    law: ContactLaw,
+    (tp, tw): (&'a PairTable, &'a PairTable),
+    walls: &'a WallSet,
+    (dt, gravity): (f64, DVec3),
+    opt: &PassOptions,
+    (bounds, fused, near_from): (&[usize], &'a mut FusedKicks, &'a [DVec3]),
+    p: &'a mut Particles,
+    nl: &'a mut NeighborList,
+) -> (Shared<'a>, Vec<Range<'a>>) {
+    let n = p.len();
+    // the drift ahead measures as `integrate::kick_drift` does
+    let moves = (&nl.x_build[..], near_from);
+    let (closing, mut scratch) = fused.begin(n, (opt.kick, opt.drift), moves);
+    let Particles {
+        x,
+        v,
+        w,
+        f,
+        t,
+        radius,
+        mass,
+        inertia,
+        coordination,
+        ..
+    } = p;
+    let shared = Shared {
+        law,
+        tp,
+        tw,
+        walls,
+        dt,
+        gravity,
+        closing,
+        batched: opt.batched && batch::supports(law),
+        x,
+        v,
+        w,
+        r: radius,
+        m: mass,
+        inertia,
+        pairs: &nl.pairs,
+        slot: &nl.slot,
+        pconst: &nl.store.pconst,
+        hist: Hist(nl.store.hist.as_mut_ptr()),
+        nslots: nl.store.hist.len(),
+    };
+    let nranges = bounds.len() - 1;
+    let mut ranges = Vec::with_capacity(nranges);
+    let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
+    let mut cands = &mut nl.walls[..];
+    for k in 0..nranges {
+        let (lo, hi) = (bounds[k], bounds[k + 1]);
+        let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
+        ranges.push(Range {
+            lo,
+            f: cut(&mut f, hi - lo),
+            t: cut(&mut t, hi - lo),
+            coord: cut(&mut coord, hi - lo),
+            cands: cut(&mut cands, nw),
+            closing: scratch.next(hi - lo),
+        });
+    }
+    (shared, ranges)
+}
+
+/// The pass's contacts and largest overlap ratio, over its ranges.
+fn totals(bufs: &[RangeBuf]) -> (usize, f64) {
+    let (mut contacts, mut ratio) = (0usize, 0.0f64);
+    for buf in bufs {
+        contacts += buf.contacts;
+        ratio = ratio.max(buf.ratio);
+    }
+    (contacts, ratio)
+}
+
+/// The first `k` items of `s`, leaving the rest in `s`.
+fn cut<'a, T>(s: &mut &'a mut [T], k: usize) -> &'a mut [T] {
+    let (head, tail) = std::mem::take(s).split_at_mut(k);
+    *s = tail;
+    head
+}

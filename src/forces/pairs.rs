@@ -1,0 +1,393 @@
+//! The pair sweep of one range: the entries of its list (or near list) in
+//! key order, the touching pairs evaluated [`LANES`] at a time through the
+//! packed kernel ([`batch::evaluate_touching`]) or one at a time through
+//! the scalar law, their forces added to the range's bodies in list order.
+//!
+//! **Histories.** The sweeps of a pass share the store's histories
+//! through a raw pointer ([`Hist`]). A pair inside a range (both bodies in
+//! it, a slot held) has its history read and written in place by that
+//! range's sweep only. A cross-range pair is read by both ranges' sweeps
+//! and written by neither during the pass: its owner (the range of its
+//! lower-id body, [`SIDE_I`]) keeps the new history in its buffer, as it
+//! does for a pair that starts touching (which needs a new slot); a pair
+//! that stops touching is listed for release. [`keep_histories`] applies
+//! them after the pass, serially, range by range.
+
+use super::near::Near;
+use super::partition::{INDEX, SIDE_I, SIDE_J};
+use super::{RangeBuf, Shared};
+use crate::contact::batch::{self, LANES};
+use crate::contact::history::pair_key;
+use crate::contact::{self, ContactOut, Geometry, History, PairConst};
+use crate::integrate;
+use crate::neighbor::{NO_SLOT, NeighborList, pair_const};
+use crate::state::Particles;
+use glam::DVec3;
+use std::mem::MaybeUninit;
+
+/// Pair histories shared by the sweeps of a pass. Each slot is written by
+/// at most one range's sweep, that of a pair inside the range, which is
+/// also the only sweep that reads it; cross-range slots are only read
+/// during the pass.
+#[derive(Clone, Copy)]
+pub(super) struct Hist(pub(super) *mut History);
+// SAFETY: see the type's invariant; the pointer outlives the pass.
+unsafe impl Send for Hist {}
+unsafe impl Sync for Hist {}
+
+/// Touching pairs waiting for their batch, in list order.
+struct Batch {
+    entry: [u32; LANES],
+    ab: [(usize, usize); LANES],
+    slot: [u32; LANES],
+    d: [DVec3; LANES],
+    dist2: [f64; LANES],
+}
+
+/// The range's pairs in key order (`list`, or all pairs when `None`; its
+/// near list when `near` says so), their forces and torques added to the
+/// range's particles `lo..lo + f.len()`; returns the contacts counted and
+/// the largest overlap ratio (on the side of body i).
+pub(super) fn sweep(
+    sh: &Shared,
+    list: Option<&[u32]>,
+    near: Near,
+    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    buf: &mut RangeBuf,
+) -> (usize, f64) {
+    let mut acc = Acc {
+        lo,
+        f,
+        t,
+        coord,
+        buf,
+        contacts: 0,
+        ratio: 0.0,
+    };
+    let mut kept = std::mem::take(&mut acc.buf.near);
+    match (near, list) {
+        (Near::Use, _) => {
+            pairs_of::<false>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
+        }
+        (_, Some(list)) => walk(sh, list.iter().copied(), near, &mut kept, &mut acc),
+        (_, None) => {
+            let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
+            walk(sh, all, near, &mut kept, &mut acc)
+        }
+    }
+    acc.buf.near = kept;
+    (acc.contacts, acc.ratio)
+}
+
+/// The whole list `entries`, building the near list `kept` anew if `near`
+/// says so.
+#[inline(always)]
+fn walk(
+    sh: &Shared,
+    entries: impl Iterator<Item = u32>,
+    near: Near,
+    kept: &mut Vec<u32>,
+    acc: &mut Acc,
+) {
+    if let Near::Build(gap) = near {
+        kept.clear();
+        pairs_of::<true>(sh, entries, (gap, kept), acc)
+    } else {
+        pairs_of::<false>(sh, entries, (0.0, kept), acc)
+    }
+}
+
+/// The pairs of `entries` (key order): touching ones are evaluated in
+/// batches and added in order, the others forget their history. With
+/// `BUILD`, the entries closer than `gap` (m) or holding a history are
+/// pushed to `near`.
+#[inline(always)]
+fn pairs_of<const BUILD: bool>(
+    sh: &Shared,
+    entries: impl Iterator<Item = u32>,
+    (gap, near): (f64, &mut Vec<u32>),
+    acc: &mut Acc,
+) {
+    let mut q = Batch {
+        entry: [0; LANES],
+        ab: [(0, 0); LANES],
+        slot: [0; LANES],
+        d: [DVec3::ZERO; LANES],
+        dist2: [0.0; LANES],
+    };
+    let mut np = 0;
+    for e in entries {
+        let k = (e & INDEX) as usize;
+        debug_assert!(k < sh.pairs.len() && k < sh.slot.len());
+        // SAFETY: entries index the pair list (`ForcePass::partition`)
+        let ([a, b], s) = unsafe { (*sh.pairs.get_unchecked(k), *sh.slot.get_unchecked(k)) };
+        let (a, b) = (a as usize, b as usize);
+        debug_assert!(a < sh.x.len() && b < sh.x.len() && sh.r.len() == sh.x.len());
+        // SAFETY: the list holds storage indices of particles (`NeighborList::build`)
+        let (xa, xb, ra, rb) = unsafe {
+            (
+                *sh.x.get_unchecked(a),
+                *sh.x.get_unchecked(b),
+                *sh.r.get_unchecked(a),
+                *sh.r.get_unchecked(b),
+            )
+        };
+        let d = xb - xa;
+        let reach = ra + rb;
+        let dist2 = d.length_squared();
+        let touching = dist2 < reach * reach;
+        if BUILD && (dist2 < (reach + gap) * (reach + gap) || s != NO_SLOT) {
+            near.push(e);
+        }
+        // out of contact: the history is forgotten (rare, so one branch on
+        // all three conditions)
+        if !touching & (s != NO_SLOT) & (e & SIDE_I != 0) {
+            acc.buf.death(k);
+        }
+        // written either way, kept by advancing `np` only when touching:
+        // about half the listed pairs touch, a branch here would mispredict
+        (q.entry[np], q.ab[np], q.slot[np], q.d[np], q.dist2[np]) = (e, (a, b), s, d, dist2);
+        np += touching as usize;
+        if np == LANES {
+            eval_batch(sh, &q, acc);
+            np = 0;
+        } else if !sh.batched && np == 1 {
+            eval_one(sh, &q, 0, acc);
+            np = 0;
+        }
+    }
+    for l in 0..np {
+        eval_one(sh, &q, l, acc);
+    }
+}
+
+/// A range's force accumulators and buffer.
+struct Acc<'a, 'b> {
+    lo: usize,
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    coord: &'a mut [u32],
+    buf: &'b mut RangeBuf,
+    contacts: usize,
+    ratio: f64,
+}
+
+impl Acc<'_, '_> {
+    /// Keeps lane `l`'s new history `h` (unless `stored`: the kernel wrote
+    /// it in place, [`in_place`]) and adds its output to the range's bodies.
+    #[inline(always)]
+    fn finish(
+        &mut self,
+        sh: &Shared,
+        q: &Batch,
+        l: usize,
+        (h, stored): (&History, bool),
+        o: &ContactOut,
+        ratio: f64,
+    ) {
+        let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
+        let n = self.f.len();
+        debug_assert!(self.t.len() == n && self.coord.len() == n);
+        if e & SIDE_I != 0 {
+            let i = a - self.lo;
+            debug_assert!(i < n);
+            // SAFETY: SIDE_I: body i is in the range (`ForcePass::partition`)
+            unsafe {
+                *self.f.get_unchecked_mut(i) += o.force_i;
+                *self.t.get_unchecked_mut(i) += o.torque_i;
+                *self.coord.get_unchecked_mut(i) += 1;
+            }
+            self.contacts += 1;
+            self.ratio = integrate::raised(self.ratio, ratio);
+            if !in_place(e, slot) {
+                self.buf.later(e, slot, *h);
+            } else if !stored {
+                // SAFETY: an in-range pair's slot is touched by this range's sweep only
+                unsafe { *sh.hist.0.add(slot as usize) = *h };
+            }
+        }
+        if e & SIDE_J != 0 {
+            let j = b - self.lo;
+            debug_assert!(j < n);
+            // SAFETY: SIDE_J: body j is in the range
+            unsafe {
+                *self.f.get_unchecked_mut(j) -= o.force_i;
+                *self.t.get_unchecked_mut(j) += o.torque_j;
+                *self.coord.get_unchecked_mut(j) += 1;
+            }
+        }
+    }
+}
+
+/// Whether the pass writes the new history of list entry `e` holding `slot`
+/// straight into the store: a pair with both bodies in the range (no other
+/// range touches its slot) that touched the step before.
+#[inline(always)]
+fn in_place(e: u32, slot: u32) -> bool {
+    (e & SIDE_I != 0) & (e & SIDE_J != 0) & (slot != NO_SLOT)
+}
+
+/// The stored history and constants of lane `l` (fresh ones if the pair
+/// has just started touching).
+#[inline(always)]
+fn inputs(sh: &Shared, q: &Batch, l: usize) -> (History, PairConst) {
+    let (a, b) = q.ab[l];
+    let s = q.slot[l] as usize;
+    if q.slot[l] == NO_SLOT {
+        fresh(sh, a, b)
+    } else {
+        debug_assert!(s < sh.nslots);
+        // SAFETY: read by the owner before its own write, or by a thread of
+        // a cross pair, which no thread writes during the pass
+        (unsafe { *sh.hist.0.add(s) }, sh.pconst[s])
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn fresh(sh: &Shared, a: usize, b: usize) -> (History, PairConst) {
+    let pc = pair_const((sh.r, sh.m, sh.inertia), a as u32, b as u32);
+    (History::default(), pc)
+}
+
+#[inline(always)]
+fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
+    let (mut h, pc) = inputs(sh, q, l);
+    let (a, b) = q.ab[l];
+    let (g, ratio) = pair_geometry(sh, (a, b, q.d[l], q.dist2[l]), &pc);
+    let o = contact::evaluate_with::<true>(sh.law, sh.tp, &g, &mut h, sh.dt);
+    acc.finish(sh, q, l, (&h, false), &o, ratio);
+}
+
+// not inlined: the distance tests' loop keeps its values in registers
+// (fewer instructions per step, docs/performance.md)
+#[inline(never)]
+fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
+    // the kernel reads and writes each in-place lane's history in the
+    // store itself; the others (new pairs, cross-range pairs) work on a
+    // copy that `finish` keeps for after the pass. One plain loop over the
+    // lanes with unchecked slots: building the lanes' references through
+    // iterators and `from_fn` costs a tenth of the batch's instructions
+    // (docs/performance.md).
+    let mut spare = [const { MaybeUninit::<History>::uninit() }; LANES];
+    let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
+    let mut pc = [std::ptr::null::<PairConst>(); LANES];
+    let mut hp = [std::ptr::null_mut::<History>(); LANES];
+    debug_assert!(sh.pconst.len() == sh.nslots);
+    for l in 0..LANES {
+        let (e, s) = (q.entry[l], q.slot[l]);
+        if s == NO_SLOT {
+            let (a, b) = q.ab[l];
+            let (h, c) = fresh(sh, a, b);
+            pc[l] = new_pc[l].write(c);
+            hp[l] = spare[l].write(h);
+            continue;
+        }
+        debug_assert!((s as usize) < sh.nslots);
+        // SAFETY: a listed pair's slot indexes the store (`NeighborList`),
+        // whose constants and histories have `nslots` entries
+        let (c, stored) = unsafe {
+            (
+                sh.pconst.as_ptr().add(s as usize),
+                sh.hist.0.add(s as usize),
+            )
+        };
+        pc[l] = c;
+        hp[l] = if in_place(e, s) {
+            // an in-range pair's slot is touched by this range's sweep
+            // only, and the lanes of a batch are distinct pairs
+            stored
+        } else {
+            // a cross-range pair's slot is read by both ranges and
+            // written by neither during the pass
+            spare[l].write(unsafe { *stored })
+        };
+    }
+    // SAFETY: every lane's pointers were set above, to a live slot or to
+    // this frame's copies, distinct across lanes
+    let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
+    let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
+    let (out, ratio) = batch::evaluate_touching(
+        sh.law,
+        sh.tp,
+        (sh.v, sh.w, sh.r),
+        &q.ab,
+        &q.d,
+        q.dist2,
+        &pc,
+        &mut h,
+        sh.dt,
+    );
+    for l in 0..LANES {
+        acc.finish(sh, q, l, (&*h[l], true), &out[l], ratio[l]);
+    }
+}
+
+/// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its
+/// squared length, and overlap / smaller radius.
+#[inline(always)]
+fn pair_geometry(
+    sh: &Shared,
+    (a, b, d, dist2): (usize, usize, DVec3, f64),
+    pc: &PairConst,
+) -> (Geometry, f64) {
+    let (v, w, r, m, inertia) = (sh.v, sh.w, sh.r, sh.m, sh.inertia);
+    let dist = dist2.sqrt();
+    let overlap = r[a] + r[b] - dist;
+    let g = Geometry::particles_with(
+        d * (1.0 / dist),
+        overlap,
+        (r[a], m[a], inertia[a], v[a], w[a]),
+        (r[b], m[b], inertia[b], v[b], w[b]),
+        pc,
+    );
+    (g, overlap / r[a].min(r[b]))
+}
+
+impl RangeBuf {
+    /// Keeps a new history for after the pass: a pair that started touching,
+    /// or a cross-range pair.
+    #[cold]
+    #[inline(never)]
+    fn later(&mut self, e: u32, slot: u32, h: History) {
+        if slot == NO_SLOT {
+            self.births.push((e & INDEX, h));
+        } else {
+            self.deferred.push((slot, h));
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn death(&mut self, k: usize) {
+        self.deaths.push(k as u32);
+    }
+}
+
+/// After the pass, serially and range by range: the new histories of
+/// cross-range pairs written to their slots, the slots of pairs that
+/// stopped touching released, then the pairs that started touching given
+/// a slot and their first history (the slot a contact gets never enters
+/// the physics).
+pub(super) fn keep_histories(bufs: &[RangeBuf], nl: &mut NeighborList, p: &Particles) {
+    let store = &mut nl.store;
+    for buf in bufs {
+        for &(s, h) in &buf.deferred {
+            store.hist[s as usize] = h;
+        }
+        for &k in &buf.deaths {
+            store.release(nl.slot[k as usize]);
+            nl.slot[k as usize] = NO_SLOT;
+        }
+    }
+    let (id, radius, mass, inertia) = (&p.id, &p.radius, &p.mass, &p.inertia);
+    for buf in bufs {
+        for &(k, h) in &buf.births {
+            let [a, b] = nl.pairs[k as usize];
+            let key = pair_key(id[a as usize], id[b as usize]);
+            let s = store.acquire(key, pair_const((radius, mass, inertia), a, b));
+            store.hist[s as usize] = h;
+            nl.slot[k as usize] = s;
+        }
+    }
+}

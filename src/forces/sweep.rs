@@ -1,0 +1,128 @@
+//! One range's sweep, on a thread of the team: its pairs (`pairs`), its
+//! particles' walls (`walls`) and gravity, then their kicks
+//! (`integrate::close_range`); and the buffer of what it leaves for after
+//! the pass.
+
+use super::near::Near;
+use super::{Shared, pairs, walls};
+use crate::contact::History;
+use crate::integrate::{self, ClosingOut};
+use crate::neighbor::WallCandidate;
+use crate::team::Team;
+use glam::DVec3;
+use std::time::Instant;
+
+/// A range's particles `lo..lo + f.len()`, their wall candidates and their
+/// part of the kicks' scratch arrays.
+pub(super) struct Range<'a> {
+    pub(super) lo: usize,
+    pub(super) f: &'a mut [DVec3],
+    pub(super) t: &'a mut [DVec3],
+    pub(super) coord: &'a mut [u32],
+    pub(super) cands: &'a mut [WallCandidate],
+    pub(super) closing: ClosingOut<'a>,
+}
+
+/// What a range's sweep leaves for after the pass, and what it measured.
+#[derive(Clone, Debug, Default)]
+pub(super) struct RangeBuf {
+    /// Pairs that started touching, with their first history.
+    pub(super) births: Vec<(u32, History)>,
+    /// Pairs that stopped touching.
+    pub(super) deaths: Vec<u32>,
+    /// New histories of cross-range pairs, by slot.
+    pub(super) deferred: Vec<(u32, History)>,
+    /// Loads of the range's wall contacts in candidate order: wall index,
+    /// force (N) and torque (N m) on the wall.
+    pub(super) loads: Vec<(u32, DVec3, DVec3)>,
+    /// The range's near list: the entries of its pairs closer than the
+    /// near skin, or holding a history, at the last near build (list order).
+    pub(super) near: Vec<u32>,
+    pub(super) contacts: usize,
+    pub(super) ratio: f64,
+    /// Largest squared displacements (m^2) of the range's particles after
+    /// the drift ahead, from the list build's and the near lists' positions.
+    pub(super) moved2: [f64; 2],
+    /// Seconds from the dispatch to the end of this range's sweep, summed
+    /// since the last partition (timed with one range per thread only).
+    pub(super) busy: f64,
+}
+
+/// The ranges' sweeps: on the team, one range per thread (timed from the
+/// dispatch, for the rebalancing) or handed out to whichever thread is
+/// free; without one, the one range on the calling thread.
+pub(super) fn sweep_all(
+    team: Option<&Team>,
+    sh: &Shared,
+    mut ranges: Vec<Range>,
+    lists: &[Vec<u32>],
+    bufs: &mut [RangeBuf],
+    near: Near,
+) {
+    let threads = team.map_or(1, Team::threads);
+    let nranges = ranges.len();
+    match team {
+        Some(team) if threads > 1 => {
+            let mut work: Vec<_> = ranges
+                .into_iter()
+                .zip(lists)
+                .zip(bufs.iter_mut())
+                .map(Some)
+                .collect();
+            let (start, timed) = (Instant::now(), nranges == threads);
+            let one = |w: &mut Option<_>| {
+                let ((rg, list), buf): ((Range, &Vec<u32>), &mut RangeBuf) =
+                    w.take().expect("one sweep per range");
+                sweep(sh, Some(list), near, rg, buf);
+                if timed {
+                    // from the dispatch: a late start counts against the thread
+                    buf.busy += start.elapsed().as_secs_f64();
+                }
+            };
+            if nranges > threads {
+                team.share(&mut work, one);
+            } else {
+                team.each(&mut work, one);
+            }
+        }
+        _ => {
+            let rg = ranges.pop().expect("one range");
+            sweep(sh, None, near, rg, &mut bufs[0]);
+        }
+    }
+}
+
+/// One range's part: its pairs in key order (`list`, or all pairs when
+/// `None`; its near list when `near` says so), then its particles' walls
+/// and gravity, then (if the pass kicks) their kicks.
+fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
+    buf.births.clear();
+    buf.deaths.clear();
+    buf.deferred.clear();
+    buf.loads.clear();
+    rg.f.fill(DVec3::ZERO);
+    rg.t.fill(DVec3::ZERO);
+    rg.coord.fill(0);
+    let Range {
+        lo,
+        f,
+        t,
+        coord,
+        cands,
+        closing,
+    } = rg;
+    let counts = pairs::sweep(sh, list, near, (lo, f, t, coord), buf);
+    let (contacts, ratio) = walls::sweep(sh, cands, (lo, f, t, coord), buf, counts);
+    let n = f.len();
+    for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
+        *fk += sh.gravity * *m;
+    }
+    if let Some(c) = &sh.closing {
+        // the particles' forces are complete: the closing kick, and the
+        // next step's kick and drift if asked for
+        let state = (sh.x, sh.v, sh.w);
+        buf.moved2 = integrate::close_range(c, closing, lo, state, (f, t), (sh.m, sh.inertia));
+    }
+    buf.contacts = contacts;
+    buf.ratio = ratio;
+}
