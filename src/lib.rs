@@ -1,17 +1,25 @@
 //! scree: a soft-sphere discrete element method (DEM) simulator.
 //!
-//! The crate follows the stages of a time step; each module touches only
-//! its own stage:
+//! A time step ([`sim::Simulation::steps_while`]) is the opening kick and
+//! drift, the walls' motion, the neighbour lists' rebuild test (and build
+//! when due), then the force pass, which ends with the closing kick. The
+//! modules by what they hold:
 //!
 //! - [`state`]: particles as a structure of arrays, addressed by global id;
 //! - [`insert`]: placing particles in regions from size distributions;
 //! - [`neighbor`]: cell grid, Verlet lists and the id-keyed contact histories;
 //! - [`contact`]: the contact law (normal, damping, sliding, rolling, twisting)
-//!   as pure functions over plain data;
+//!   as pure functions over plain data, scalar and packed;
 //! - [`walls`]: rigid walls with prescribed rotation and removal;
-//! - [`forces`]: the force pass (pairs, walls, gravity), serial or split by
-//!   particle ranges over threads;
-//! - [`integrate`]: velocity Verlet;
+//! - [`forces`]: the force pass, where the stages meet: per range of
+//!   particles, on the step's thread team, it walks the neighbour lists
+//!   and writes their contact histories, evaluates the contact law for
+//!   pairs and walls, adds gravity, and ends with the closing kick and, in
+//!   a span of steps, the next step's opening kick and drift (from
+//!   [`integrate`]), so that a step is one parallel region;
+//! - [`integrate`]: velocity Verlet: the kick and drift passes, and the
+//!   fused kicks the force pass runs per range;
+//! - [`team`]: the persistent worker threads of a step's parallel regions;
 //! - [`sim`]: the step loop tying them together;
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;

@@ -1,11 +1,11 @@
 //! A persistent team of worker threads for the parallel regions of a step.
 //!
 //! A step of a small case (the paper's drum and ledge: 1,600 particles)
-//! takes a few hundred microseconds, and its parallel force pass only pays
-//! if handing work to the other thread costs a few microseconds. A worker
-//! that has gone to sleep does not: on this project's 2-core VM, waking a
-//! parked rayon worker after the serial part of a step cost 20-100 us per
-//! fork-join (`docs/performance.md`), because the idle vCPU itself halts.
+//! is short, and its parallel force pass only pays if handing work to the
+//! other thread costs far less than the step. A worker that has gone to
+//! sleep does not: waking a parked rayon worker after the serial part of a
+//! step costs a large part of such a step per fork-join on a VM, where the
+//! idle vCPU itself halts (`docs/performance.md`).
 //! So the team's workers wait for the next job by spinning, then yielding
 //! (other processes get the core), and only park after `PARK_AFTER`
 //! without work, i.e. between runs or during long output writes, never
