@@ -1,9 +1,10 @@
 //! The force pass of a step: every touching particle pair (the packed
-//! kernel, [`LANES`](batch::LANES) at a time), then per particle its wall contacts in
-//! surface order (touching ones through the packed kernel too), then
-//! gravity; then, if asked ([`PassOptions::kick`], [`PassOptions::drift`]),
-//! the step's closing kick and the next step's opening kick and drift of
-//! each range's particles, whose forces are complete by then.
+//! kernel, [`LANES`](batch::LANES) at a time), then per particle its wall
+//! contacts in surface order (touching ones through the packed kernel
+//! too), then gravity; then, if asked ([`PassOptions::kick`],
+//! [`PassOptions::drift`]), the step's closing kick and the next step's
+//! opening kick and drift of each range's particles, whose forces are
+//! complete by then.
 //!
 //! [`compute`] runs it as a list of stages, each in the file named:
 //!
@@ -11,10 +12,10 @@
 //!    the pairs it sweeps (anew at each list build only);
 //! 2. `near`: whether the sweeps walk their near lists, build them, or walk
 //!    the whole lists;
-//! 3. the sweeps, one per range, dispatched to the step's thread team:
-//!    `pairs` (the pair sweep, its batches and the history pointers), then
-//!    `walls` (wall candidates and their loads), gravity, and the kicks of
-//!    `integrate::close_range`;
+//! 3. `sweep`: the sweeps, one per range, dispatched to the step's
+//!    thread team: `pairs` (the pair sweep, its batches and the history
+//!    pointers), then `walls` (wall candidates and their loads), gravity,
+//!    and the kicks of `integrate::close_range`;
 //! 4. serially, range by range: the new histories kept (`pairs`), the wall
 //!    loads summed (`walls`), the kicked velocities put in place
 //!    ([`crate::integrate`]).

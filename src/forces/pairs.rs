@@ -48,6 +48,10 @@ struct Batch {
 /// near list when `near` says so), their forces and torques added to the
 /// range's particles `lo..lo + f.len()`; returns the contacts counted and
 /// the largest overlap ratio (on the side of body i).
+// inline: compiled in the codegen unit of its caller (`sweep.rs`), with
+// the rest of the range's sweep: fewer instructions per step
+// (docs/performance.md)
+#[inline]
 pub(super) fn sweep(
     sh: &Shared,
     list: Option<&[u32]>,
