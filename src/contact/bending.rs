@@ -4,6 +4,9 @@
 //! `F_b` is a pseudo-force: only its torques are applied.
 
 use super::Bending;
+use super::history::project;
+use super::law::Kin;
+use super::real::{Real, V3};
 use glam::DVec3;
 
 /// Bending velocity `V_b` (m/s) of a contact, in the tangent plane.
@@ -12,9 +15,60 @@ use glam::DVec3;
 /// - SSR (eq. 23): `V_b = w_i x r_i + w_j x r_j`
 /// - objective (LAMMPS/LIGGGHTS): `V_b = R_r (w_i - w_j) x n`
 ///
-/// For a wall, `w_j` is the wall's angular velocity and `r_j = p - c_w`, the
-/// contact point relative to the nearest point of the wall's axis.
-#[inline]
+/// For a particle pair (`PAIR`) the branch vectors lie along n (`r_i = R_i
+/// n`, `r_j = -R_j n`), so each form is one cross product and already
+/// tangent. For a wall, `w_j` is the wall's angular velocity and `r_j = p -
+/// c_w`, the contact point relative to the nearest point of the wall's
+/// axis, and the result is projected onto the tangent plane exactly.
+#[inline(always)]
+pub fn velocity<R: Real, const PAIR: bool>(mode: Bending, g: &Kin<R>) -> V3<R> {
+    let (n, w_i, w_j) = (g.n, g.w_i, g.w_j);
+    match mode {
+        Bending::Rsr if PAIR => (w_i.scale(g.radius_i) + w_j.scale(g.radius_j)).cross(n),
+        Bending::Rsr => project(w_i.cross(g.r_i) - w_j.cross(g.r_j), n),
+        Bending::Ssr if PAIR => (w_i.scale(g.radius_i) - w_j.scale(g.radius_j)).cross(n),
+        Bending::Ssr => project(w_i.cross(g.r_i) + w_j.cross(g.r_j), n),
+        Bending::Objective if PAIR => (w_i - w_j).cross(n).scale(g.r_roll),
+        Bending::Objective => project((w_i - w_j).cross(n).scale(g.r_roll), n),
+    }
+}
+
+/// Torques (N m) on i and j of a bending pseudo-force `F_b` acting on i.
+///
+/// On i: `r_i x F_b`. On j: RSR `r_j x (-F_b)` (eq. 15); SSR `r_j x F_b`
+/// (eq. 24); objective `-R_r n x F_b` (equal and opposite to i's). One cross
+/// product with n for a pair (`PAIR`).
+#[inline(always)]
+pub fn torques<R: Real, const PAIR: bool>(mode: Bending, f_b: V3<R>, g: &Kin<R>) -> (V3<R>, V3<R>) {
+    if PAIR {
+        let q = g.n.cross(f_b);
+        return match mode {
+            Bending::Rsr => (q.scale(g.radius_i), q.scale(g.radius_j)),
+            Bending::Ssr => (q.scale(g.radius_i), q.scale(-g.radius_j)),
+            Bending::Objective => (q.scale(g.r_roll), q.scale(-g.r_roll)),
+        };
+    }
+    match mode {
+        Bending::Rsr => (g.r_i.cross(f_b), -g.r_j.cross(f_b)),
+        Bending::Ssr => (g.r_i.cross(f_b), g.r_j.cross(f_b)),
+        Bending::Objective => {
+            let t = g.n.scale(g.r_roll).cross(f_b);
+            (t, -t)
+        }
+    }
+}
+
+/// Lever arm (m) that turns `|F_b|` into the torque on i: `R_i` for RSR/SSR
+/// (`|r_i x F_b|`), `R_r` for the objective form.
+#[inline(always)]
+pub fn lever<R: Real>(mode: Bending, radius_i: R, r_roll: R) -> R {
+    match mode {
+        Bending::Objective => r_roll,
+        _ => radius_i,
+    }
+}
+
+/// [`velocity`] of the general form from plain vectors.
 pub fn bending_velocity(
     mode: Bending,
     w_i: DVec3,
@@ -24,20 +78,19 @@ pub fn bending_velocity(
     n: DVec3,
     r_roll: f64,
 ) -> DVec3 {
-    let v = match mode {
-        Bending::Rsr => w_i.cross(r_i) - w_j.cross(r_j),
-        Bending::Ssr => w_i.cross(r_i) + w_j.cross(r_j),
-        Bending::Objective => r_roll * (w_i - w_j).cross(n),
+    let g = Kin {
+        n: n.into(),
+        r_i: r_i.into(),
+        r_j: r_j.into(),
+        w_i: w_i.into(),
+        w_j: w_j.into(),
+        r_roll,
+        ..Kin::default()
     };
-    // exact tangent-plane projection (r_j of a wall is not along n)
-    v - v.dot(n) * n
+    velocity::<f64, false>(mode, &g).to_dvec3()
 }
 
-/// Torques (N m) on i and j of a bending pseudo-force `F_b` acting on i.
-///
-/// On i: `r_i x F_b`. On j: RSR `r_j x (-F_b)` (eq. 15); SSR `r_j x F_b`
-/// (eq. 24); objective `-R_r n x F_b` (equal and opposite to i's).
-#[inline]
+/// [`torques`] of the general form from plain vectors.
 pub fn bending_torques(
     mode: Bending,
     f_b: DVec3,
@@ -46,57 +99,15 @@ pub fn bending_torques(
     n: DVec3,
     r_roll: f64,
 ) -> (DVec3, DVec3) {
-    match mode {
-        Bending::Rsr => (r_i.cross(f_b), -r_j.cross(f_b)),
-        Bending::Ssr => (r_i.cross(f_b), r_j.cross(f_b)),
-        Bending::Objective => {
-            let t = (r_roll * n).cross(f_b);
-            (t, -t)
-        }
-    }
-}
-
-/// Lever arm (m) that turns `|F_b|` into the torque on i: `R_i` for RSR/SSR
-/// (`|r_i x F_b|`), `R_r` for the objective form.
-#[inline]
-pub fn lever(mode: Bending, radius_i: f64, r_roll: f64) -> f64 {
-    match mode {
-        Bending::Objective => r_roll,
-        _ => radius_i,
-    }
-}
-
-/// [`bending_velocity`] from a contact's geometry. For a particle pair
-/// (`PAIR`) the branch vectors lie along n (`r_i = R_i n`, `r_j = -R_j n`), so
-/// each form is one cross product and already tangent.
-#[inline(always)]
-pub fn velocity_of<const PAIR: bool>(mode: Bending, g: &super::Geometry) -> DVec3 {
-    if !PAIR {
-        return bending_velocity(mode, g.w_i, g.r_i, g.w_j, g.r_j, g.n, g.r_roll);
-    }
-    match mode {
-        Bending::Rsr => (g.radius_i * g.w_i + g.radius_j * g.w_j).cross(g.n),
-        Bending::Ssr => (g.radius_i * g.w_i - g.radius_j * g.w_j).cross(g.n),
-        Bending::Objective => g.r_roll * (g.w_i - g.w_j).cross(g.n),
-    }
-}
-
-/// [`bending_torques`] from a contact's geometry (one cross product for a pair).
-#[inline(always)]
-pub fn torques_of<const PAIR: bool>(
-    mode: Bending,
-    f_b: DVec3,
-    g: &super::Geometry,
-) -> (DVec3, DVec3) {
-    if !PAIR {
-        return bending_torques(mode, f_b, g.r_i, g.r_j, g.n, g.r_roll);
-    }
-    let q = g.n.cross(f_b);
-    match mode {
-        Bending::Rsr => (g.radius_i * q, g.radius_j * q),
-        Bending::Ssr => (g.radius_i * q, -g.radius_j * q),
-        Bending::Objective => (g.r_roll * q, -g.r_roll * q),
-    }
+    let g = Kin {
+        n: n.into(),
+        r_i: r_i.into(),
+        r_j: r_j.into(),
+        r_roll,
+        ..Kin::default()
+    };
+    let (a, b) = torques::<f64, false>(mode, f_b.into(), &g);
+    (a.to_dvec3(), b.to_dvec3())
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Normal damping: returning (RD) and non-returning (NRD), eqs. 25-27.
 
 use super::Damping;
+use super::real::Real;
 
 /// Damping ratio from a restitution coefficient (eq. 3):
 /// `beta(e) = ln(1/e) / sqrt(pi^2 + ln(1/e)^2)`.
@@ -22,10 +23,10 @@ pub fn nrd_restitution(beta: f64) -> f64 {
 /// while closing in).
 /// - RD (eq. 26): `nu v_n` always (may pull while separating).
 /// - NRD (eq. 27): `max(nu v_n, 0)`: damping on approach only.
-#[inline]
-pub fn normal_damping(mode: Damping, nu: f64, v_n: f64) -> f64 {
+#[inline(always)]
+pub fn normal_damping<R: Real>(mode: Damping, nu: R, v_n: R) -> R {
     match mode {
         Damping::Rd => nu * v_n,
-        Damping::Nrd => (nu * v_n).max(0.0),
+        Damping::Nrd => (nu * v_n).max0(),
     }
 }

@@ -6,7 +6,9 @@
 //! expressed from the point of view of the pair's first body `i` (the lower
 //! particle id), so a re-ordering can never flip their sign.
 
+use super::real::{Real, V3};
 use glam::DVec3;
+use std::ops::{Add, Mul, Sub};
 
 /// Everything one contact remembers. Plain `Copy` data (a GPU port mirrors it).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -50,33 +52,34 @@ pub fn wall_key(id: u32, surface: u32) -> u64 {
 }
 
 /// Rotates a history vector into the tangent plane of the current normal,
-/// keeping its length (the paper's "rotate, then increment" rule for eq. 1).
-#[inline]
-pub fn rotate_into_plane(v: DVec3, n: DVec3) -> DVec3 {
+/// keeping its length (the paper's "rotate, then increment" rule for eq. 1):
+/// a zero vector stays as it is, one along `n` becomes zero.
+#[inline(always)]
+pub fn rotate_into_plane<R: Real>(v: V3<R>, n: V3<R>) -> V3<R> {
     let len2 = v.length_squared();
-    if len2 == 0.0 {
-        return v;
-    }
-    let p = v - v.dot(n) * n;
+    let p = project(v, n);
     let p2 = p.length_squared();
-    if p2 == 0.0 {
-        return DVec3::ZERO;
-    }
-    p * (len2 / p2).sqrt()
+    let r = p.scale((len2 / p2).sqrt());
+    V3::select(len2.eq0(), v, V3::select(p2.eq0(), V3::zero(), r))
+}
+
+/// The tangential part `v - (v . n) n` of `v`.
+#[inline(always)]
+pub fn project<R: Real>(v: V3<R>, n: V3<R>) -> V3<R> {
+    v - n.scale(v.dot(n))
 }
 
 /// Third-order Taylor increment of a displacement from its rate (eq. 11 / eq. 19):
 /// `x += V dt + A dt^2/2 + (A - A_prev) dt^2/6`, with `A = (V - V_prev)/dt`.
-/// Returns `(increment, A)`.
-#[inline]
-pub fn taylor_increment<T>(rate: T, rate_prev: T, acc_prev: T, dt: f64) -> (T, T)
+/// Returns `(increment, A)`; `T` is a number or a vector of `R`.
+#[inline(always)]
+pub fn taylor_increment<R: Real, T>(rate: T, rate_prev: T, acc_prev: T, dt: f64) -> (T, T)
 where
-    T: Copy
-        + std::ops::Sub<Output = T>
-        + std::ops::Add<Output = T>
-        + std::ops::Mul<f64, Output = T>,
+    T: Copy + Sub<Output = T> + Add<Output = T> + Mul<R, Output = T>,
 {
-    let acc = (rate - rate_prev) * (1.0 / dt);
-    let inc = rate * dt + acc * (0.5 * dt * dt) + (acc - acc_prev) * (dt * dt / 6.0);
+    let acc = (rate - rate_prev) * R::splat(1.0 / dt);
+    let inc = rate * R::splat(dt)
+        + acc * R::splat(0.5 * dt * dt)
+        + (acc - acc_prev) * R::splat(dt * dt / 6.0);
     (inc, acc)
 }

@@ -3,6 +3,11 @@
 //! `geometry -> normal (eq. 2) -> damping (eqs. 25-27) -> sliding (eq. 1)
 //! -> rolling (eqs. 4-16) -> twisting (eqs. 17-22)`.
 //!
+//! Each sub-model's arithmetic is written once, generic over the number
+//! type ([`real::Real`]: `f64` for one contact, [`lanes::L`] for a packed
+//! batch), and [`law::contact`] composes them; [`evaluate_with`] runs it on
+//! one contact, [`batch`] on [`batch::LANES`] at once, with the same bits.
+//!
 //! Each stage is selected by a small `Copy` enum resolved once from the
 //! scenario ([`ContactLaw`]); its coefficients for a pair kind come from a
 //! [`PairCoeffs`] derived once at set-up. [`evaluate`] is a pure function of
@@ -13,7 +18,12 @@ pub mod batch;
 pub mod bending;
 pub mod damping;
 pub mod history;
+pub mod lanes;
+pub mod law;
 pub mod normal;
+#[cfg(test)]
+mod oracle;
+pub mod real;
 pub mod rolling;
 pub mod sliding;
 pub mod twisting;
@@ -325,11 +335,12 @@ pub fn evaluate(
     evaluate_with::<false>(law, &PairTable::new(c), g, h, dt)
 }
 
-/// [`evaluate`] with the pair kind's constants derived once. `PAIR` selects
-/// the particle-pair specialisation, valid when `r_i = R_i n` and
-/// `r_j = -R_j n` (as [`Geometry::particles`] builds them): every `w x r`
-/// and `r x F` then collapses to one cross product with n. Walls use
-/// `PAIR = false`, the general form.
+/// [`evaluate`] with the pair kind's constants derived once: the law's
+/// composition ([`law::contact`]) on one contact. `PAIR` selects the
+/// particle-pair specialisation, valid when `r_i = R_i n` and `r_j = -R_j n`
+/// (as [`Geometry::particles`] builds them): every `w x r` and `r x F` then
+/// collapses to one cross product with n. Walls use `PAIR = false`, the
+/// general form.
 #[inline(always)]
 pub fn evaluate_with<const PAIR: bool>(
     law: ContactLaw,
@@ -338,104 +349,13 @@ pub fn evaluate_with<const PAIR: bool>(
     h: &mut History,
     dt: f64,
 ) -> ContactOut {
-    let c = &t.c;
-    let n = g.n;
-    // normal: elastic (eq. 2) + damping (eqs. 26-27)
-    let (fn_el, k_n, k_tan) = normal::elastic(law.normal, c, g.overlap, g.r_eff);
-    // dashpots (eqs. 3, 12, 20)
-    let (nu_n, nu_s, nu_r, nu_t, k_r, k_t) = match law.normal {
-        NormalModel::Hooke => {
-            let sm = g.sqrt_m_eff;
-            let k_t = c.kt.unwrap_or(c.ks * g.r_roll * g.r_roll);
-            let nu_t = if c.kt.is_some() {
-                t.a_t
-            } else {
-                t.a_t * g.r_roll
-            } * g.sqrt_i_twist;
-            (
-                t.a_n * sm,
-                t.a_s * sm,
-                t.a_r * sm,
-                nu_t,
-                c.kr.unwrap_or(c.ks),
-                k_t,
-            )
-        }
-        NormalModel::Hertz => {
-            let k_r = c.kr.unwrap_or(k_tan);
-            let k_t = c.kt.unwrap_or(k_tan * g.r_roll * g.r_roll);
-            (
-                normal::dashpot(law.normal, c.beta, k_n, g.m_eff),
-                normal::dashpot(law.normal, c.beta, k_tan, g.m_eff),
-                2.0 * c.eta_r * (k_r * g.m_roll).sqrt(),
-                2.0 * c.eta_r * (k_t * g.i_twist).sqrt(),
-                k_r,
-                k_t,
-            )
-        }
-    };
-    // contact-point relative velocity: its normal part is the approach speed
-    // (for a pair, (v_i - v_j) . n; a wall's rotation can add to it)
-    let v_c = if PAIR {
-        g.v_i - g.v_j + (g.radius_i * g.w_i + g.radius_j * g.w_j).cross(n)
-    } else {
-        (g.v_i + g.w_i.cross(g.r_i)) - (g.v_j + g.w_j.cross(g.r_j))
-    };
-    let v_n = v_c.dot(n);
-    let f_norm = fn_el + damping::normal_damping(law.damping, nu_n, v_n);
-    let mut force_i = -f_norm * n;
-
-    // sliding (eq. 1): tangential part of the contact-point velocity
-    let v_t = v_c - v_n * n;
-    if law.normal == NormalModel::Hertz {
-        // Mindlin: new contact area carries no stress, so a stiffening spring
-        // keeps its force (s scaled by k_old/k_new); a softening one keeps s.
-        if h.started && k_tan > h.k_tan_prev && k_tan > 0.0 {
-            h.s *= h.k_tan_prev / k_tan;
-        }
-        h.k_tan_prev = k_tan;
-    }
-    let f_t = sliding::tangential(&mut h.s, n, v_t, k_tan, nu_s, c.mu_s, fn_el, dt);
-    force_i += f_t;
-    let (mut torque_i, mut torque_j) = if PAIR {
-        let q = n.cross(f_t);
-        (g.radius_i * q, g.radius_j * q)
-    } else {
-        (g.r_i.cross(f_t), g.r_j.cross(-f_t))
-    };
-
-    // rolling (eqs. 4-16, 24)
-    if law.rolling != Rolling::None {
-        let p = rolling::RollingParams {
-            mu_r: c.mu_r,
-            mu_v: c.mu_v,
-            k_r,
-            nu_r,
-            cdt_threshold: c.cdt_threshold,
-        };
-        let (ti, tj) =
-            rolling::rolling_torques_of::<PAIR>(law.rolling, law.bending, g, &p, fn_el, h, dt);
-        torque_i += ti;
-        torque_j += tj;
-    }
-
-    // twisting (eqs. 17-22)
-    if law.twisting {
-        let p = twisting::TwistingParams {
-            mu_t: c.mu_t,
-            k_t,
-            nu_t,
-        };
-        let t = twisting::twisting_torque(g, &p, fn_el, h, dt);
-        torque_i += t;
-        torque_j -= t;
-    }
-    h.started = true;
+    let (o, s) = law::contact::<f64, PAIR, true>(law, t, &law::Kin::of(g), &*h, dt);
+    s.store_for(law, h);
     ContactOut {
-        force_i,
-        torque_i,
-        torque_j,
-        fn_elastic: fn_el,
+        force_i: o.force_i.to_dvec3(),
+        torque_i: o.torque_i.to_dvec3(),
+        torque_j: o.torque_j.to_dvec3(),
+        fn_elastic: o.fn_el,
     }
 }
 

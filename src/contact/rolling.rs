@@ -1,104 +1,129 @@
 //! Rolling resistance models (eqs. 4-16, 24): direction-constant torque (CDT),
 //! viscous, and the elastic-plastic spring-dashpot (EPSD, the paper's model).
 
-use super::bending::{lever, torques_of, velocity_of};
-use super::history::{History, rotate_into_plane, taylor_increment};
-use super::{Bending, Geometry, Rolling};
+use super::bending::{lever, torques as bending_torques, velocity};
+use super::history::{project, rotate_into_plane, taylor_increment};
+use super::law::{Kin, State};
+use super::real::{Real, V3};
+use super::{Bending, Geometry, History, Rolling};
 use glam::DVec3;
 
 /// What a rolling model needs besides geometry and history.
 #[derive(Clone, Copy, Debug)]
-pub struct RollingParams {
+pub struct RollingParams<R> {
     /// Rolling friction coefficient `mu_r` (dimensionless).
     pub mu_r: f64,
     /// Viscous rolling coefficient `mu_v` (s/m), eq. 7.
     pub mu_v: f64,
     /// Rolling spring stiffness `k_r` (N/m).
-    pub k_r: f64,
+    pub k_r: R,
     /// Rolling dashpot `nu_r = 2 eta_r sqrt(k_r m_r*)` (kg/s), eq. 12.
-    pub nu_r: f64,
+    pub nu_r: R,
     /// CDT switches off below this relative angular speed (rad/s).
     pub cdt_threshold: f64,
 }
 
+/// Rolling torques `(T_i, T_j)` (N m) of `model` for elastic normal force
+/// `fn_el` (N); `model` is not [`Rolling::None`].
 #[inline(always)]
-fn project(v: DVec3, n: DVec3) -> DVec3 {
-    v - v.dot(n) * n
+pub fn torques<R: Real, const PAIR: bool>(
+    model: Rolling,
+    bend: Bending,
+    g: &Kin<R>,
+    p: &RollingParams<R>,
+    fn_el: R,
+    h: &mut State<R>,
+    dt: f64,
+) -> (V3<R>, V3<R>) {
+    let limit = R::splat(p.mu_r) * g.r_roll * fn_el;
+    match model {
+        Rolling::None => (V3::zero(), V3::zero()),
+        Rolling::Cdt => cdt(g, p, limit),
+        Rolling::Viscous => viscous::<R, PAIR>(bend, g, p, fn_el),
+        Rolling::Epsd => epsd::<R, PAIR>(bend, g, p, limit, h, dt),
+    }
 }
 
-/// Rolling torques `(T_i, T_j)` (N m) for elastic normal force `fn_el` (N).
-#[inline]
+/// CDT (eqs. 4-6): `T_i = -mu_r R_r |F_n| w_rel/|w_rel|` on `w_rel`, the
+/// tangential part of `w_i - w_j`, `T_j = -T_i`; zero below the threshold
+/// speed. `limit` is `mu_r R_r |F_n|`.
+#[inline(always)]
+pub fn cdt<R: Real>(g: &Kin<R>, p: &RollingParams<R>, limit: R) -> (V3<R>, V3<R>) {
+    let w_rel = project(g.w_i - g.w_j, g.n);
+    let mag = w_rel.length_squared().sqrt();
+    let off = mag.lt(R::splat(p.cdt_threshold));
+    let t = w_rel.scale(-limit / mag);
+    (
+        V3::select(off, V3::zero(), t),
+        V3::select(off, V3::zero(), -t),
+    )
+}
+
+/// Viscous (eq. 7), a torque: `|T_i| = mu_v R_r |F_n| |V_b|` (mu_v in s/m),
+/// applied through the pseudo-force `F_b = -mu_v (R_r / lever) |F_n| V_b`
+/// so that the partner rule still gives j its torque.
+#[inline(always)]
+pub fn viscous<R: Real, const PAIR: bool>(
+    bend: Bending,
+    g: &Kin<R>,
+    p: &RollingParams<R>,
+    fn_el: R,
+) -> (V3<R>, V3<R>) {
+    let vb = velocity::<R, PAIR>(bend, g);
+    let arm = lever(bend, g.radius_i, g.r_roll);
+    let f_b = vb.scale(R::splat(-p.mu_v) * (g.r_roll / arm) * fn_el);
+    bending_torques::<R, PAIR>(bend, f_b, g)
+}
+
+/// EPSD (eqs. 9-16): the bending spring `b` follows the Taylor update of
+/// `V_b` (eq. 11) after being rotated into the tangent plane; trial
+/// `F_b = -(k_r b + nu_r V_b)` (eqs. 9, 12), limited so that the torque on
+/// i stays within `limit = mu_r R_r |F_n|` (eqs. 13, 16), with the spring
+/// reset `b = -F_b / k_r` on the limit.
+#[inline(always)]
+pub fn epsd<R: Real, const PAIR: bool>(
+    bend: Bending,
+    g: &Kin<R>,
+    p: &RollingParams<R>,
+    limit: R,
+    h: &mut State<R>,
+    dt: f64,
+) -> (V3<R>, V3<R>) {
+    let n = g.n;
+    let vb = velocity::<R, PAIR>(bend, g);
+    // a fresh contact has no previous rates: V_b now, no acceleration
+    let vp = V3::select(h.started, h.vb_prev, vb);
+    let ap = V3::select(h.started, h.ab_prev, V3::zero());
+    // the previous rates only enter differences: projecting them onto the
+    // tangent plane is enough (b itself is rotated, keeping its length)
+    let (inc, acc) = taylor_increment::<R, _>(vb, project(vp, n), project(ap, n), dt);
+    let b = rotate_into_plane(h.b, n) + inc; // eq. 11
+    h.vb_prev = vb;
+    h.ab_prev = acc;
+    let f_b = -(b.scale(p.k_r) + vb.scale(p.nu_r));
+    let arm = lever(bend, g.radius_i, g.r_roll);
+    let mag2 = f_b.length_squared();
+    let roll = (mag2 * arm * arm).gt(limit * limit);
+    let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
+    h.b = V3::select(roll, (-f_lim) / p.k_r, b);
+    bending_torques::<R, PAIR>(bend, V3::select(roll, f_lim, f_b), g)
+}
+
+/// [`torques`] of the general form on one contact's [`Geometry`] and
+/// [`History`] (zero for [`Rolling::None`]).
 pub fn rolling_torques(
     model: Rolling,
     bend: Bending,
     g: &Geometry,
-    p: &RollingParams,
+    p: &RollingParams<f64>,
     fn_el: f64,
     h: &mut History,
     dt: f64,
 ) -> (DVec3, DVec3) {
-    rolling_torques_of::<false>(model, bend, g, p, fn_el, h, dt)
-}
-
-/// [`rolling_torques`], specialised for particle pairs when `PAIR`.
-#[inline(always)]
-pub fn rolling_torques_of<const PAIR: bool>(
-    model: Rolling,
-    bend: Bending,
-    g: &Geometry,
-    p: &RollingParams,
-    fn_el: f64,
-    h: &mut History,
-    dt: f64,
-) -> (DVec3, DVec3) {
-    let n = g.n;
-    let limit = p.mu_r * g.r_roll * fn_el;
-    match model {
-        Rolling::None => (DVec3::ZERO, DVec3::ZERO),
-        // eqs. 4-6: T_i = -mu_r R_r |F_n| w_rel/|w_rel|, on w_rel = (w_i - w_j) in the tangent plane
-        Rolling::Cdt => {
-            let w_rel = g.w_i - g.w_j;
-            let w_rel = w_rel - w_rel.dot(n) * n;
-            let mag = w_rel.length();
-            if mag < p.cdt_threshold {
-                return (DVec3::ZERO, DVec3::ZERO);
-            }
-            let t = -limit / mag * w_rel;
-            (t, -t)
-        }
-        // eq. 7 is a torque: |T_i| = mu_v R_r |F_n| |V_b| (mu_v in s/m), applied
-        // through the pseudo-force F_b = -mu_v (R_r / lever) |F_n| V_b so that the
-        // partner rule still gives j its torque
-        Rolling::Viscous => {
-            let vb = velocity_of::<PAIR>(bend, g);
-            let arm = lever(bend, g.radius_i, g.r_roll);
-            let f_b = -p.mu_v * (g.r_roll / arm) * fn_el * vb;
-            torques_of::<PAIR>(bend, f_b, g)
-        }
-        // eqs. 9-16
-        Rolling::Epsd => {
-            let vb = velocity_of::<PAIR>(bend, g);
-            if !h.started {
-                h.vb_prev = vb;
-                h.ab_prev = DVec3::ZERO;
-            }
-            // the previous rates only enter differences: projecting them onto the
-            // tangent plane is enough (b itself is rotated, keeping its length)
-            let (inc, acc) = taylor_increment(vb, project(h.vb_prev, n), project(h.ab_prev, n), dt);
-            h.b = rotate_into_plane(h.b, n) + inc; // eq. 11
-            h.vb_prev = vb;
-            h.ab_prev = acc;
-            let mut f_b = -(p.k_r * h.b + p.nu_r * vb); // eqs. 9, 12
-            // eqs. 13, 16: the limit is a torque, |r_i x F_b| <= mu_r R_r |F_n|
-            let arm = lever(bend, g.radius_i, g.r_roll);
-            let mag2 = f_b.length_squared();
-            if mag2 * arm * arm > limit * limit {
-                f_b *= limit / (arm * mag2.sqrt());
-                h.b = -f_b / p.k_r;
-            }
-            torques_of::<PAIR>(bend, f_b, g)
-        }
-    }
+    let mut s = State::of(h);
+    let (a, b) = torques::<f64, false>(model, bend, &Kin::of(g), p, fn_el, &mut s, dt);
+    s.store(h);
+    (a.to_dvec3(), b.to_dvec3())
 }
 
 #[cfg(test)]
@@ -115,7 +140,7 @@ mod tests {
         )
     }
 
-    fn params() -> RollingParams {
+    fn params() -> RollingParams<f64> {
         RollingParams {
             mu_r: 0.1,
             mu_v: 2.0,

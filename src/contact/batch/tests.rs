@@ -1,0 +1,362 @@
+//! The packed kernel against the scalar law.
+use super::super::{Bending, Damping, PairCoeffs, evaluate_with};
+use super::*;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn vec3(rng: &mut ChaCha8Rng, s: f64) -> DVec3 {
+    DVec3::new(
+        rng.random_range(-s..s),
+        rng.random_range(-s..s),
+        rng.random_range(-s..s),
+    )
+}
+
+/// A random touching pair, its history (fresh, small or at a limit) and coefficients.
+fn contact(rng: &mut ChaCha8Rng) -> (Geometry, History) {
+    let n = vec3(rng, 1.0).normalize();
+    let (ra, rb) = (rng.random_range(3e-3..8e-3), rng.random_range(3e-3..8e-3));
+    let m = |r: f64| 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+    let (ma, mb) = (m(ra), m(rb));
+    let (ia, ib) = (0.4 * ma * ra * ra, 0.4 * mb * rb * rb);
+    let pc = PairConst::new((ra, ma, ia), (rb, mb, ib));
+    // spin and speed scales spread so that some contacts slide, roll or
+    // twist past their limits and others stick
+    let vs = 10f64.powf(rng.random_range(-4.0..0.5));
+    let g = Geometry::particles_with(
+        n,
+        rng.random_range(1e-8..1e-4),
+        (ra, ma, ia, vec3(rng, vs), vec3(rng, vs * 100.0)),
+        (rb, mb, ib, vec3(rng, vs), vec3(rng, vs * 100.0)),
+        &pc,
+    );
+    let mut h = History::default();
+    match rng.random_range(0..4) {
+        0 => {}
+        1 => {
+            h.started = true;
+        }
+        _ => {
+            h.started = true;
+            let hs = 10f64.powf(rng.random_range(-9.0..-4.0));
+            h.s = vec3(rng, hs);
+            h.b = vec3(rng, hs);
+            h.vb_prev = vec3(rng, vs);
+            h.ab_prev = vec3(rng, vs * 1e3);
+            h.twist = rng.random_range(-1e-3..1e-3);
+            h.wt_prev = rng.random_range(-vs * 100.0..vs * 100.0);
+            h.at_prev = rng.random_range(-1e3..1e3);
+            if rng.random_range(0..8) == 0 {
+                h.s = DVec3::ZERO;
+            }
+            if rng.random_range(0..8) == 0 {
+                h.b = n * 1e-6; // rotates to zero length
+            }
+        }
+    }
+    (g, h)
+}
+
+/// A random wall contact (a static or a rotating wall, its lever arm
+/// off the normal) and its history.
+fn wall_contact(rng: &mut ChaCha8Rng) -> (Geometry, History) {
+    let (pair, h) = contact(rng);
+    let r = pair.radius_i;
+    let m = 4500.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
+    let vs = pair.v_i.length().max(1e-6);
+    let omega = match rng.random_range(0..3) {
+        0 => DVec3::ZERO,
+        _ => vec3(rng, vs * 50.0),
+    };
+    let g = Geometry::wall(
+        pair.n,
+        pair.overlap,
+        r,
+        m,
+        0.4 * m * r * r,
+        pair.v_i,
+        pair.w_i,
+        vec3(rng, 0.5),
+        omega,
+    );
+    (g, h)
+}
+
+fn coeffs(rng: &mut ChaCha8Rng) -> PairCoeffs {
+    let mut c = PairCoeffs::hooke(
+        10f64.powf(rng.random_range(3.0..6.0)),
+        10f64.powf(rng.random_range(2.5..5.5)),
+        rng.random_range(0.1..0.95),
+    );
+    c.mu_s = rng.random_range(0.0..0.8);
+    c.mu_r = rng.random_range(0.0..0.3);
+    c.mu_t = rng.random_range(0.0..0.3);
+    c.eta_r = rng.random_range(0.0..1.5);
+    if rng.random_range(0..3) == 0 {
+        c.kr = Some(10f64.powf(rng.random_range(2.0..5.0)));
+    }
+    if rng.random_range(0..3) == 0 {
+        c.kt = Some(10f64.powf(rng.random_range(-3.0..0.0)));
+    }
+    c
+}
+
+fn bits(o: &ContactOut, h: &History) -> Vec<u64> {
+    let mut v: Vec<u64> = [
+        o.force_i, o.torque_i, o.torque_j, h.s, h.b, h.vb_prev, h.ab_prev,
+    ]
+    .iter()
+    .flat_map(|d| d.to_array())
+    .map(f64::to_bits)
+    .collect();
+    v.extend(
+        [o.fn_elastic, h.twist, h.wt_prev, h.at_prev]
+            .iter()
+            .map(|x| x.to_bits()),
+    );
+    v.push(h.k_tan_prev.to_bits());
+    v.push(h.started as u64);
+    v
+}
+
+/// Today's scalar law on one contact (the oracle), in bits.
+fn oracle_bits<const PAIR: bool>(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &Geometry,
+    h: &History,
+    dt: f64,
+) -> Vec<u64> {
+    let mut h = *h;
+    let o = super::super::oracle::evaluate_with::<PAIR>(law, t, g, &mut h, dt);
+    bits(&o, &h)
+}
+
+/// [`evaluate`] for pairs or for walls.
+type Packed = fn(
+    ContactLaw,
+    &PairTable,
+    &[Geometry; LANES],
+    &mut [History; LANES],
+    f64,
+) -> [ContactOut; LANES];
+
+/// The packed kernel `batch` against the scalar law (`PAIR` as the
+/// contacts `make` builds) over 3,000 batches of random contacts in
+/// every law: the same bits in every lane, and each limit (sliding,
+/// twisting, rolling) engaged in a fair share of them.
+fn same_bits_in_every_branch<const PAIR: bool>(
+    seed: u64,
+    make: fn(&mut ChaCha8Rng) -> (Geometry, History),
+    batch: Packed,
+) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut engaged = [0usize; 3];
+    for round in 0..3000 {
+        let law = ContactLaw {
+            normal: NormalModel::Hooke,
+            damping: [Damping::Rd, Damping::Nrd][round % 2],
+            rolling: [Rolling::Epsd, Rolling::None][(round / 2) % 5 / 4],
+            bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 3) % 3],
+            twisting: round % 7 != 0,
+        };
+        assert!(supports(law));
+        let t = PairTable::new(&coeffs(&mut rng));
+        let dt = [1e-6, 1e-5][round % 2];
+        let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| make(&mut rng)).collect();
+        let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
+        let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
+        let out = batch(law, &t, &g, &mut hb, dt);
+        for k in 0..LANES {
+            let mut hs = cs[k].1;
+            let o = evaluate_with::<PAIR>(law, &t, &g[k], &mut hs, dt);
+            assert_eq!(
+                bits(&out[k], &hb[k]),
+                bits(&o, &hs),
+                "round {round} lane {k} {law:?}\nbatch {:?} {:?}\nscalar {o:?} {hs:?}",
+                out[k],
+                hb[k]
+            );
+            assert_eq!(
+                bits(&o, &hs),
+                oracle_bits::<PAIR>(law, &t, &g[k], &cs[k].1, dt),
+                "oracle round {round} lane {k} {law:?}"
+            );
+            // count the limits the scalar kernel hit, to know the test reaches them
+            let fn_el = o.fn_elastic;
+            let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
+            if f_t.length() >= t.c.mu_s * fn_el * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
+                engaged[0] += 1;
+            }
+            if law.twisting
+                && (hs.twist * t.c.kt.unwrap_or(t.c.ks * g[k].r_roll * g[k].r_roll)).abs()
+                    >= t.c.mu_t * g[k].r_roll * fn_el * (1.0 - 1e-12)
+            {
+                engaged[1] += 1;
+            }
+            if law.rolling == Rolling::Epsd && hs.b.length() > 0.0 {
+                let kr = t.c.kr.unwrap_or(t.c.ks);
+                let arm = if law.bending == Bending::Objective {
+                    g[k].r_roll
+                } else {
+                    g[k].radius_i
+                };
+                let f_el = kr * hs.b.length();
+                if f_el * arm >= t.c.mu_r * g[k].r_roll * fn_el * 0.999 {
+                    engaged[2] += 1;
+                }
+            }
+        }
+    }
+    // every limit taken in a fair share of the contacts
+    assert!(
+        engaged.iter().all(|&e| e > 300),
+        "limits engaged: {engaged:?}"
+    );
+}
+
+#[test]
+fn same_bits_as_the_scalar_kernel_in_every_branch() {
+    same_bits_in_every_branch::<true>(7, contact, |law, t, g, h, dt| {
+        evaluate::<true>(law, t, g, &mut h.each_mut(), dt)
+    });
+}
+
+#[test]
+fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
+    same_bits_in_every_branch::<false>(11, wall_contact, |law, t, g, h, dt| {
+        evaluate::<false>(law, t, g, &mut h.each_mut(), dt)
+    });
+}
+
+/// Hertz-Mindlin coefficients with friction, from random moduli.
+fn hertz_coeffs(rng: &mut ChaCha8Rng) -> PairCoeffs {
+    let e_star = 10f64.powf(rng.random_range(6.0..9.0));
+    let mut c = PairCoeffs::hertz(
+        e_star,
+        e_star * rng.random_range(0.3..0.45),
+        rng.random_range(0.1..0.95),
+    );
+    let h = coeffs(rng);
+    (c.mu_s, c.mu_r, c.mu_t, c.eta_r, c.kr, c.kt) = (h.mu_s, h.mu_r, h.mu_t, h.eta_r, h.kr, h.kt);
+    c.mu_v = rng.random_range(0.0..3.0);
+    c.cdt_threshold = 10f64.powf(rng.random_range(-4.0..1.0));
+    c
+}
+
+/// The laws the first test leaves out (Hertz-Mindlin, CDT and viscous
+/// rolling) over 3,000 batches: the scalar law and the oracle give the same
+/// bits on every contact, and so does the packed kernel where it [`supports`]
+/// the law; the Coulomb limit, the Mindlin rescaling and both sides of the
+/// CDT threshold are taken.
+fn other_laws_same_bits<const PAIR: bool>(
+    seed: u64,
+    make: fn(&mut ChaCha8Rng) -> (Geometry, History),
+    batch: Packed,
+) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut engaged = [0usize; 4];
+    for round in 0..3000 {
+        let hertz = round % 3 != 0;
+        let law = ContactLaw {
+            normal: [NormalModel::Hooke, NormalModel::Hertz][hertz as usize],
+            damping: [Damping::Rd, Damping::Nrd][round % 2],
+            rolling: [Rolling::Cdt, Rolling::Viscous, Rolling::Epsd, Rolling::None]
+                [(round / 2) % 4],
+            bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 8) % 3],
+            twisting: round % 5 != 0,
+        };
+        let mut c = if hertz {
+            hertz_coeffs(&mut rng)
+        } else {
+            coeffs(&mut rng)
+        };
+        c.mu_v = rng.random_range(0.0..3.0);
+        c.cdt_threshold = 10f64.powf(rng.random_range(-4.0..1.0));
+        let t = PairTable::new(&c);
+        let dt = [1e-6, 1e-5][round % 2];
+        let cs: Vec<(Geometry, History)> = (0..LANES)
+            .map(|_| {
+                let (g, mut h) = make(&mut rng);
+                if h.started {
+                    h.k_tan_prev = 10f64.powf(rng.random_range(2.0..6.0));
+                }
+                (g, h)
+            })
+            .collect();
+        let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
+        let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
+        let out = supports(law).then(|| batch(law, &t, &g, &mut hb, dt));
+        for k in 0..LANES {
+            let mut hs = cs[k].1;
+            let o = evaluate_with::<PAIR>(law, &t, &g[k], &mut hs, dt);
+            if let Some(out) = &out {
+                assert_eq!(
+                    bits(&out[k], &hb[k]),
+                    bits(&o, &hs),
+                    "round {round} lane {k} {law:?}"
+                );
+            }
+            assert_eq!(
+                bits(&o, &hs),
+                oracle_bits::<PAIR>(law, &t, &g[k], &cs[k].1, dt),
+                "oracle round {round} lane {k} {law:?}"
+            );
+            let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
+            if f_t.length() >= t.c.mu_s * o.fn_elastic * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
+                engaged[0] += 1;
+            }
+            let h0 = &cs[k].1;
+            if hertz && h0.started && hs.k_tan_prev > h0.k_tan_prev {
+                engaged[1] += 1;
+            }
+            if law.rolling == Rolling::Cdt && !law.twisting {
+                let t_roll = o.torque_i - g[k].r_i.cross(f_t);
+                engaged[2 + (t_roll.length() > 1e-9 * o.torque_i.length()) as usize] += 1;
+            }
+        }
+    }
+    assert!(engaged.iter().all(|&e| e > 50), "engaged: {engaged:?}");
+}
+
+#[test]
+fn other_laws_same_bits_as_the_scalar_kernel() {
+    other_laws_same_bits::<true>(17, contact, |law, t, g, h, dt| {
+        evaluate::<true>(law, t, g, &mut h.each_mut(), dt)
+    });
+}
+
+#[test]
+fn walls_other_laws_same_bits_as_the_scalar_kernel() {
+    other_laws_same_bits::<false>(19, wall_contact, |law, t, g, h, dt| {
+        evaluate::<false>(law, t, g, &mut h.each_mut(), dt)
+    });
+}
+
+#[test]
+#[should_panic(expected = "pair indices out of range")]
+fn touching_pairs_with_an_index_past_the_arrays_are_refused() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let t = PairTable::new(&coeffs(&mut rng));
+    let n = 20;
+    let (v, w, r) = (vec![DVec3::ZERO; n], vec![DVec3::ZERO; n], vec![1e-3; n]);
+    // the last lane's second body is one past the end
+    let pairs: [(usize, usize); LANES] =
+        std::array::from_fn(|k| (k, if k == LANES - 1 { n } else { k + LANES }));
+    let d = [DVec3::new(0.0, 0.0, 1.9e-3); LANES];
+    let pc = PairConst::new((1e-3, 1e-5, 1e-12), (1e-3, 1e-5, 1e-12));
+    let mut h = [History::default(); LANES];
+    let law = ContactLaw::default();
+    assert!(supports(law));
+    evaluate_touching(
+        law,
+        &t,
+        (&v, &w, &r),
+        &pairs,
+        &d,
+        [3.61e-6; LANES],
+        &[&pc; LANES],
+        &mut h.each_mut(),
+        1e-5,
+    );
+}

@@ -1,0 +1,283 @@
+//! The contact law as one composition of its sub-models, generic over the
+//! number type ([`Real`]): [`super::evaluate_with`] runs it on `f64` (one
+//! contact), [`super::batch`] on the packed lanes.
+
+use super::real::{Real, V3};
+use super::{
+    ContactLaw, Geometry, History, NormalModel, PairTable, Rolling, normal, rolling, sliding,
+    twisting,
+};
+
+/// The kinematics and inertia of a contact ([`Geometry`] per lane).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Kin<R> {
+    /// Unit normal from i towards j.
+    pub n: V3<R>,
+    /// Branch vectors, read by the general (wall) form only.
+    pub r_i: V3<R>,
+    pub r_j: V3<R>,
+    pub overlap: R,
+    pub radius_i: R,
+    pub radius_j: R,
+    pub r_roll: R,
+    pub sqrt_m_eff: R,
+    pub sqrt_i_twist: R,
+    pub v_i: V3<R>,
+    pub v_j: V3<R>,
+    pub w_i: V3<R>,
+    pub w_j: V3<R>,
+    /// `m*`, `m_r*`, `I_t*`, `R*`: read by the Hertz law only.
+    pub m_eff: R,
+    pub m_roll: R,
+    pub i_twist: R,
+    pub r_eff: R,
+}
+
+impl Kin<f64> {
+    #[inline(always)]
+    pub fn of(g: &Geometry) -> Self {
+        Kin {
+            n: g.n.into(),
+            r_i: g.r_i.into(),
+            r_j: g.r_j.into(),
+            overlap: g.overlap,
+            radius_i: g.radius_i,
+            radius_j: g.radius_j,
+            r_roll: g.r_roll,
+            sqrt_m_eff: g.sqrt_m_eff,
+            sqrt_i_twist: g.sqrt_i_twist,
+            v_i: g.v_i.into(),
+            v_j: g.v_j.into(),
+            w_i: g.w_i.into(),
+            w_j: g.w_j.into(),
+            m_eff: g.m_eff,
+            m_roll: g.m_roll,
+            i_twist: g.i_twist,
+            r_eff: g.r_eff,
+        }
+    }
+}
+
+/// A contact's [`History`] per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct State<R: Real> {
+    pub s: V3<R>,
+    pub b: V3<R>,
+    pub vb_prev: V3<R>,
+    pub ab_prev: V3<R>,
+    pub twist: R,
+    pub wt_prev: R,
+    pub at_prev: R,
+    pub k_tan_prev: R,
+    /// Evaluated before (else the "previous" rates are unset).
+    pub started: R::Mask,
+}
+
+impl State<f64> {
+    #[inline(always)]
+    pub fn of(h: &History) -> Self {
+        State {
+            s: h.s.into(),
+            b: h.b.into(),
+            vb_prev: h.vb_prev.into(),
+            ab_prev: h.ab_prev.into(),
+            twist: h.twist,
+            wt_prev: h.wt_prev,
+            at_prev: h.at_prev,
+            k_tan_prev: h.k_tan_prev,
+            started: h.started,
+        }
+    }
+
+    /// Writes back the parts of the state that `law` advances, and `started`.
+    #[inline(always)]
+    pub fn store_for(&self, law: ContactLaw, h: &mut History) {
+        let (roll, twist, mindlin) = written(law);
+        h.s = self.s.to_dvec3();
+        if roll {
+            h.b = self.b.to_dvec3();
+            h.vb_prev = self.vb_prev.to_dvec3();
+            h.ab_prev = self.ab_prev.to_dvec3();
+        }
+        if twist {
+            h.twist = self.twist;
+            h.wt_prev = self.wt_prev;
+            h.at_prev = self.at_prev;
+        }
+        if mindlin {
+            h.k_tan_prev = self.k_tan_prev;
+        }
+        h.started = true;
+    }
+
+    /// Writes the whole state back (`started` stays as the caller sets it).
+    #[inline(always)]
+    pub fn store(&self, h: &mut History) {
+        h.s = self.s.to_dvec3();
+        h.b = self.b.to_dvec3();
+        h.vb_prev = self.vb_prev.to_dvec3();
+        h.ab_prev = self.ab_prev.to_dvec3();
+        h.twist = self.twist;
+        h.wt_prev = self.wt_prev;
+        h.at_prev = self.at_prev;
+        h.k_tan_prev = self.k_tan_prev;
+    }
+}
+
+/// Where the law reads a contact's history from, each part when it needs
+/// it (so that a batch loads its lanes where they are used).
+pub trait Load<R: Real> {
+    fn started(&self) -> R::Mask;
+    fn s(&self) -> V3<R>;
+    /// `b`, `vb_prev`, `ab_prev`.
+    fn bending(&self) -> [V3<R>; 3];
+    /// `twist`, `wt_prev`, `at_prev`.
+    fn twisting(&self) -> [R; 3];
+    fn k_tan_prev(&self) -> R;
+}
+
+impl Load<f64> for History {
+    #[inline(always)]
+    fn started(&self) -> bool {
+        self.started
+    }
+    #[inline(always)]
+    fn s(&self) -> V3<f64> {
+        self.s.into()
+    }
+    #[inline(always)]
+    fn bending(&self) -> [V3<f64>; 3] {
+        [self.b.into(), self.vb_prev.into(), self.ab_prev.into()]
+    }
+    #[inline(always)]
+    fn twisting(&self) -> [f64; 3] {
+        [self.twist, self.wt_prev, self.at_prev]
+    }
+    #[inline(always)]
+    fn k_tan_prev(&self) -> f64 {
+        self.k_tan_prev
+    }
+}
+
+/// What one contact gives its two bodies ([`super::ContactOut`] per lane).
+#[derive(Clone, Copy, Debug)]
+pub struct Out<R> {
+    pub force_i: V3<R>,
+    pub torque_i: V3<R>,
+    pub torque_j: V3<R>,
+    pub fn_el: R,
+}
+
+/// The full law on contacts in overlap, advancing their state by one step
+/// of `dt` (s); of the returned state, only the parts that `law` advances
+/// are set (see [`written`]): normal (eq. 2), damping (eqs. 25-27), sliding (eq. 1),
+/// rolling (eqs. 4-16, 23, 24), twisting (eqs. 17-22). `PAIR` selects the
+/// particle-pair form of the kinematics, valid when `r_i = R_i n` and
+/// `r_j = -R_j n`: every `w x r` and `r x F` is then one cross product with
+/// n. Walls use `PAIR = false`, the general form. `ALL = false` compiles
+/// only the laws of [`super::batch::supports`] (Hooke, EPSD or no rolling),
+/// the packed kernel's hot path; `law` must then be one of them.
+#[inline(always)]
+pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &Kin<R>,
+    src: &impl Load<R>,
+    dt: f64,
+) -> (Out<R>, State<R>) {
+    debug_assert!(ALL || super::batch::supports(law));
+    let c = &t.c;
+    let n = g.n;
+    let hertz = ALL && law.normal == NormalModel::Hertz;
+    let rolling = match law.rolling {
+        Rolling::Epsd => Rolling::Epsd,
+        _ if !ALL => Rolling::None,
+        other => other,
+    };
+    let (zv, z) = (V3::zero(), R::splat(0.0));
+    let h = &mut State {
+        s: src.s(),
+        b: zv,
+        vb_prev: zv,
+        ab_prev: zv,
+        twist: z,
+        wt_prev: z,
+        at_prev: z,
+        k_tan_prev: z,
+        started: src.started(),
+    };
+    let sp = if hertz {
+        normal::hertz(t, g)
+    } else {
+        normal::hooke(t, g)
+    };
+    // the normal part of the contact-point velocity is the approach speed
+    let v_c = sliding::contact_velocity::<R, PAIR>(g);
+    let v_n = v_c.dot(n);
+    let f_norm = sp.fn_el + super::damping::normal_damping(law.damping, sp.nu_n, v_n);
+    let mut force_i = n.scale(-f_norm);
+
+    let v_t = v_c - n.scale(v_n);
+    if hertz {
+        h.k_tan_prev = src.k_tan_prev();
+        sliding::mindlin(&mut h.s, &mut h.k_tan_prev, sp.k_tan, h.started);
+    }
+    let f_t = sliding::tangential(
+        &mut h.s,
+        n,
+        v_t,
+        sp.k_tan,
+        sp.nu_s,
+        R::splat(c.mu_s),
+        sp.fn_el,
+        dt,
+    );
+    force_i = force_i + f_t;
+    let (mut torque_i, mut torque_j) = sliding::torques::<R, PAIR>(f_t, g);
+
+    if rolling == Rolling::Epsd {
+        [h.b, h.vb_prev, h.ab_prev] = src.bending();
+    }
+    if rolling != Rolling::None {
+        let p = rolling::RollingParams {
+            mu_r: c.mu_r,
+            mu_v: c.mu_v,
+            k_r: sp.k_r,
+            nu_r: sp.nu_r,
+            cdt_threshold: c.cdt_threshold,
+        };
+        let (ti, tj) = rolling::torques::<R, PAIR>(rolling, law.bending, g, &p, sp.fn_el, h, dt);
+        torque_i = torque_i + ti;
+        torque_j = torque_j + tj;
+    }
+
+    if law.twisting {
+        [h.twist, h.wt_prev, h.at_prev] = src.twisting();
+        let p = twisting::TwistingParams {
+            mu_t: c.mu_t,
+            k_t: sp.k_t,
+            nu_t: sp.nu_t,
+        };
+        let tq = twisting::torque(g, &p, sp.fn_el, h, dt);
+        torque_i = torque_i + tq;
+        torque_j = torque_j - tq;
+    }
+    let out = Out {
+        force_i,
+        torque_i,
+        torque_j,
+        fn_el: sp.fn_el,
+    };
+    (out, *h)
+}
+
+/// The parts of a history that `law` advances: `(rolling, twisting,
+/// Mindlin)` besides `s` and `started`, which every law writes.
+#[inline(always)]
+pub fn written(law: ContactLaw) -> (bool, bool, bool) {
+    (
+        law.rolling == Rolling::Epsd,
+        law.twisting,
+        law.normal == NormalModel::Hertz,
+    )
+}
