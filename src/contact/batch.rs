@@ -77,13 +77,34 @@ pub fn evaluate<const PAIR: bool>(
     h: &mut [&mut History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
+    run::<PAIR, false>(law, t, &kin_of::<PAIR>(g, false), h, dt)
+}
+
+/// [`evaluate`] for every law, the Hertz law and the rolling models that
+/// the force pass runs one contact at a time included: the randomised tests
+/// compare it with [`super::evaluate_with`], lane width 4 against width 1.
+#[cfg(test)]
+pub(crate) fn evaluate_all<const PAIR: bool>(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &[Geometry; LANES],
+    h: &mut [&mut History; LANES],
+    dt: f64,
+) -> [ContactOut; LANES] {
+    run::<PAIR, true>(law, t, &kin_of::<PAIR>(g, true), h, dt)
+}
+
+/// The lanes of `g`: the branch vectors only for the general form, the
+/// inertia of the Hertz law only if `hertz`.
+#[inline(always)]
+fn kin_of<const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<L> {
     let zero = V3::zero();
     let (r_i, r_j) = if PAIR {
         (zero, zero)
     } else {
         (gather(|k| g[k].r_i), gather(|k| g[k].r_j))
     };
-    let kin = Kin {
+    let mut kin = Kin {
         n: gather(|k| g[k].n),
         r_i,
         r_j,
@@ -102,7 +123,13 @@ pub fn evaluate<const PAIR: bool>(
         i_twist: zero.x,
         r_eff: zero.x,
     };
-    run::<PAIR>(law, t, &kin, h, dt)
+    if hertz {
+        kin.m_eff = lanes(|k| g[k].m_eff);
+        kin.m_roll = lanes(|k| g[k].m_roll);
+        kin.i_twist = lanes(|k| g[k].i_twist);
+        kin.r_eff = lanes(|k| g[k].r_eff);
+    }
+    kin
 }
 
 /// [`evaluate`] for pairs straight from the particle arrays (velocity, angular
@@ -164,20 +191,21 @@ pub fn evaluate_touching(
         r_eff: zero.x,
     };
     let ratio = (overlap / radius_i.min(radius_j)).to_array();
-    (run::<true>(law, t, &kin, h, dt), ratio)
+    (run::<true, false>(law, t, &kin, h, dt), ratio)
 }
 
 /// [`law::contact`] on the lanes `kin`, with the histories `h` gathered and
-/// written back (only the parts the law advances; `law` satisfies [`supports`]).
+/// written back (only the parts the law advances); `ALL` as in
+/// [`law::contact`].
 #[inline(always)]
-fn run<const PAIR: bool>(
+fn run<const PAIR: bool, const ALL: bool>(
     law: ContactLaw,
     t: &PairTable,
     kin: &Kin<L>,
     h: &mut [&mut History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
-    let (o, st) = law::contact::<L, PAIR, false>(law, t, kin, &Lanes(h), dt);
+    let (o, st) = law::contact::<L, PAIR, ALL>(law, t, kin, &Lanes(h), dt);
 
     let (f, ti, tj) = (scatter(o.force_i), scatter(o.torque_i), scatter(o.torque_j));
     let s = scatter(st.s);
@@ -188,7 +216,8 @@ fn run<const PAIR: bool>(
         st.at_prev.to_array(),
     );
     let fn_el = o.fn_el.to_array();
-    let (roll, twisting, _) = law::written(law);
+    let (roll, twisting, mindlin) = law::written(law);
+    let k_tan_prev = st.k_tan_prev.to_array();
     let mut out = [ContactOut::default(); LANES];
     for k in 0..LANES {
         let hk = &mut *h[k];
@@ -202,6 +231,9 @@ fn run<const PAIR: bool>(
             hk.twist = twist[k];
             hk.wt_prev = wt_prev[k];
             hk.at_prev = at_prev[k];
+        }
+        if ALL && mindlin {
+            hk.k_tan_prev = k_tan_prev[k];
         }
         hk.started = true;
         out[k] = ContactOut {

@@ -21,8 +21,6 @@ pub mod history;
 pub mod lanes;
 pub mod law;
 pub mod normal;
-#[cfg(test)]
-mod oracle;
 pub mod real;
 pub mod rolling;
 pub mod sliding;

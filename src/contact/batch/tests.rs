@@ -1,4 +1,5 @@
-//! The packed kernel against the scalar law.
+//! The law at lane width 4 (the packed kernel) against width 1 (the
+//! scalar composition), bit for bit.
 use super::super::{Bending, Damping, PairCoeffs, evaluate_with};
 use super::*;
 use rand::{RngExt, SeedableRng};
@@ -119,19 +120,6 @@ fn bits(o: &ContactOut, h: &History) -> Vec<u64> {
     v
 }
 
-/// Today's scalar law on one contact (the oracle), in bits.
-fn oracle_bits<const PAIR: bool>(
-    law: ContactLaw,
-    t: &PairTable,
-    g: &Geometry,
-    h: &History,
-    dt: f64,
-) -> Vec<u64> {
-    let mut h = *h;
-    let o = super::super::oracle::evaluate_with::<PAIR>(law, t, g, &mut h, dt);
-    bits(&o, &h)
-}
-
 /// [`evaluate`] for pairs or for walls.
 type Packed = fn(
     ContactLaw,
@@ -176,11 +164,6 @@ fn same_bits_in_every_branch<const PAIR: bool>(
                 "round {round} lane {k} {law:?}\nbatch {:?} {:?}\nscalar {o:?} {hs:?}",
                 out[k],
                 hb[k]
-            );
-            assert_eq!(
-                bits(&o, &hs),
-                oracle_bits::<PAIR>(law, &t, &g[k], &cs[k].1, dt),
-                "oracle round {round} lane {k} {law:?}"
             );
             // count the limits the scalar kernel hit, to know the test reaches them
             let fn_el = o.fn_elastic;
@@ -245,10 +228,9 @@ fn hertz_coeffs(rng: &mut ChaCha8Rng) -> PairCoeffs {
 }
 
 /// The laws the first test leaves out (Hertz-Mindlin, CDT and viscous
-/// rolling) over 3,000 batches: the scalar law and the oracle give the same
-/// bits on every contact, and so does the packed kernel where it [`supports`]
-/// the law; the Coulomb limit, the Mindlin rescaling and both sides of the
-/// CDT threshold are taken.
+/// rolling) over 3,000 batches: the law at lane width 4 ([`evaluate_all`])
+/// and at width 1 give the same bits on every contact; the Coulomb limit,
+/// the Mindlin rescaling and both sides of the CDT threshold are taken.
 fn other_laws_same_bits<const PAIR: bool>(
     seed: u64,
     make: fn(&mut ChaCha8Rng) -> (Geometry, History),
@@ -286,21 +268,14 @@ fn other_laws_same_bits<const PAIR: bool>(
             .collect();
         let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
         let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
-        let out = supports(law).then(|| batch(law, &t, &g, &mut hb, dt));
+        let out = batch(law, &t, &g, &mut hb, dt);
         for k in 0..LANES {
             let mut hs = cs[k].1;
             let o = evaluate_with::<PAIR>(law, &t, &g[k], &mut hs, dt);
-            if let Some(out) = &out {
-                assert_eq!(
-                    bits(&out[k], &hb[k]),
-                    bits(&o, &hs),
-                    "round {round} lane {k} {law:?}"
-                );
-            }
             assert_eq!(
+                bits(&out[k], &hb[k]),
                 bits(&o, &hs),
-                oracle_bits::<PAIR>(law, &t, &g[k], &cs[k].1, dt),
-                "oracle round {round} lane {k} {law:?}"
+                "round {round} lane {k} {law:?}"
             );
             let f_t = o.force_i - o.force_i.dot(g[k].n) * g[k].n;
             if f_t.length() >= t.c.mu_s * o.fn_elastic * (1.0 - 1e-12) && t.c.mu_s > 0.0 {
@@ -322,14 +297,14 @@ fn other_laws_same_bits<const PAIR: bool>(
 #[test]
 fn other_laws_same_bits_as_the_scalar_kernel() {
     other_laws_same_bits::<true>(17, contact, |law, t, g, h, dt| {
-        evaluate::<true>(law, t, g, &mut h.each_mut(), dt)
+        evaluate_all::<true>(law, t, g, &mut h.each_mut(), dt)
     });
 }
 
 #[test]
 fn walls_other_laws_same_bits_as_the_scalar_kernel() {
     other_laws_same_bits::<false>(19, wall_contact, |law, t, g, h, dt| {
-        evaluate::<false>(law, t, g, &mut h.each_mut(), dt)
+        evaluate_all::<false>(law, t, g, &mut h.each_mut(), dt)
     });
 }
 
