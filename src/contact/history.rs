@@ -6,7 +6,7 @@
 //! expressed from the point of view of the pair's first body `i` (the lower
 //! particle id), so a re-ordering can never flip their sign.
 
-use super::real::{Real, V3};
+use super::real::{Real, V3, select_with};
 use glam::DVec3;
 use std::ops::{Add, Mul, Sub};
 
@@ -57,10 +57,15 @@ pub fn wall_key(id: u32, surface: u32) -> u64 {
 #[inline(always)]
 pub fn rotate_into_plane<R: Real>(v: V3<R>, n: V3<R>) -> V3<R> {
     let len2 = v.length_squared();
-    let p = project(v, n);
-    let p2 = p.length_squared();
-    let r = p.scale((len2 / p2).sqrt());
-    V3::select(len2.eq0(), v, V3::select(p2.eq0(), V3::zero(), r))
+    select_with(
+        len2.eq0(),
+        || v,
+        || {
+            let p = project(v, n);
+            let p2 = p.length_squared();
+            select_with(p2.eq0(), V3::zero, || p.scale((len2 / p2).sqrt()))
+        },
+    )
 }
 
 /// The tangential part `v - (v . n) n` of `v`.

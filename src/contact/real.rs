@@ -38,6 +38,57 @@ pub trait Real:
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// `a` where `m`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `m` when it is one truth value that code may branch on (one
+    /// contact), `None` for packed lanes, which take both sides.
+    #[inline(always)]
+    fn known(_m: Self::Mask) -> Option<bool> {
+        None
+    }
+}
+
+/// A value that [`select_with`] can choose per lane: a number, a vector, or
+/// a pair of them.
+pub trait Select<R: Real>: Copy {
+    /// `a` where `m`, else `b`.
+    fn select(m: R::Mask, a: Self, b: Self) -> Self;
+}
+
+impl<R: Real> Select<R> for R {
+    #[inline(always)]
+    fn select(m: R::Mask, a: Self, b: Self) -> Self {
+        R::select(m, a, b)
+    }
+}
+
+impl<R: Real> Select<R> for V3<R> {
+    #[inline(always)]
+    fn select(m: R::Mask, a: Self, b: Self) -> Self {
+        V3::select(m, a, b)
+    }
+}
+
+impl<R: Real, A: Select<R>, B: Select<R>> Select<R> for (A, B) {
+    #[inline(always)]
+    fn select(m: R::Mask, a: Self, b: Self) -> Self {
+        (A::select(m, a.0, b.0), B::select(m, a.1, b.1))
+    }
+}
+
+/// `a()` where `m`, else `b()`: one contact branches and computes only the
+/// side it takes (a square root or a division it skips), packed lanes
+/// compute both and select per lane. Either way each lane gets the bits of
+/// the side it takes, so the law stays one source for every width.
+#[inline(always)]
+pub fn select_with<R: Real, T: Select<R>>(
+    m: R::Mask,
+    a: impl FnOnce() -> T,
+    b: impl FnOnce() -> T,
+) -> T {
+    match R::known(m) {
+        Some(true) => a(),
+        Some(false) => b(),
+        None => T::select(m, a(), b()),
+    }
 }
 
 impl Real for f64 {
@@ -81,6 +132,10 @@ impl Real for f64 {
     #[inline(always)]
     fn select(m: bool, a: Self, b: Self) -> Self {
         if m { a } else { b }
+    }
+    #[inline(always)]
+    fn known(m: bool) -> Option<bool> {
+        Some(m)
     }
 }
 

@@ -4,7 +4,7 @@
 use super::bending::{lever, torques as bending_torques, velocity};
 use super::history::{project, rotate_into_plane, taylor_increment};
 use super::law::{Kin, State};
-use super::real::{Real, V3};
+use super::real::{Real, V3, select_with};
 use super::{Bending, Geometry, History, Rolling};
 use glam::DVec3;
 
@@ -52,10 +52,13 @@ pub fn cdt<R: Real>(g: &Kin<R>, p: &RollingParams<R>, limit: R) -> (V3<R>, V3<R>
     let w_rel = project(g.w_i - g.w_j, g.n);
     let mag = w_rel.length_squared().sqrt();
     let off = mag.lt(R::splat(p.cdt_threshold));
-    let t = w_rel.scale(-limit / mag);
-    (
-        V3::select(off, V3::zero(), t),
-        V3::select(off, V3::zero(), -t),
+    select_with(
+        off,
+        || (V3::zero(), V3::zero()),
+        || {
+            let t = w_rel.scale(-limit / mag);
+            (t, -t)
+        },
     )
 }
 
@@ -104,9 +107,16 @@ pub fn epsd<R: Real, const PAIR: bool>(
     let arm = lever(bend, g.radius_i, g.r_roll);
     let mag2 = f_b.length_squared();
     let roll = (mag2 * arm * arm).gt(limit * limit);
-    let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
-    h.b = V3::select(roll, (-f_lim) / p.k_r, b);
-    bending_torques::<R, PAIR>(bend, V3::select(roll, f_lim, f_b), g)
+    let f;
+    (f, h.b) = select_with(
+        roll,
+        || {
+            let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
+            (f_lim, (-f_lim) / p.k_r)
+        },
+        || (f_b, b),
+    );
+    bending_torques::<R, PAIR>(bend, f, g)
 }
 
 /// [`torques`] of the general form on one contact's [`Geometry`] and

@@ -4,7 +4,7 @@
 
 use super::history::rotate_into_plane;
 use super::law::Kin;
-use super::real::{Real, V3};
+use super::real::{Real, V3, select_with};
 
 /// Relative velocity of the contact point, i against j:
 /// `(v_i + w_i x r_i) - (v_j + w_j x r_j)`; for a particle pair (`PAIR`,
@@ -28,7 +28,8 @@ pub fn mindlin<R: Real>(s: &mut V3<R>, k_tan_prev: &mut R, k_tan: R, started: R:
         started,
         R::and(k_tan.gt(*k_tan_prev), k_tan.gt(R::splat(0.0))),
     );
-    *s = V3::select(stiffens, s.scale(*k_tan_prev / k_tan), *s);
+    let kept = *s;
+    *s = select_with(stiffens, || kept.scale(*k_tan_prev / k_tan), || kept);
     *k_tan_prev = k_tan;
 }
 
@@ -55,9 +56,17 @@ pub fn tangential<R: Real>(
     let limit = mu * fn_el;
     let mag2 = f.length_squared();
     let slip = mag2.gt(limit * limit);
-    let f_lim = f.scale(limit / mag2.sqrt());
-    *s = V3::select(slip, (-f_lim) / k, *s);
-    V3::select(slip, f_lim, f)
+    let trial = (f, *s);
+    let f_t;
+    (f_t, *s) = select_with(
+        slip,
+        || {
+            let f_lim = f.scale(limit / mag2.sqrt());
+            (f_lim, (-f_lim) / k)
+        },
+        || trial,
+    );
+    f_t
 }
 
 /// Torques (N m) on i and j of the tangential force `F_t` on i:

@@ -2,7 +2,7 @@
 
 use super::history::taylor_increment;
 use super::law::{Kin, State};
-use super::real::{Real, V3};
+use super::real::{Real, V3, select_with};
 use super::{Geometry, History};
 use glam::DVec3;
 
@@ -42,9 +42,16 @@ pub fn torque<R: Real>(
     let t = -(p.k_t * twist + p.nu_t * wt);
     let limit = R::splat(p.mu_t) * g.r_roll * fn_el;
     let over = t.abs().gt(limit);
-    let t_lim = limit.copysign_of(t);
-    h.twist = R::select(over, -t_lim / p.k_t, twist);
-    g.n.scale(R::select(over, t_lim, t))
+    let tq;
+    (tq, h.twist) = select_with(
+        over,
+        || {
+            let t_lim = limit.copysign_of(t);
+            (t_lim, -t_lim / p.k_t)
+        },
+        || (t, twist),
+    );
+    g.n.scale(tq)
 }
 
 /// [`torque`] on one contact's [`Geometry`] and [`History`].
