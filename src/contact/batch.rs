@@ -209,32 +209,11 @@ fn run<const PAIR: bool, const ALL: bool>(
 
     let (f, ti, tj) = (scatter(o.force_i), scatter(o.torque_i), scatter(o.torque_j));
     let s = scatter(st.s);
-    let (b, vb_prev, ab_prev) = (scatter(st.b), scatter(st.vb_prev), scatter(st.ab_prev));
-    let (twist, wt_prev, at_prev) = (
-        st.twist.to_array(),
-        st.wt_prev.to_array(),
-        st.at_prev.to_array(),
-    );
     let fn_el = o.fn_el.to_array();
-    let (roll, twisting, mindlin) = law::written(law);
-    let k_tan_prev = st.k_tan_prev.to_array();
     let mut out = [ContactOut::default(); LANES];
     for k in 0..LANES {
         let hk = &mut *h[k];
         hk.s = s[k];
-        if roll {
-            hk.b = b[k];
-            hk.vb_prev = vb_prev[k];
-            hk.ab_prev = ab_prev[k];
-        }
-        if twisting {
-            hk.twist = twist[k];
-            hk.wt_prev = wt_prev[k];
-            hk.at_prev = at_prev[k];
-        }
-        if ALL && mindlin {
-            hk.k_tan_prev = k_tan_prev[k];
-        }
         hk.started = true;
         out[k] = ContactOut {
             force_i: f[k],
@@ -242,6 +221,36 @@ fn run<const PAIR: bool, const ALL: bool>(
             torque_j: tj[k],
             fn_elastic: fn_el[k],
         };
+    }
+    // each part's test once per batch rather than once per lane
+    let (roll, twisting, mindlin) = law::written(law);
+    if roll {
+        let (b, vb_prev, ab_prev) = (scatter(st.b), scatter(st.vb_prev), scatter(st.ab_prev));
+        for k in 0..LANES {
+            let hk = &mut *h[k];
+            hk.b = b[k];
+            hk.vb_prev = vb_prev[k];
+            hk.ab_prev = ab_prev[k];
+        }
+    }
+    if twisting {
+        let (twist, wt_prev, at_prev) = (
+            st.twist.to_array(),
+            st.wt_prev.to_array(),
+            st.at_prev.to_array(),
+        );
+        for k in 0..LANES {
+            let hk = &mut *h[k];
+            hk.twist = twist[k];
+            hk.wt_prev = wt_prev[k];
+            hk.at_prev = at_prev[k];
+        }
+    }
+    if ALL && mindlin {
+        let k_tan_prev = st.k_tan_prev.to_array();
+        for k in 0..LANES {
+            h[k].k_tan_prev = k_tan_prev[k];
+        }
     }
     out
 }
