@@ -21,6 +21,7 @@
 //!   fused kicks the force pass runs per range;
 //! - [`team`]: the persistent worker threads of a step's parallel regions;
 //! - [`sim`]: the step loop tying them together;
+//! - [`energy`]: the energy audit's sums over a run;
 //! - [`driver`]: a run to its end: outputs, checkpoints, blow-up checks, signals;
 //! - [`scenario`]: TOML input, overrides and validation;
 //! - [`output`]: ParaView (VTU/PVD), CSV series, JSON summary;
@@ -37,6 +38,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod contact;
 pub mod driver;
+pub mod energy;
 pub mod error;
 pub mod forces;
 pub mod insert;

@@ -7,7 +7,8 @@
 //! next step's opening kick and drift: one parallel region per step.
 
 use crate::contact::{self, ContactLaw, History, PairCoeffs, PairTable};
-use crate::forces::{self, ForcePass};
+use crate::energy::{self, EnergyAudit};
+use crate::forces::{self, ForcePass, WallLoads};
 use crate::integrate;
 use crate::neighbor::{CellGrid, NO_SLOT, NeighborList};
 use crate::state::Particles;
@@ -26,6 +27,9 @@ pub struct SimParams {
     pub skin: f64,
     /// Re-order particles in cell order every this many steps (0: never).
     pub reorder_interval: u64,
+    /// Keep the energy audit ([`crate::energy`]); it does not change a bit
+    /// of the trajectory.
+    pub energy_audit: bool,
 }
 
 impl Default for SimParams {
@@ -35,6 +39,7 @@ impl Default for SimParams {
             gravity: DVec3::new(0.0, 0.0, -9.81),
             skin: 1e-3,
             reorder_interval: 0,
+            energy_audit: false,
         }
     }
 }
@@ -71,10 +76,15 @@ pub struct Simulation {
     pub contacts: usize,
     /// Largest overlap / smaller radius at the last force evaluation.
     pub max_overlap_ratio: f64,
-    /// Force on each wall (N) at the last force evaluation.
+    /// Load on each wall at the last force evaluation
+    /// ([`forces::WallLoads`]): force (N), the torque (N m) about its
+    /// rotation point (or reference point) that balances what the particles
+    /// receive, and the torque that the contact law applies to it.
     pub wall_force: Vec<DVec3>,
-    /// Torque on each wall about its reference point (N m).
     pub wall_torque: Vec<DVec3>,
+    pub wall_torque_model: Vec<DVec3>,
+    /// The energy audit's sums, if [`SimParams::energy_audit`].
+    pub energy: Option<EnergyAudit>,
     /// Listed pairs from which the force pass is split over the threads;
     /// below it one thread does it (the same bits either way). The default
     /// sits below the smallest case measured to gain (the ledge and drum,
@@ -126,6 +136,8 @@ impl Simulation {
         let last = LastEvaluation {
             wall_force: vec![DVec3::ZERO; nwalls],
             wall_torque: vec![DVec3::ZERO; nwalls],
+            wall_torque_model: vec![DVec3::ZERO; nwalls],
+            energy: params.energy_audit.then(|| EnergyAudit::new(nwalls)),
             ..Default::default()
         };
         let mut sim = Self::assemble(params, law, pp, wp, particles, walls, 0, last);
@@ -138,6 +150,17 @@ impl Simulation {
             sim.nl.build(&sim.particles, &sim.walls);
         }
         sim.compute_forces();
+        let mechanical = sim.particles.kinetic_translational()
+            + sim.particles.kinetic_rotational()
+            + sim.potential_energy();
+        if let Some(a) = &mut sim.energy {
+            // the sums start here, with the springs as this evaluation left them
+            *a = EnergyAudit {
+                stored: a.stored,
+                start: mechanical + a.stored,
+                ..EnergyAudit::new(nwalls)
+            };
+        }
         sim
     }
 
@@ -164,6 +187,8 @@ impl Simulation {
             max_overlap_ratio: last.max_overlap_ratio,
             wall_force: last.wall_force,
             wall_torque: last.wall_torque,
+            wall_torque_model: last.wall_torque_model,
+            energy: last.energy.filter(|_| params.energy_audit),
             parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
             batch_pairs: true,
             share_min: forces::SHARE_MIN,
@@ -279,7 +304,8 @@ impl Simulation {
         let tw = PairTable::new(&self.wp);
         let split = self.nl.pairs.len() >= self.parallel_min_pairs;
         let team = team_of(&mut self.team, split);
-        let (contacts, ratio) = forces::compute(
+        let audit = self.energy.is_some();
+        let (contacts, ratio, energy) = forces::compute(
             &mut self.pass,
             self.law,
             (&tp, &tw),
@@ -293,14 +319,29 @@ impl Simulation {
                 near_moved2,
                 kick,
                 drift,
+                audit,
             },
             &mut self.particles,
             &mut self.nl,
             &self.walls,
-            (&mut self.wall_force, &mut self.wall_torque),
+            WallLoads {
+                force: &mut self.wall_force,
+                torque: &mut self.wall_torque,
+                model_torque: &mut self.wall_torque_model,
+            },
         );
         self.contacts = contacts;
         self.max_overlap_ratio = ratio;
+        if let (Some(a), Some(e)) = (&mut self.energy, energy) {
+            let walls = (&self.wall_torque[..], &self.walls.omega[..]);
+            a.add_pass(&e, walls, self.params.dt);
+        }
+    }
+
+    /// Gravitational potential energy (J), zero at the origin.
+    pub fn potential_energy(&self) -> f64 {
+        let p = &self.particles;
+        energy::potential(&p.mass, &p.x, self.params.gravity)
     }
 
     /// Elastic energy stored in the normal and tangential springs (J), for
@@ -381,8 +422,9 @@ impl Simulation {
     /// (a force evaluation advances the contact histories, so a resume
     /// must not do one): walls are posed at `step * dt`, the lists are
     /// built with the given histories (by key), and the last evaluation's
-    /// observables (`f`, `t`, `coordination` in `particles`, `wall_force`,
-    /// `wall_torque`, `contacts`, `max_overlap_ratio`) are taken as saved.
+    /// observables (`f`, `t`, `coordination` in `particles`, the wall
+    /// loads, `contacts`, `max_overlap_ratio`) and the energy audit's sums
+    /// are taken as saved.
     pub fn restore(
         params: SimParams,
         law: ContactLaw,
@@ -409,6 +451,8 @@ impl Simulation {
             max_overlap_ratio: self.max_overlap_ratio,
             wall_force: self.wall_force.clone(),
             wall_torque: self.wall_torque.clone(),
+            wall_torque_model: self.wall_torque_model.clone(),
+            energy: self.energy.clone(),
         }
     }
 }
@@ -420,6 +464,9 @@ pub struct LastEvaluation {
     pub max_overlap_ratio: f64,
     pub wall_force: Vec<DVec3>,
     pub wall_torque: Vec<DVec3>,
+    pub wall_torque_model: Vec<DVec3>,
+    /// The energy audit's sums, if it is kept.
+    pub energy: Option<EnergyAudit>,
 }
 
 #[cfg(test)]

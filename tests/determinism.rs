@@ -18,7 +18,7 @@ use support::*;
 /// 600 spheres (thousands of pairs, many across the threads' ranges)
 /// falling into a box with the full frictional law, cell re-ordering on.
 /// Final state bits, contacts, list builds, wall-load bits.
-type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 6]>);
+type Outcome = (Vec<(u32, [u64; 9])>, usize, u64, Vec<[u64; 9]>);
 
 fn run(threads: usize) -> Outcome {
     run_in(threads, 0)
@@ -34,12 +34,23 @@ fn run_in(threads: usize, chunk: usize) -> Outcome {
 /// default (`Simulation::near_tuned`).
 const NEAR: (f64, bool) = (scree::forces::NEAR_FRACTION, true);
 
-/// The bits of the total force and torque on each wall.
-fn wall_bits(sim: &Simulation) -> Vec<[u64; 6]> {
+/// The bits of the total force and both torques on each wall.
+fn wall_bits(sim: &Simulation) -> Vec<[u64; 9]> {
     (sim.wall_force.iter().zip(&sim.wall_torque))
-        .map(|(f, t)| {
+        .zip(&sim.wall_torque_model)
+        .map(|((f, t), m)| {
             let b = |v: f64| v.to_bits();
-            [b(f.x), b(f.y), b(f.z), b(t.x), b(t.y), b(t.z)]
+            [
+                b(f.x),
+                b(f.y),
+                b(f.z),
+                b(t.x),
+                b(t.y),
+                b(t.z),
+                b(m.x),
+                b(m.y),
+                b(m.z),
+            ]
         })
         .collect()
 }

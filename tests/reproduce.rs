@@ -57,7 +57,7 @@ const DRUM_SETS: [&str; 8] = [
     "0.35",
 ];
 
-const DRUM_KEYS: [&str; 8] = [
+const DRUM_KEYS: [&str; 10] = [
     "upper_half_fraction",
     "bed_angle_deg",
     "mean_w",
@@ -66,6 +66,8 @@ const DRUM_KEYS: [&str; 8] = [
     "ke_relative_amplitude",
     "drum_torque",
     "drum_power",
+    "drum_model_torque",
+    "drum_model_power",
 ];
 
 #[test]
@@ -109,7 +111,27 @@ fn drum_reproduction_end_to_end() {
         let f = finite(c, "upper_half_fraction");
         assert!((0.0..=1.0).contains(&f));
     }
-    assert_eq!(r["findings"].as_array().unwrap().len(), 3);
+    // the paper's two drum-60 findings, the wall's angular-momentum
+    // balance and the comparison of the three switches
+    let findings = r["findings"].as_array().unwrap();
+    assert_eq!(findings.len(), 4);
+    assert!(
+        findings[2]["statement"]
+            .as_str()
+            .unwrap()
+            .contains("do not balance angular momentum"),
+        "{}",
+        findings[2]
+    );
+    for c in combos {
+        let (b, m) = (finite(c, "drum_torque"), finite(c, "drum_model_torque"));
+        if c["bending"] == "ssr" && c["twisting"] == true {
+            assert!(
+                (m - b).abs() > 0.05 * b.abs(),
+                "SSR's model torque {m} vs {b}"
+            );
+        }
+    }
     for p in r["plots"]
         .as_array()
         .unwrap()

@@ -90,10 +90,16 @@ pub struct DrumMetrics {
     pub ke_amplitude: f64,
     /// `ke_amplitude / ke_mean`.
     pub ke_relative_amplitude: f64,
-    /// Mean drive torque about the drum axis, `DRUM_torque_axis` (N m), series window.
+    /// Mean torque of the bed on the drum about its axis, `DRUM_torque_axis`
+    /// (N m): the reaction of what the bed receives; series window.
     pub drum_torque: f64,
-    /// Mean drive power `DRUM_power` (W), series window.
+    /// Mean drive power `DRUM_power` (W) that balances it, series window.
     pub drum_power: f64,
+    /// Mean torque that the contact law applies to the drum about its axis,
+    /// `DRUM_model_torque_axis` (N m), series window.
+    pub drum_model_torque: f64,
+    /// Mean drive power `DRUM_model_power` (W) that would match it.
+    pub drum_model_power: f64,
     /// First and last time (s) of the frame window and number of frames in it.
     pub frame_window: [f64; 2],
     pub frames_used: usize,
@@ -158,6 +164,8 @@ pub fn metrics(g: &DrumGeometry, frames: &[Frame], series: &Table, wall: &str) -
         ke_relative_amplitude: ke_amplitude / ke_mean,
         drum_torque: mean(&pick(&format!("{wall}_torque_axis"))),
         drum_power: mean(&pick(&format!("{wall}_power"))),
+        drum_model_torque: mean(&pick(&format!("{wall}_model_torque_axis"))),
+        drum_model_power: mean(&pick(&format!("{wall}_model_power"))),
         frame_window: [
             frames.first().map_or(f64::NAN, |f| f.time),
             frames.last().map_or(f64::NAN, |f| f.time),
@@ -227,14 +235,14 @@ mod tests {
         let g = geom();
         let f = frame(&[(0.0, -0.1), (0.0, 0.1)], 3.0);
         // KE: flat 1 J before the start, then 2 +- 1 J sine after 2.5 s
-        let mut csv = String::from("time,ke_total,drum_torque_axis,drum_power\n");
+        let mut csv = String::from(
+            "time,ke_total,drum_torque_axis,drum_power,drum_model_torque_axis,drum_model_power\n",
+        );
         for k in 0..=400 {
             let t = k as f64 * 0.01;
             let ke = if t < 2.5 { 1.0 } else { 2.0 + (40.0 * t).sin() };
-            csv.push_str(&format!(
-                "{t},{ke},0.5,{}\n",
-                if t >= 2.0 { 3.0 } else { 0.0 }
-            ));
+            let p = if t >= 2.0 { 3.0 } else { 0.0 };
+            csv.push_str(&format!("{t},{ke},0.5,{p},0.75,{}\n", 1.5 * p));
         }
         let s = Table::parse(&csv).unwrap();
         let m = metrics(&g, &[f.clone(), f], &s, "drum");
@@ -246,6 +254,7 @@ mod tests {
         assert!((m.ke_amplitude - 0.98).abs() < 0.05, "{}", m.ke_amplitude);
         assert_eq!(m.drum_torque, 0.5);
         assert_eq!(m.drum_power, 3.0);
+        assert_eq!((m.drum_model_torque, m.drum_model_power), (0.75, 4.5));
         let json = serde_json::to_value(&m).unwrap();
         for k in [
             "upper_half_fraction",

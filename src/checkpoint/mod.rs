@@ -33,7 +33,7 @@ pub use files::{dir_of, file_name, list, write_rotating};
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"SCREECKP";
 /// Version of the layout above and of [`Meta`] / [`Body`].
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Bytes before the meta block.
 pub const PREFIX: usize = 28;
 /// Largest meta block accepted (bytes).
@@ -417,6 +417,7 @@ impl Checkpoint {
         if body.pair_hist.len() as u64 != meta.pair_histories
             || body.wall_hist.len() as u64 != meta.wall_histories
             || body.last.wall_force.len() != body.last.wall_torque.len()
+            || body.last.wall_force.len() != body.last.wall_torque_model.len()
         {
             return damaged("history or wall counts disagree with the header");
         }

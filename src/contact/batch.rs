@@ -18,8 +18,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::Rolling;
+use super::audit::{Mechanisms, StepEnergy};
 use super::lanes::{L, M};
-use super::law::{self, Kin, Load};
+use super::law::{self, Audited, Kin, Load};
 use super::real::{Real, V3};
 use super::{ContactLaw, ContactOut, Geometry, History, NormalModel, PairConst, PairTable};
 use glam::DVec3;
@@ -69,15 +70,18 @@ fn scatter(v: V3<L>) -> [DVec3; LANES] {
 /// the same bits as [`super::evaluate_with::<PAIR>`] on each. Particle
 /// pairs (`PAIR`, geometries from [`Geometry::particles_with`]) or wall
 /// contacts (geometries from [`Geometry::wall`]).
+/// With `AUDIT`, also each lane's energy of the step into `energy`
+/// (untouched without).
 #[inline(always)]
-pub fn evaluate<const PAIR: bool>(
+pub fn evaluate<const PAIR: bool, const AUDIT: bool>(
     law: ContactLaw,
     t: &PairTable,
     g: &[Geometry; LANES],
     h: &mut [&mut History; LANES],
     dt: f64,
+    energy: &mut [Audited<f64>; LANES],
 ) -> [ContactOut; LANES] {
-    run::<PAIR, false>(law, t, &kin_of::<PAIR>(g, false), h, dt)
+    run::<PAIR, false, AUDIT>(law, t, &kin_of::<PAIR>(g, false), h, dt, energy)
 }
 
 /// [`evaluate`] for every law, the Hertz law and the rolling models that
@@ -91,7 +95,8 @@ pub(crate) fn evaluate_all<const PAIR: bool>(
     h: &mut [&mut History; LANES],
     dt: f64,
 ) -> [ContactOut; LANES] {
-    run::<PAIR, true>(law, t, &kin_of::<PAIR>(g, true), h, dt)
+    let mut energy = [Audited::default(); LANES];
+    run::<PAIR, true, false>(law, t, &kin_of::<PAIR>(g, true), h, dt, &mut energy)
 }
 
 /// The lanes of `g`: the branch vectors only for the general form, the
@@ -137,10 +142,10 @@ fn kin_of<const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<L> {
 /// offset `d = x_b - x_a` and its squared length `dist2`, `pc` their
 /// constants. The geometry is built in lanes too, as
 /// [`Geometry::particles_with`] builds it. Also returns overlap / smaller
-/// radius per lane.
+/// radius per lane. `AUDIT` and `energy` as for [`evaluate`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn evaluate_touching(
+pub fn evaluate_touching<const AUDIT: bool>(
     law: ContactLaw,
     t: &PairTable,
     (v, w, r): (&[DVec3], &[DVec3], &[f64]),
@@ -148,7 +153,7 @@ pub fn evaluate_touching(
     d: &[DVec3; LANES],
     dist2: [f64; LANES],
     pc: &[&PairConst; LANES],
-    h: &mut [&mut History; LANES],
+    (h, energy): (&mut [&mut History; LANES], &mut [Audited<f64>; LANES]),
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
     // one test of the batch's 2 x LANES indices instead of one per load
@@ -191,22 +196,67 @@ pub fn evaluate_touching(
         r_eff: zero.x,
     };
     let ratio = (overlap / radius_i.min(radius_j)).to_array();
-    (run::<true, false>(law, t, &kin, h, dt), ratio)
+    (
+        run::<true, false, AUDIT>(law, t, &kin, h, dt, energy),
+        ratio,
+    )
 }
 
 /// [`law::contact`] on the lanes `kin`, with the histories `h` gathered and
 /// written back (only the parts the law advances); `ALL` as in
 /// [`law::contact`].
 #[inline(always)]
-fn run<const PAIR: bool, const ALL: bool>(
+fn run<const PAIR: bool, const ALL: bool, const AUDIT: bool>(
     law: ContactLaw,
     t: &PairTable,
     kin: &Kin<L>,
     h: &mut [&mut History; LANES],
     dt: f64,
+    energy: &mut [Audited<f64>; LANES],
 ) -> [ContactOut; LANES] {
-    let (o, st) = law::contact::<L, PAIR, ALL>(law, t, kin, &Lanes(h), dt);
-
+    let (o, st, e) = law::contact::<L, PAIR, ALL, AUDIT>(law, t, kin, &Lanes(h), dt);
+    if let Some(e) = e {
+        let en = &e.energy;
+        let parts = [
+            en.normal,
+            en.sliding,
+            en.rolling,
+            en.twisting,
+            en.stored,
+            en.unbalanced,
+        ];
+        let [n, s, r, t, u, w] = parts.map(L::to_array);
+        let m = &e.mechanisms;
+        let vs = [
+            m.damping,
+            m.sliding[0],
+            m.sliding[1],
+            m.sliding[2],
+            m.rolling[0],
+            m.rolling[1],
+            m.twisting,
+        ]
+        .map(scatter);
+        let v = |j: usize, k: usize| V3::from(vs[j][k]);
+        for k in 0..LANES {
+            energy[k] = Audited {
+                energy: StepEnergy {
+                    normal: n[k],
+                    sliding: s[k],
+                    rolling: r[k],
+                    twisting: t[k],
+                    stored: u[k],
+                    unbalanced: w[k],
+                },
+                mechanisms: Mechanisms {
+                    damping: v(0, k),
+                    sliding: [v(1, k), v(2, k), v(3, k)],
+                    rolling: [v(4, k), v(5, k)],
+                    twisting: v(6, k),
+                },
+            };
+        }
+    }
     let (f, ti, tj) = (scatter(o.force_i), scatter(o.torque_i), scatter(o.torque_j));
     let s = scatter(st.s);
     let fn_el = o.fn_el.to_array();

@@ -2,6 +2,8 @@
 //! number type ([`Real`]): [`super::evaluate_with`] runs it on `f64` (one
 //! contact), [`super::batch`] on the packed lanes.
 
+use super::audit::{self, Mechanisms, StepEnergy};
+
 use super::real::{Real, V3};
 use super::{
     ContactLaw, Geometry, History, NormalModel, PairTable, Rolling, normal, rolling, sliding,
@@ -176,15 +178,17 @@ pub struct Out<R> {
 /// `r_j = -R_j n`: every `w x r` and `r x F` is then one cross product with
 /// n. Walls use `PAIR = false`, the general form. `ALL = false` compiles
 /// only the laws of [`super::batch::supports`] (Hooke, EPSD or no rolling),
-/// the packed kernel's hot path; `law` must then be one of them.
+/// the packed kernel's hot path; `law` must then be one of them. With
+/// `AUDIT`, also what the energy audit needs ([`audit::step`]); without,
+/// `None`, and none of its arithmetic is compiled.
 #[inline(always)]
-pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
+pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
     law: ContactLaw,
     t: &PairTable,
     g: &Kin<R>,
     src: &impl Load<R>,
     dt: f64,
-) -> (Out<R>, State<R>) {
+) -> (Out<R>, State<R>, Option<Audited<R>>) {
     debug_assert!(ALL || super::batch::supports(law));
     let c = &t.c;
     let n = g.n;
@@ -218,8 +222,11 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
     let mut force_i = n.scale(-f_norm);
 
     let v_t = v_c - n.scale(v_n);
+    let s_before = h.s;
+    let mut k_s_before = sp.k_tan;
     if hertz {
         h.k_tan_prev = src.k_tan_prev();
+        k_s_before = h.k_tan_prev;
         sliding::mindlin(&mut h.s, &mut h.k_tan_prev, sp.k_tan, h.started);
     }
     let f_t = sliding::tangential(
@@ -234,10 +241,13 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
     );
     force_i = force_i + f_t;
     let (mut torque_i, mut torque_j) = sliding::torques::<R, PAIR>(f_t, g);
+    let t_slide = [torque_i, torque_j];
 
     if rolling == Rolling::Epsd {
         [h.b, h.vb_prev, h.ab_prev] = src.bending();
     }
+    let b_before = h.b;
+    let mut t_roll = (zv, zv);
     if rolling != Rolling::None {
         let p = rolling::RollingParams {
             mu_r: c.mu_r,
@@ -249,10 +259,13 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
         let (ti, tj) = rolling::torques::<R, PAIR>(rolling, law.bending, g, &p, sp.fn_el, h, dt);
         torque_i = torque_i + ti;
         torque_j = torque_j + tj;
+        t_roll = (ti, tj);
     }
 
+    let (mut theta_before, mut t_twist) = (z, zv);
     if law.twisting {
         [h.twist, h.wt_prev, h.at_prev] = src.twisting();
+        theta_before = h.twist;
         let p = twisting::TwistingParams {
             mu_t: c.mu_t,
             k_t: sp.k_t,
@@ -261,6 +274,7 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
         let tq = twisting::torque(g, &p, sp.fn_el, h, dt);
         torque_i = torque_i + tq;
         torque_j = torque_j - tq;
+        t_twist = tq;
     }
     let out = Out {
         force_i,
@@ -268,7 +282,42 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool>(
         torque_j,
         fn_el: sp.fn_el,
     };
-    (out, *h)
+    // `None` without the audit: nothing of it is built or returned
+    let energy = AUDIT.then(|| {
+        let parts = audit::Parts {
+            f_norm,
+            fn_el: sp.fn_el,
+            v_n,
+            normal_energy: if hertz { 0.4 } else { 0.5 },
+            f_t,
+            v_t,
+            s: (s_before, h.s),
+            k_s: (k_s_before, sp.k_tan),
+            t_roll,
+            b: (b_before, h.b),
+            k_r: if rolling == Rolling::Epsd { sp.k_r } else { z },
+            t_twist,
+            theta: (theta_before, h.twist),
+            k_t: if law.twisting { sp.k_t } else { z },
+        };
+        Audited {
+            energy: audit::step::<R, PAIR>(g, &parts, dt),
+            mechanisms: Mechanisms {
+                damping: n.scale(-(f_norm - sp.fn_el)),
+                sliding: [f_t, t_slide[0], t_slide[1]],
+                rolling: [t_roll.0, t_roll.1],
+                twisting: t_twist,
+            },
+        }
+    });
+    (out, *h, energy)
+}
+
+/// What the law gives the energy audit ([`audit`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Audited<R> {
+    pub energy: StepEnergy<R>,
+    pub mechanisms: Mechanisms<R>,
 }
 
 /// The parts of a history that `law` advances: `(rolling, twisting,

@@ -14,6 +14,7 @@
 //! plain data plus the contact's [`History`], the same for particle-particle
 //! and wall-particle contacts (a wall is body `j`).
 
+pub mod audit;
 pub mod batch;
 pub mod bending;
 pub mod damping;
@@ -26,7 +27,9 @@ pub mod rolling;
 pub mod sliding;
 pub mod twisting;
 
+pub use audit::{Mechanisms, StepEnergy};
 pub use history::History;
+pub use law::Audited;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -347,14 +350,28 @@ pub fn evaluate_with<const PAIR: bool>(
     h: &mut History,
     dt: f64,
 ) -> ContactOut {
-    let (o, s) = law::contact::<f64, PAIR, true>(law, t, &law::Kin::of(g), &*h, dt);
+    evaluate_audited::<PAIR, false>(law, t, g, h, dt).0
+}
+
+/// [`evaluate_with`], and with `AUDIT` what the energy audit needs
+/// ([`audit`]; `None` without).
+#[inline(always)]
+pub fn evaluate_audited<const PAIR: bool, const AUDIT: bool>(
+    law: ContactLaw,
+    t: &PairTable,
+    g: &Geometry,
+    h: &mut History,
+    dt: f64,
+) -> (ContactOut, Option<Audited<f64>>) {
+    let (o, s, e) = law::contact::<f64, PAIR, true, AUDIT>(law, t, &law::Kin::of(g), &*h, dt);
     s.store_for(law, h);
-    ContactOut {
+    let out = ContactOut {
         force_i: o.force_i.to_dvec3(),
         torque_i: o.torque_i.to_dvec3(),
         torque_j: o.torque_j.to_dvec3(),
         fn_elastic: o.fn_el,
-    }
+    };
+    (out, e)
 }
 
 impl PairCoeffs {

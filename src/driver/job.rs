@@ -89,13 +89,19 @@ impl Run {
         let walls = WallSet::new(setup.walls.clone());
         let b = &ck.body;
         if b.last.wall_force.len() != walls.walls.len()
+            || b.last.wall_torque_model.len() != walls.walls.len()
+            || b.last.energy.is_some() != setup.params.energy_audit
+            || b.last
+                .energy
+                .as_ref()
+                .is_some_and(|a| a.work_walls.len() != walls.walls.len())
             || b.particles
                 .id
                 .iter()
                 .any(|&i| i as usize >= b.particles.len())
         {
             return Err(input(format!(
-                "checkpoint {} does not match the scenario's walls or particles",
+                "checkpoint {} does not match the scenario's walls, particles or output.energy_audit",
                 path.display()
             )));
         }
@@ -116,7 +122,7 @@ impl Run {
             dir,
             loaded.scenario.output.plane_display_half,
             &ck.body.outputs,
-            &names,
+            (&names, setup.params.energy_audit),
         )
         .map_err(input)?;
         let at = Resumed {

@@ -56,9 +56,12 @@ mod walls;
 
 pub use near::{NEAR_FRACTION, NearTune};
 pub use partition::{RANGES_PER_THREAD, SHARE_MIN};
+pub use walls::WallLoads;
 
+use crate::contact::StepEnergy;
 use crate::contact::batch;
 use crate::contact::{ContactLaw, History, PairConst, PairTable};
+use crate::energy::BodyLoads;
 use crate::integrate::{Closing, FusedKicks};
 use crate::neighbor::NeighborList;
 use crate::state::Particles;
@@ -101,6 +104,9 @@ pub struct ForcePass {
     /// The scratch arrays of the kicks that end a pass
     /// ([`PassOptions::kick`], [`PassOptions::drift`]).
     fused: FusedKicks,
+    /// Per particle, its contacts' mechanism loads, if the pass audits
+    /// energy ([`PassOptions::audit`]).
+    mech: Vec<BodyLoads>,
 }
 
 impl ForcePass {
@@ -112,6 +118,7 @@ impl ForcePass {
             .sum::<usize>()
             + self.near_from.capacity() * size_of::<DVec3>()
             + self.fused.bytes()
+            + self.mech.capacity() * size_of::<BodyLoads>()
             + self.bounds.capacity() * size_of::<usize>()
             + self
                 .bufs
@@ -119,7 +126,7 @@ impl ForcePass {
                 .map(|b| {
                     (b.births.capacity() + b.deferred.capacity()) * size_of::<(u32, History)>()
                         + b.deaths.capacity() * size_of::<u32>()
-                        + b.loads.capacity() * size_of::<(u32, DVec3, DVec3)>()
+                        + b.loads.capacity() * size_of::<walls::Load>()
                         + b.near.capacity() * size_of::<u32>()
                 })
                 .sum::<usize>()
@@ -172,6 +179,8 @@ struct Shared<'a> {
     /// The kicks that end each range's sweep, if the pass kicks.
     closing: Option<Closing<'a>>,
     batched: bool,
+    /// Audit the contacts' energy ([`PassOptions::audit`]).
+    audit: bool,
     x: &'a [DVec3],
     v: &'a [DVec3],
     w: &'a [DVec3],
@@ -219,11 +228,14 @@ pub struct PassOptions<'t> {
     /// step's state until [`ForcePass::take_drift`]. The same operations,
     /// so the same bits, with one pass and dispatch per step fewer.
     pub drift: Option<f64>,
+    /// Audit the energy of every contact ([`crate::energy`]); it does not
+    /// change a bit of the forces.
+    pub audit: bool,
 }
 
-/// Evaluates all contact forces, and the total force (N) and torque (N m)
-/// on each wall into `wall_load` (indexed like `WallSet::walls`); returns
-/// (contacts, largest overlap ratio).
+/// Evaluates all contact forces, and the loads on each wall into
+/// `wall_load`; returns (contacts, largest overlap ratio) and, if
+/// [`PassOptions::audit`], the energy of the pass's contacts.
 #[allow(clippy::too_many_arguments)]
 pub fn compute(
     pass: &mut ForcePass,
@@ -234,12 +246,14 @@ pub fn compute(
     p: &mut Particles,
     nl: &mut NeighborList,
     walls: &WallSet,
-    wall_load: (&mut [DVec3], &mut [DVec3]),
-) -> (usize, f64) {
+    wall_load: WallLoads,
+) -> (usize, f64, Option<StepEnergy<f64>>) {
     let threads = opt.team.map_or(1, Team::threads);
     let ranges = partition::range_count(threads, p.len(), opt.share_min);
     pass.partition(nl, &p.coordination, ranges, ranges == threads);
     let near = pass.near_for(nl, &p.x, &opt);
+    pass.mech
+        .resize(if opt.audit { p.len() } else { 0 }, BodyLoads::default());
     {
         let ForcePass {
             bounds,
@@ -247,9 +261,10 @@ pub fn compute(
             bufs,
             fused,
             near_from,
+            mech,
             ..
         } = &mut *pass;
-        let scratch = (&bounds[..], fused, &near_from[..]);
+        let scratch = (&bounds[..], fused, &near_from[..], &mut mech[..]);
         let (shared, parts) = views(law, tables, walls, step, &opt, scratch, p, nl);
         sweep::sweep_all(opt.team, &shared, parts, lists, bufs, near);
     }
@@ -258,7 +273,8 @@ pub fn compute(
     walls::add_loads(&pass.bufs, wall_load);
     let moved2 = pass.bufs.iter().map(|b| b.moved2);
     pass.fused.end((&mut p.v, &mut p.w), moved2);
-    totals(&pass.bufs)
+    let (contacts, ratio) = totals(&pass.bufs);
+    (contacts, ratio, opt.audit.then(|| energy_of(&pass.mech)))
 }
 
 /// What every range reads ([`Shared`]), and each range's own part, which
@@ -271,7 +287,12 @@ fn views<'a>(
     walls: &'a WallSet,
     (dt, gravity): (f64, DVec3),
     opt: &PassOptions,
-    (bounds, fused, near_from): (&[usize], &'a mut FusedKicks, &'a [DVec3]),
+    (bounds, fused, near_from, mech): (
+        &[usize],
+        &'a mut FusedKicks,
+        &'a [DVec3],
+        &'a mut [BodyLoads],
+    ),
     p: &'a mut Particles,
     nl: &'a mut NeighborList,
 ) -> (Shared<'a>, Vec<Range<'a>>) {
@@ -300,6 +321,7 @@ fn views<'a>(
         gravity,
         closing,
         batched: opt.batched && batch::supports(law),
+        audit: opt.audit,
         x,
         v,
         w,
@@ -316,6 +338,7 @@ fn views<'a>(
     let mut ranges = Vec::with_capacity(nranges);
     let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
     let mut cands = &mut nl.walls[..];
+    let mut mech = mech;
     for k in 0..nranges {
         let (lo, hi) = (bounds[k], bounds[k + 1]);
         let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
@@ -326,6 +349,7 @@ fn views<'a>(
             coord: cut(&mut coord, hi - lo),
             cands: cut(&mut cands, nw),
             closing: scratch.next(hi - lo),
+            mech: cut(&mut mech, if opt.audit { hi - lo } else { 0 }),
         });
     }
     (shared, ranges)
@@ -339,6 +363,22 @@ fn totals(bufs: &[RangeBuf]) -> (usize, f64) {
         ratio = ratio.max(buf.ratio);
     }
     (contacts, ratio)
+}
+
+/// The pass's energy: its particles', summed in storage order (the same
+/// order on any thread count).
+fn energy_of(mech: &[BodyLoads]) -> StepEnergy<f64> {
+    let mut e = StepEnergy::default();
+    for b in mech {
+        let x = &b.energy;
+        e.normal += x.normal;
+        e.sliding += x.sliding;
+        e.rolling += x.rolling;
+        e.twisting += x.twisting;
+        e.stored += x.stored;
+        e.unbalanced += x.unbalanced;
+    }
+    e
 }
 
 /// The first `k` items of `s`, leaving the rest in `s`.

@@ -18,7 +18,8 @@ use super::partition::{INDEX, SIDE_I, SIDE_J};
 use super::{RangeBuf, Shared};
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
-use crate::contact::{self, ContactOut, Geometry, History, PairConst};
+use crate::contact::{self, Audited, ContactOut, Geometry, History, PairConst};
+use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::{NO_SLOT, NeighborList, pair_const};
 use crate::state::Particles;
@@ -52,11 +53,12 @@ struct Batch {
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep(
+pub(super) fn sweep<const AUDIT: bool>(
     sh: &Shared,
     list: Option<&[u32]>,
     near: Near,
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    mech: &mut [BodyLoads],
     buf: &mut RangeBuf,
 ) -> (usize, f64) {
     let mut acc = Acc {
@@ -64,6 +66,8 @@ pub(super) fn sweep(
         f,
         t,
         coord,
+        mech,
+        energy: [Audited::default(); LANES],
         buf,
         contacts: 0,
         ratio: 0.0,
@@ -71,12 +75,12 @@ pub(super) fn sweep(
     let mut kept = std::mem::take(&mut acc.buf.near);
     match (near, list) {
         (Near::Use, _) => {
-            pairs_of::<false>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
+            pairs_of::<false, AUDIT>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
         }
-        (_, Some(list)) => walk(sh, list.iter().copied(), near, &mut kept, &mut acc),
+        (_, Some(list)) => walk::<AUDIT>(sh, list.iter().copied(), near, &mut kept, &mut acc),
         (_, None) => {
             let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
-            walk(sh, all, near, &mut kept, &mut acc)
+            walk::<AUDIT>(sh, all, near, &mut kept, &mut acc)
         }
     }
     acc.buf.near = kept;
@@ -86,7 +90,7 @@ pub(super) fn sweep(
 /// The whole list `entries`, building the near list `kept` anew if `near`
 /// says so.
 #[inline(always)]
-fn walk(
+fn walk<const AUDIT: bool>(
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
     near: Near,
@@ -95,9 +99,9 @@ fn walk(
 ) {
     if let Near::Build(gap) = near {
         kept.clear();
-        pairs_of::<true>(sh, entries, (gap, kept), acc)
+        pairs_of::<true, AUDIT>(sh, entries, (gap, kept), acc)
     } else {
-        pairs_of::<false>(sh, entries, (0.0, kept), acc)
+        pairs_of::<false, AUDIT>(sh, entries, (0.0, kept), acc)
     }
 }
 
@@ -106,7 +110,7 @@ fn walk(
 /// `BUILD`, the entries closer than `gap` (m) or holding a history are
 /// pushed to `near`.
 #[inline(always)]
-fn pairs_of<const BUILD: bool>(
+fn pairs_of<const BUILD: bool, const AUDIT: bool>(
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
     (gap, near): (f64, &mut Vec<u32>),
@@ -147,21 +151,24 @@ fn pairs_of<const BUILD: bool>(
         // all three conditions)
         if !touching & (s != NO_SLOT) & (e & SIDE_I != 0) {
             acc.buf.death(k);
+            if AUDIT {
+                discard(sh, s, &mut acc.mech[a - acc.lo]);
+            }
         }
         // written either way, kept by advancing `np` only when touching:
         // about half the listed pairs touch, a branch here would mispredict
         (q.entry[np], q.ab[np], q.slot[np], q.d[np], q.dist2[np]) = (e, (a, b), s, d, dist2);
         np += touching as usize;
         if np == LANES {
-            eval_batch(sh, &q, acc);
+            eval_batch::<AUDIT>(sh, &q, acc);
             np = 0;
         } else if !sh.batched && np == 1 {
-            eval_one(sh, &q, 0, acc);
+            eval_one::<AUDIT>(sh, &q, 0, acc);
             np = 0;
         }
     }
     for l in 0..np {
-        eval_one(sh, &q, l, acc);
+        eval_one::<AUDIT>(sh, &q, l, acc);
     }
 }
 
@@ -171,6 +178,9 @@ struct Acc<'a, 'b> {
     f: &'a mut [DVec3],
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
+    mech: &'a mut [BodyLoads],
+    /// The audit's output of a batch (kept here: one per range to clear).
+    energy: [Audited<f64>; LANES],
     buf: &'b mut RangeBuf,
     contacts: usize,
     ratio: f64,
@@ -223,6 +233,24 @@ impl Acc<'_, '_> {
     }
 }
 
+impl Acc<'_, '_> {
+    /// Gives lane `l`'s energy to its body i if in the range (the range
+    /// owns the pair, [`SIDE_I`]: a cross-range pair is evaluated by both),
+    /// and adds its mechanisms to its bodies in the range.
+    #[inline(always)]
+    fn audit(&mut self, q: &Batch, l: usize, e: &Audited<f64>) {
+        let (e_, (a, b)) = (q.entry[l], q.ab[l]);
+        if e_ & SIDE_I != 0 {
+            let m = &mut self.mech[a - self.lo];
+            m.own(&e.energy);
+            m.add_i(&e.mechanisms);
+        }
+        if e_ & SIDE_J != 0 {
+            self.mech[b - self.lo].add_j(&e.mechanisms);
+        }
+    }
+}
+
 /// Whether the pass writes the new history of list entry `e` holding `slot`
 /// straight into the store: a pair with both bodies in the range (no other
 /// range touches its slot) that touched the step before.
@@ -255,18 +283,21 @@ fn fresh(sh: &Shared, a: usize, b: usize) -> (History, PairConst) {
 }
 
 #[inline(always)]
-fn eval_one(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
+fn eval_one<const AUDIT: bool>(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) {
     let (mut h, pc) = inputs(sh, q, l);
     let (a, b) = q.ab[l];
     let (g, ratio) = pair_geometry(sh, (a, b, q.d[l], q.dist2[l]), &pc);
-    let o = contact::evaluate_with::<true>(sh.law, sh.tp, &g, &mut h, sh.dt);
+    let (o, e) = contact::evaluate_audited::<true, AUDIT>(sh.law, sh.tp, &g, &mut h, sh.dt);
     acc.finish(sh, q, l, (&h, false), &o, ratio);
+    if let Some(e) = e {
+        acc.audit(q, l, &e);
+    }
 }
 
 // not inlined: the distance tests' loop keeps its values in registers
 // (fewer instructions per step, docs/performance.md)
 #[inline(never)]
-fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
+fn eval_batch<const AUDIT: bool>(sh: &Shared, q: &Batch, acc: &mut Acc) {
     // the kernel reads and writes each in-place lane's history in the
     // store itself; the others (new pairs, cross-range pairs) work on a
     // copy that `finish` keeps for after the pass. One plain loop over the
@@ -311,7 +342,8 @@ fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
     // this frame's copies, distinct across lanes
     let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
     let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
-    let (out, ratio) = batch::evaluate_touching(
+    let energy = &mut acc.energy;
+    let (out, ratio) = batch::evaluate_touching::<AUDIT>(
         sh.law,
         sh.tp,
         (sh.v, sh.w, sh.r),
@@ -319,11 +351,15 @@ fn eval_batch(sh: &Shared, q: &Batch, acc: &mut Acc) {
         &q.d,
         q.dist2,
         &pc,
-        &mut h,
+        (&mut h, energy),
         sh.dt,
     );
     for l in 0..LANES {
         acc.finish(sh, q, l, (&*h[l], true), &out[l], ratio[l]);
+        if AUDIT {
+            let e = acc.energy[l];
+            acc.audit(q, l, &e);
+        }
     }
 }
 
@@ -346,6 +382,19 @@ fn pair_geometry(
         pc,
     );
     (g, overlap / r[a].min(r[b]))
+}
+
+/// Gives the springs' energy of the pair in `slot`, which stopped
+/// touching, to its body i `m` as dissipated ([`contact::audit::discarded`]).
+#[cold]
+#[inline(never)]
+fn discard(sh: &Shared, slot: u32, m: &mut BodyLoads) {
+    debug_assert!((slot as usize) < sh.nslots);
+    // SAFETY: a listed pair's slot indexes the store; the pair does not
+    // touch, so no sweep writes it during the pass
+    let h = unsafe { &*sh.hist.0.add(slot as usize) };
+    let r_roll = sh.pconst[slot as usize].r_roll;
+    m.own(&contact::audit::discarded(sh.law, sh.tp, h, r_roll, 0.0));
 }
 
 impl RangeBuf {

@@ -6,6 +6,7 @@
 use super::near::Near;
 use super::{Shared, pairs, walls};
 use crate::contact::History;
+use crate::energy::BodyLoads;
 use crate::integrate::{self, ClosingOut};
 use crate::neighbor::WallCandidate;
 use crate::team::Team;
@@ -21,6 +22,8 @@ pub(super) struct Range<'a> {
     pub(super) coord: &'a mut [u32],
     pub(super) cands: &'a mut [WallCandidate],
     pub(super) closing: ClosingOut<'a>,
+    /// The particles' mechanism loads, if the pass audits energy (else empty).
+    pub(super) mech: &'a mut [BodyLoads],
 }
 
 /// What a range's sweep leaves for after the pass, and what it measured.
@@ -32,9 +35,8 @@ pub(super) struct RangeBuf {
     pub(super) deaths: Vec<u32>,
     /// New histories of cross-range pairs, by slot.
     pub(super) deferred: Vec<(u32, History)>,
-    /// Loads of the range's wall contacts in candidate order: wall index,
-    /// force (N) and torque (N m) on the wall.
-    pub(super) loads: Vec<(u32, DVec3, DVec3)>,
+    /// Loads of the range's wall contacts in candidate order.
+    pub(super) loads: Vec<walls::Load>,
     /// The range's near list: the entries of its pairs closer than the
     /// near skin, or holding a history, at the last near build (list order).
     pub(super) near: Vec<u32>,
@@ -73,7 +75,11 @@ pub(super) fn sweep_all(
             let one = |w: &mut Option<_>| {
                 let ((rg, list), buf): ((Range, &Vec<u32>), &mut RangeBuf) =
                     w.take().expect("one sweep per range");
-                sweep(sh, Some(list), near, rg, buf);
+                if sh.audit {
+                    sweep::<true>(sh, Some(list), near, rg, buf);
+                } else {
+                    sweep::<false>(sh, Some(list), near, rg, buf);
+                }
                 if timed {
                     // from the dispatch: a late start counts against the thread
                     buf.busy += start.elapsed().as_secs_f64();
@@ -87,15 +93,26 @@ pub(super) fn sweep_all(
         }
         _ => {
             let rg = ranges.pop().expect("one range");
-            sweep(sh, None, near, rg, &mut bufs[0]);
+            if sh.audit {
+                sweep::<true>(sh, None, near, rg, &mut bufs[0]);
+            } else {
+                sweep::<false>(sh, None, near, rg, &mut bufs[0]);
+            }
         }
     }
 }
 
 /// One range's part: its pairs in key order (`list`, or all pairs when
 /// `None`; its near list when `near` says so), then its particles' walls
-/// and gravity, then (if the pass kicks) their kicks.
-fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
+/// and gravity, then (if the pass kicks) their kicks. With `AUDIT`, each
+/// particle's energy of the pass into its [`BodyLoads::energy`].
+fn sweep<const AUDIT: bool>(
+    sh: &Shared,
+    list: Option<&[u32]>,
+    near: Near,
+    rg: Range,
+    buf: &mut RangeBuf,
+) {
     buf.births.clear();
     buf.deaths.clear();
     buf.deferred.clear();
@@ -110,12 +127,24 @@ fn sweep(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut Ran
         coord,
         cands,
         closing,
+        mech,
     } = rg;
-    let counts = pairs::sweep(sh, list, near, (lo, f, t, coord), buf);
-    let (contacts, ratio) = walls::sweep(sh, cands, (lo, f, t, coord), buf, counts);
+    if AUDIT {
+        mech.fill(BodyLoads::default());
+    }
+    let counts = pairs::sweep::<AUDIT>(sh, list, near, (lo, f, t, coord), mech, buf);
+    let (contacts, ratio) = walls::sweep::<AUDIT>(sh, cands, (lo, f, t, coord), mech, buf, counts);
     let n = f.len();
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
         *fk += sh.gravity * *m;
+    }
+    if AUDIT {
+        // the forces are complete: each particle's energy of the pass,
+        // with the leapfrog's term
+        for (k, b) in mech.iter_mut().enumerate() {
+            let (m, inertia) = (sh.m[lo + k], sh.inertia[lo + k]);
+            b.energy = b.energy(f[k] / m, t[k] / inertia, sh.dt);
+        }
     }
     if let Some(c) = &sh.closing {
         // the particles' forces are complete: the closing kick, and the

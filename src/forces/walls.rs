@@ -7,7 +7,8 @@
 
 use super::{RangeBuf, Shared};
 use crate::contact::batch::{self, LANES};
-use crate::contact::{self, ContactOut, Geometry, History};
+use crate::contact::{self, Audited, ContactOut, Geometry, History};
+use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::WallCandidate;
 use crate::walls::WallSet;
@@ -21,10 +22,11 @@ use glam::DVec3;
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep(
+pub(super) fn sweep<const AUDIT: bool>(
     sh: &Shared,
     cands: &mut [WallCandidate],
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    mech: &mut [BodyLoads],
     buf: &mut RangeBuf,
     (mut contacts, mut ratio): (usize, f64),
 ) -> (usize, f64) {
@@ -33,12 +35,14 @@ pub(super) fn sweep(
         g: [Geometry::default(); LANES],
         at: [(0, 0); LANES],
         load: [WallLoad::default(); LANES],
+        energy: [Audited::default(); LANES],
     };
     let mut nq = 0;
     let mut sums = WallSums {
         f: &mut *f,
         t: &mut *t,
         coord: &mut *coord,
+        mech,
         lo,
         buf: &mut *buf,
     };
@@ -47,7 +51,13 @@ pub(super) fn sweep(
         let k = c.particle as usize;
         // the rest of the body only for a candidate that touches
         let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
-        let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c) else {
+        let forget = |h: &History, overlap: f64| {
+            if AUDIT {
+                let e = contact::audit::discarded(sh.law, sh.tw, h, sh.r[k], overlap);
+                sums.mech[k - sums.lo].own(&e);
+            }
+        };
+        let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c, forget) else {
             continue;
         };
         contacts += 1;
@@ -64,34 +74,71 @@ pub(super) fn sweep(
                 // increasing order) and in the range's slice
                 unsafe { &mut (*base.add(ci)).hist }
             });
-            let out = batch::evaluate::<false>(sh.law, sh.tw, &wq.g, &mut h, sh.dt);
+            let out = batch::evaluate::<false, AUDIT>(
+                sh.law,
+                sh.tw,
+                &wq.g,
+                &mut h,
+                sh.dt,
+                &mut wq.energy,
+            );
             for (l, o) in out.iter().enumerate() {
                 sums.add(&wq, l, o);
+                if AUDIT {
+                    sums.audit(&wq, l, o, &wq.energy[l], sh.dt);
+                }
             }
             nq = 0;
         } else if !sh.batched {
-            wall_one(sh, &wq, 0, &mut sums, cands);
+            wall_one::<AUDIT>(sh, &wq, 0, &mut sums, cands);
             nq = 0;
         }
     }
     for l in 0..nq {
-        wall_one(sh, &wq, l, &mut sums, cands);
+        wall_one::<AUDIT>(sh, &wq, l, &mut sums, cands);
     }
     (contacts, ratio)
 }
 
-/// Sums the ranges' wall loads into the total force (N) and torque (N m)
-/// on each wall, `wall_load` (indexed like `WallSet::walls`), range by
-/// range in candidate order.
-pub(super) fn add_loads(bufs: &[RangeBuf], (wall_f, wall_t): (&mut [DVec3], &mut [DVec3])) {
-    wall_f.fill(DVec3::ZERO);
-    wall_t.fill(DVec3::ZERO);
+/// Sums the ranges' wall loads into each wall's [`WallLoads`] (indexed
+/// like `WallSet::walls`), range by range in candidate order.
+pub(super) fn add_loads(bufs: &[RangeBuf], out: WallLoads) {
+    out.force.fill(DVec3::ZERO);
+    out.torque.fill(DVec3::ZERO);
+    out.model_torque.fill(DVec3::ZERO);
     for buf in bufs {
-        for &(w, f, t) in &buf.loads {
-            wall_f[w as usize] += f;
-            wall_t[w as usize] += t;
+        for l in &buf.loads {
+            let w = l.wall as usize;
+            out.force[w] += l.force;
+            out.torque[w] += l.torque;
+            out.model_torque[w] += l.model_torque;
         }
     }
+}
+
+/// Where the pass puts the load of the particles on each wall.
+pub struct WallLoads<'a> {
+    /// Force (N): the negative of what the wall's contacts apply to the
+    /// particles.
+    pub force: &'a mut [DVec3],
+    /// Torque (N m) about the wall's rotation point (or reference point):
+    /// the negative of the moment that the contacts apply to the particles,
+    /// `-sum ((x_i - c) x F_i + T_i)`, what a drive must supply the
+    /// reaction of.
+    pub torque: &'a mut [DVec3],
+    /// The torque (N m) that the contact law applies to the wall, about the
+    /// same point: the moment of `-F_i` at the contact point plus the
+    /// pseudo-torques that the law puts on body j (rolling, twisting).
+    pub model_torque: &'a mut [DVec3],
+}
+
+/// One wall contact's load on its wall.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Load {
+    wall: u32,
+    force: DVec3,
+    torque: DVec3,
+    model_torque: DVec3,
 }
 
 /// Touching wall contacts waiting for their batch, in candidate order.
@@ -100,6 +147,8 @@ struct WallBatch {
     /// Storage index of the particle and index of the candidate in the range.
     at: [(usize, usize); LANES],
     load: [WallLoad; LANES],
+    /// The audit's output of the batch.
+    energy: [Audited<f64>; LANES],
 }
 
 /// What a wall contact's load on its wall needs besides the law's output.
@@ -108,6 +157,8 @@ struct WallLoad {
     wall: u32,
     /// Contact point relative to the wall's torque reference point (m).
     lever: DVec3,
+    /// The particle's centre relative to the same point (m).
+    centre: DVec3,
 }
 
 /// Where a range's wall contacts add up.
@@ -115,11 +166,29 @@ struct WallSums<'a> {
     f: &'a mut [DVec3],
     t: &'a mut [DVec3],
     coord: &'a mut [u32],
+    mech: &'a mut [BodyLoads],
     lo: usize,
     buf: &'a mut RangeBuf,
 }
 
 impl WallSums<'_> {
+    /// Gives lane `l`'s energy and mechanisms to its particle.
+    /// The law takes the particle's surface velocity at `x_i + r_i` and the
+    /// wall's at the contact point `p`: the moment of the contact force
+    /// about the one point relative to the other, `((p - x_i - r_i) x F) .
+    /// W_w`, is work that the drive's balanced load does not see (counted
+    /// as unbalanced).
+    #[inline(always)]
+    fn audit(&mut self, q: &WallBatch, l: usize, o: &ContactOut, e: &Audited<f64>, dt: f64) {
+        let (g, at) = (&q.g[l], &q.load[l]);
+        let offset = at.lever - at.centre - g.r_i;
+        let mut energy = e.energy;
+        energy.unbalanced += offset.cross(o.force_i).dot(g.w_j) * dt;
+        let m = &mut self.mech[q.at[l].0 - self.lo];
+        m.own(&energy);
+        m.add_i(&e.mechanisms);
+    }
+
     /// Adds lane `l`'s output to its particle and lists the load on the
     /// wall (the law kept the history in the candidate).
     #[inline(always)]
@@ -129,17 +198,24 @@ impl WallSums<'_> {
         self.f[i] += o.force_i;
         self.t[i] += o.torque_i;
         self.coord[i] += 1;
-        // torque on the wall about its reference point: the contact force at p
-        // plus the pseudo-torques (rolling, twisting) the law puts on body j
+        // the law's torque on the wall about its reference point: the
+        // contact force at p plus the pseudo-torques (rolling, twisting)
+        // it puts on body j
         let f_t = o.force_i - o.force_i.dot(g.n) * g.n;
-        let torque = q.load[l].lever.cross(-o.force_i) + o.torque_j + g.r_j.cross(f_t);
-        self.buf.loads.push((q.load[l].wall, -o.force_i, torque));
+        let at = &q.load[l];
+        let model_torque = at.lever.cross(-o.force_i) + o.torque_j + g.r_j.cross(f_t);
+        self.buf.loads.push(Load {
+            wall: at.wall,
+            force: -o.force_i,
+            torque: -(at.centre.cross(o.force_i) + o.torque_i),
+            model_torque,
+        });
     }
 }
 
 /// Lane `l` through the scalar law.
 #[inline(always)]
-fn wall_one(
+fn wall_one<const AUDIT: bool>(
     sh: &Shared,
     q: &WallBatch,
     l: usize,
@@ -147,20 +223,25 @@ fn wall_one(
     cands: &mut [WallCandidate],
 ) {
     let h = &mut cands[q.at[l].1].hist;
-    let o = contact::evaluate_with::<false>(sh.law, sh.tw, &q.g[l], h, sh.dt);
+    let (o, e) = contact::evaluate_audited::<false, AUDIT>(sh.law, sh.tw, &q.g[l], h, sh.dt);
     sums.add(q, l, &o);
+    if let Some(e) = e {
+        sums.audit(q, l, &o, &e, sh.dt);
+    }
 }
 
 /// The geometry of a particle's wall candidate and what its load needs, if
-/// it touches; else forgets the candidate's history. The particle's centre
-/// and radius decide; `rest` (velocity, angular velocity, mass, inertia)
-/// is read only for a candidate that touches.
+/// it touches; else forgets the candidate's history, after passing it to
+/// `forget` with the overlap (m) it still has if its surface was removed.
+/// The particle's centre and radius decide; `rest` (velocity, angular
+/// velocity, mass, inertia) is read only for a candidate that touches.
 #[inline(always)]
 fn wall_touch(
     walls: &WallSet,
     (x, radius): (DVec3, f64),
     rest: impl FnOnce() -> (DVec3, DVec3, f64, f64),
     c: &mut WallCandidate,
+    forget: impl FnOnce(&History, f64),
 ) -> Option<(Geometry, WallLoad)> {
     let surf = &walls.surfaces[c.surface as usize];
     let hit = if surf.active {
@@ -170,6 +251,11 @@ fn wall_touch(
     };
     let Some(hit) = hit else {
         if c.hist.started {
+            let left = (!surf.active)
+                .then(|| surf.shape.hit(x, radius, 0.0))
+                .flatten()
+                .map_or(0.0, |h| h.overlap);
+            forget(&c.hist, left);
             c.hist = History::default();
         }
         return None;
@@ -185,6 +271,7 @@ fn wall_touch(
     let load = WallLoad {
         wall: surf.wall,
         lever: hit.p - origin,
+        centre: x - origin,
     };
     Some((g, load))
 }

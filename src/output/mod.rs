@@ -167,7 +167,8 @@ impl OutputDir {
         let path = self.dir.join("series.csv");
         if self.series.is_none() {
             let names: Vec<&str> = sim.walls.walls.iter().map(|w| w.name.as_str()).collect();
-            self.series = Some(ctx(Series::create(&path, &names), "create", &path)?);
+            let audit = sim.energy.is_some();
+            self.series = Some(ctx(Series::create(&path, &names, audit), "create", &path)?);
         }
         let series = self.series.as_mut().expect("opened above");
         ctx(series.write_row(sim), "write", &path)
@@ -182,7 +183,7 @@ impl OutputDir {
         dir: &Path,
         plane_half: f64,
         state: &crate::checkpoint::OutputState,
-        wall_names: &[&str],
+        (wall_names, audit): (&[&str], bool),
     ) -> Result<Self, OutputError> {
         let mut particles_pvd = Pvd::new(&dir.join("particles.pvd"));
         let mut walls_pvd = Pvd::new(&dir.join("walls.pvd"));
@@ -208,7 +209,7 @@ impl OutputDir {
         ctx(walls_pvd.write(), "write", walls_pvd.path())?;
         let path = dir.join("series.csv");
         let series = ctx(
-            Series::resume(&path, wall_names, state.series_rows),
+            Series::resume(&path, wall_names, audit, state.series_rows),
             "resume",
             &path,
         )?;

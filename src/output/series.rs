@@ -6,6 +6,7 @@
 //! formatting, so values parse back bit-exactly.
 
 use crate::sim::Simulation;
+use glam::DVec3;
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
@@ -20,39 +21,73 @@ pub const GLOBAL_COLUMNS: [&str; 6] = [
     "max_overlap_ratio",
 ];
 
-/// Per-wall column suffixes: force (N), torque about the wall's reference
-/// point (N m), torque about the rotation axis (N m), drive power (W).
-pub const WALL_COLUMNS: [&str; 8] = ["fx", "fy", "fz", "tx", "ty", "tz", "torque_axis", "power"];
+/// Per-wall column suffixes (docs/output.md): the load that balances what
+/// the wall's contacts apply to the particles, force (N) and torque (N m)
+/// about the wall's rotation point (reference point if static), its
+/// torque about the rotation axis (N m) and the power its drive delivers
+/// (W); then the torque that the contact law applies to the wall about
+/// the axis (N m) and the drive power that would match it (W).
+pub const WALL_COLUMNS: [&str; 10] = [
+    "fx",
+    "fy",
+    "fz",
+    "tx",
+    "ty",
+    "tz",
+    "torque_axis",
+    "power",
+    "model_torque_axis",
+    "model_power",
+];
+
+/// The energy audit's columns (J), per wall `work_NAME` after the
+/// dissipated ones ([`crate::energy`]).
+pub const ENERGY_COLUMNS: [&str; 4] = [
+    "dissipated_normal",
+    "dissipated_sliding",
+    "dissipated_rolling",
+    "dissipated_twisting",
+];
+/// The energy audit's columns after the walls' work (J).
+pub const ENERGY_TAIL: [&str; 4] = [
+    "work_unbalanced",
+    "energy_spring",
+    "energy_potential",
+    "energy_closure",
+];
 
 /// An open `series.csv`.
 pub struct Series {
     out: BufWriter<File>,
     walls: usize,
+    audit: bool,
     rows: u64,
 }
 
 impl Series {
-    /// Creates (truncating) `path` and writes the header for these walls.
-    pub fn create(path: &Path, wall_names: &[&str]) -> io::Result<Self> {
+    /// Creates (truncating) `path` and writes the header for these walls,
+    /// with the energy audit's columns if `audit`.
+    pub fn create(path: &Path, wall_names: &[&str], audit: bool) -> io::Result<Self> {
         let mut s = Series {
             out: BufWriter::new(File::create(path)?),
             walls: wall_names.len(),
+            audit,
             rows: 0,
         };
-        s.write_line(&header(wall_names))?;
+        s.write_line(&header(wall_names, audit))?;
         Ok(s)
     }
 
     /// Reopens `path` for appending after its header and first `rows` data
     /// rows; anything after them (rows written after a checkpoint, a torn
     /// last line) is cut off. The header must match these walls.
-    pub fn resume(path: &Path, wall_names: &[&str], rows: u64) -> io::Result<Self> {
+    pub fn resume(path: &Path, wall_names: &[&str], audit: bool, rows: u64) -> io::Result<Self> {
         let text = std::fs::read(path)?;
-        let head = header(wall_names);
+        let head = header(wall_names, audit);
         if !text.starts_with(head.as_bytes()) {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidData,
-                "its header does not match the scenario's walls",
+                "its header does not match the scenario's walls and output.energy_audit",
             ));
         }
         let mut end = head.len();
@@ -75,6 +110,7 @@ impl Series {
         Ok(Series {
             out: BufWriter::new(file),
             walls: wall_names.len(),
+            audit,
             rows,
         })
     }
@@ -96,6 +132,12 @@ impl Series {
                 ),
             ));
         }
+        if sim.energy.is_some() != self.audit {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "series.csv and the simulation disagree on the energy audit",
+            ));
+        }
         self.write_line(&row(sim))?;
         self.rows += 1;
         Ok(())
@@ -108,7 +150,7 @@ impl Series {
 }
 
 /// The header line (with newline).
-pub fn header(wall_names: &[&str]) -> String {
+pub fn header(wall_names: &[&str], audit: bool) -> String {
     let mut cols: Vec<String> = GLOBAL_COLUMNS.iter().map(|c| c.to_string()).collect();
     for name in wall_names {
         cols.extend(
@@ -116,6 +158,11 @@ pub fn header(wall_names: &[&str]) -> String {
                 .iter()
                 .map(|c| csv_field(&format!("{name}_{c}"))),
         );
+    }
+    if audit {
+        cols.extend(ENERGY_COLUMNS.iter().map(|c| c.to_string()));
+        cols.extend(wall_names.iter().map(|n| csv_field(&format!("work_{n}"))));
+        cols.extend(ENERGY_TAIL.iter().map(|c| c.to_string()));
     }
     cols.join(",") + "\n"
 }
@@ -136,17 +183,40 @@ pub fn row(sim: &Simulation) -> String {
     for (k, wall) in sim.walls.walls.iter().enumerate() {
         let f = sim.wall_force[k];
         let tq = sim.wall_torque[k];
-        // torque the particles exert about the axis; the drive supplies its
-        // negative, so the drive's power is -torque_axis * speed
-        let (torque_axis, speed) = wall
-            .rotation
-            .map_or((0.0, 0.0), |r| (tq.dot(r.axis), r.speed(t)));
-        let power = if speed == 0.0 {
-            0.0
-        } else {
-            -torque_axis * speed
+        // torques of the particles about the axis; the drive supplies their
+        // negative, so its power is -torque_axis * speed
+        let axis = wall.rotation.map(|r| r.axis);
+        let speed = wall.rotation.map_or(0.0, |r| r.speed(t));
+        let about_axis = |v: DVec3| axis.map_or(0.0, |a| v.dot(a));
+        let power = |torque_axis: f64| {
+            if speed == 0.0 {
+                0.0
+            } else {
+                -torque_axis * speed
+            }
         };
-        cols.extend([f.x, f.y, f.z, tq.x, tq.y, tq.z, torque_axis, power].map(num));
+        let (balanced, model) = (about_axis(tq), about_axis(sim.wall_torque_model[k]));
+        cols.extend(
+            [f.x, f.y, f.z, tq.x, tq.y, tq.z, balanced, power(balanced)]
+                .into_iter()
+                .chain([model, power(model)])
+                .map(num),
+        );
+    }
+    if let Some(a) = &sim.energy {
+        let kinetic = ke_t + ke_r;
+        let potential = sim.potential_energy();
+        cols.extend(a.dissipated.map(num));
+        cols.extend(a.work_walls.iter().map(|&w| num(w)));
+        cols.extend(
+            [
+                a.work_unbalanced,
+                a.stored,
+                potential,
+                a.closure(kinetic, potential),
+            ]
+            .map(num),
+        );
     }
     cols.join(",") + "\n"
 }
@@ -217,7 +287,10 @@ mod tests {
         };
         let c = PairCoeffs::hooke(1e4, 3e3, 0.5);
         Simulation::new(
-            SimParams::default(),
+            SimParams {
+                energy_audit: true,
+                ..SimParams::default()
+            },
             ContactLaw::default(),
             c,
             c,
@@ -228,13 +301,18 @@ mod tests {
 
     #[test]
     fn header_names_every_wall_column() {
-        let h = header(&["drum", "a,b"]);
+        let h = header(&["drum", "a,b"], false);
         let cols: Vec<&str> = h.trim_end().split(',').collect();
-        assert_eq!(cols.len(), 6 + 8 + 2 * 8); // each quoted "a,b_..." splits in two
+        assert_eq!(cols.len(), 6 + 10 + 2 * 10); // each quoted "a,b_..." splits in two
         assert_eq!(cols[6], "drum_fx");
         assert_eq!(cols[13], "drum_power");
+        assert_eq!(cols[15], "drum_model_power");
         assert!(h.contains("\"a,b_fx\""));
-        assert!(h.ends_with("drum_power,\"a,b_fx\",\"a,b_fy\",\"a,b_fz\",\"a,b_tx\",\"a,b_ty\",\"a,b_tz\",\"a,b_torque_axis\",\"a,b_power\"\n"));
+        assert!(h.ends_with("drum_model_power,\"a,b_fx\",\"a,b_fy\",\"a,b_fz\",\"a,b_tx\",\"a,b_ty\",\"a,b_tz\",\"a,b_torque_axis\",\"a,b_power\",\"a,b_model_torque_axis\",\"a,b_model_power\"\n"));
+        // the audit's columns follow, the same columns before them
+        let a = header(&["drum", "a,b"], true);
+        assert!(a.starts_with(h.trim_end()));
+        assert!(a.ends_with(",dissipated_normal,dissipated_sliding,dissipated_rolling,dissipated_twisting,work_drum,\"work_a,b\",work_unbalanced,energy_spring,energy_potential,energy_closure\n"));
     }
 
     #[test]
@@ -242,7 +320,7 @@ mod tests {
         let mut s = sim();
         let path = test_dir("series").join("series.csv");
         let names: Vec<&str> = s.walls.walls.iter().map(|w| w.name.as_str()).collect();
-        let mut out = Series::create(&path, &names).unwrap();
+        let mut out = Series::create(&path, &names, true).unwrap();
         for _ in 0..3 {
             s.step();
             out.write_row(&s).unwrap();
@@ -252,7 +330,7 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), 4);
         let last: Vec<f64> = lines[3].split(',').map(|v| v.parse().unwrap()).collect();
-        assert_eq!(last.len(), 6 + 16);
+        assert_eq!(last.len(), 6 + 20 + 4 + 2 + 4);
         assert_eq!(last[0], s.time());
         assert_eq!(last[1], s.particles.kinetic_translational());
         assert_eq!(last[4], s.contacts as f64);
@@ -261,9 +339,20 @@ mod tests {
         assert_eq!(last[6 + 5], tq.z);
         assert_eq!(last[6 + 6], tq.z);
         assert_eq!(last[6 + 7], -tq.z * 2.0);
+        assert_eq!(last[6 + 8], s.wall_torque_model[0].z);
+        assert_eq!(last[6 + 9], -s.wall_torque_model[0].z * 2.0);
         // static wall: no axis torque, no power
-        assert_eq!(last[14 + 6], 0.0);
-        assert_eq!(last[14 + 7], 0.0);
+        assert_eq!(last[16 + 6], 0.0);
+        assert_eq!(last[16 + 7], 0.0);
+        let a = s.energy.as_ref().unwrap();
+        assert_eq!(last[26..30], a.dissipated);
+        assert_eq!(last[30..32], a.work_walls[..]);
+        let pe = s.potential_energy();
+        let ke = s.particles.kinetic_translational() + s.particles.kinetic_rotational();
+        assert_eq!(
+            last[32..],
+            [a.work_unbalanced, a.stored, pe, a.closure(ke, pe)]
+        );
     }
 
     #[test]

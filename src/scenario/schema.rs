@@ -220,6 +220,13 @@ pub struct Output {
     /// Half size (m) of the square drawn for an infinite plane.
     #[serde(default = "default_plane_display")]
     pub plane_display_half: f64,
+    /// Keep the energy audit and write its columns to `series.csv`.
+    #[serde(default = "default_energy_audit")]
+    pub energy_audit: bool,
+}
+
+fn default_energy_audit() -> bool {
+    false
 }
 
 impl Default for Output {
@@ -228,6 +235,7 @@ impl Default for Output {
             series_interval: default_series_interval(),
             frame_interval: default_frame_interval(),
             plane_display_half: default_plane_display(),
+            energy_audit: default_energy_audit(),
         }
     }
 }

@@ -88,6 +88,11 @@ impl ImpactBuilder {
         self.sim = self.sim.skin(skin);
         self
     }
+    /// Keeps the energy audit.
+    pub fn audit(mut self) -> Self {
+        self.sim = self.sim.audit();
+        self
+    }
     pub fn build(self) -> Simulation {
         let dt = self.sim.params().dt;
         let (r, rho, v, (w0, w1)) = (self.r, self.rho, self.v, self.w);

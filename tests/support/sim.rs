@@ -33,6 +33,7 @@ impl Default for SimBuilder {
                 gravity: DVec3::new(0.0, 0.0, -G),
                 skin: 1e-3,
                 reorder_interval: 0,
+                energy_audit: false,
             },
             law: ContactLaw::default(),
             pp: c,
@@ -70,6 +71,12 @@ impl SimBuilder {
         self.params.reorder_interval = steps;
         self
     }
+    /// Keeps the energy audit ([`scree::energy`]).
+    pub fn audit(mut self) -> Self {
+        self.params.energy_audit = true;
+        self
+    }
+
     pub fn law(mut self, law: ContactLaw) -> Self {
         self.law = law;
         self

@@ -19,8 +19,8 @@ type Check = fn(&Matrix) -> Finding;
 
 /// The findings of each case, in the report's order (the comparison of
 /// the three switches closes every case).
-const DRUM_100: &[Check] = &[drum100_centrifuge, drum100_rsr_bed_spins];
-const DRUM_60: &[Check] = &[drum60_ssr_lifts, drum60_ssr_ke_oscillates];
+const DRUM_100: &[Check] = &[drum100_centrifuge, drum100_rsr_bed_spins, wall_unbalanced];
+const DRUM_60: &[Check] = &[drum60_ssr_lifts, drum60_ssr_ke_oscillates, wall_unbalanced];
 const LEDGE: &[Check] = &[ledge_ssr_steeper, ledge_halved_near_rsr];
 
 /// Evaluates the paper's findings for `case` over the outcomes.
@@ -214,6 +214,42 @@ fn ledge_halved_near_rsr(m: &Matrix) -> Finding {
         statement: "Ledge: SSR with halved rolling and twisting coefficients is close to RSR (Fig. 4e)".into(),
         criterion: "|angle(rd-ssr-twist-half) - angle(rd-rsr-twist)| < half of |angle(rd-ssr-twist) - angle(rd-rsr-twist)|".into(),
         numbers: format!("repose_angle_mean_deg: rd-ssr-twist-half {h:.2}, rd-ssr-twist {s:.2}, rd-rsr-twist {r:.2}"),
+        verdict: verdict(ok),
+    }
+}
+
+/// Not a finding of the paper: its RSR and SSR forms give the drum a
+/// rolling torque that is not the reaction of the bed's (docs/model.md).
+fn wall_unbalanced(m: &Matrix) -> Finding {
+    let dev = |name: &str| {
+        let (b, t) = (m.get(name, "drum_torque"), m.get(name, "drum_model_torque"));
+        (t - b) / b.abs()
+    };
+    let ok = all(m
+        .outcomes
+        .iter()
+        .map(|o| {
+            let d = dev(&o.combo.name);
+            d.is_finite().then_some(d.abs() > 0.05)
+        })
+        .collect());
+    Finding {
+        statement: "At the drum wall, RSR and SSR do not balance angular momentum: the torque the contact law puts on the drum is not the reaction of the torque the bed receives (scree's audit, not in the paper)".into(),
+        criterion: "in every combination the mean model torque (drum_model_torque) departs from the balanced torque (drum_torque) by more than 5 % of it".into(),
+        numbers: m
+            .outcomes
+            .iter()
+            .map(|o| {
+                let n = &o.combo.name;
+                format!(
+                    "{n} balanced {:.3} N m, model {:.3} N m ({:+.0} %)",
+                    m.get(n, "drum_torque"),
+                    m.get(n, "drum_model_torque"),
+                    100.0 * dev(n)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
         verdict: verdict(ok),
     }
 }

@@ -169,7 +169,9 @@ pub fn columns(case: &str) -> Vec<(&'static str, &'static str, usize)> {
             ("ke_amplitude", "KE amplitude (J)", 4),
             ("ke_relative_amplitude", "KE amplitude / mean", 3),
             ("drum_torque", "torque (N m)", 3),
+            ("drum_model_torque", "model torque (N m)", 3),
             ("drum_power", "power (W)", 3),
+            ("drum_model_power", "model power (W)", 3),
         ]
     }
 }

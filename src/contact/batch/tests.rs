@@ -1,6 +1,6 @@
 //! The law at lane width 4 (the packed kernel) against width 1 (the
 //! scalar composition), bit for bit.
-use super::super::{Bending, Damping, PairCoeffs, evaluate_with};
+use super::super::{Bending, Damping, PairCoeffs, evaluate_audited, evaluate_with};
 use super::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -201,14 +201,16 @@ fn same_bits_in_every_branch<const PAIR: bool>(
 #[test]
 fn same_bits_as_the_scalar_kernel_in_every_branch() {
     same_bits_in_every_branch::<true>(7, contact, |law, t, g, h, dt| {
-        evaluate::<true>(law, t, g, &mut h.each_mut(), dt)
+        let mut e = [Audited::default(); LANES];
+        evaluate::<true, false>(law, t, g, &mut h.each_mut(), dt, &mut e)
     });
 }
 
 #[test]
 fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
     same_bits_in_every_branch::<false>(11, wall_contact, |law, t, g, h, dt| {
-        evaluate::<false>(law, t, g, &mut h.each_mut(), dt)
+        let mut e = [Audited::default(); LANES];
+        evaluate::<false, false>(law, t, g, &mut h.each_mut(), dt, &mut e)
     });
 }
 
@@ -323,7 +325,7 @@ fn touching_pairs_with_an_index_past_the_arrays_are_refused() {
     let mut h = [History::default(); LANES];
     let law = ContactLaw::default();
     assert!(supports(law));
-    evaluate_touching(
+    evaluate_touching::<false>(
         law,
         &t,
         (&v, &w, &r),
@@ -331,7 +333,80 @@ fn touching_pairs_with_an_index_past_the_arrays_are_refused() {
         &d,
         [3.61e-6; LANES],
         &[&pc; LANES],
-        &mut h.each_mut(),
+        (&mut h.each_mut(), &mut [Audited::default(); LANES]),
         1e-5,
     );
+}
+
+/// The audit at lane width 4 against width 1 over the packed kernel's
+/// laws: the same bits of every energy and mechanism, and forces and
+/// histories with the bits of the law without the audit.
+fn audit_same_bits<const PAIR: bool>(seed: u64, make: fn(&mut ChaCha8Rng) -> (Geometry, History)) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut dissipating = 0;
+    for round in 0..2000 {
+        let law = ContactLaw {
+            normal: NormalModel::Hooke,
+            damping: [Damping::Rd, Damping::Nrd][round % 2],
+            rolling: [Rolling::Epsd, Rolling::None][(round / 2) % 2],
+            bending: [Bending::Rsr, Bending::Ssr, Bending::Objective][(round / 4) % 3],
+            twisting: round % 5 != 0,
+        };
+        let t = PairTable::new(&coeffs(&mut rng));
+        let dt = [1e-6, 1e-5][round % 2];
+        let cs: Vec<(Geometry, History)> = (0..LANES).map(|_| make(&mut rng)).collect();
+        let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
+        let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
+        let mut e = [Audited::default(); LANES];
+        let out = evaluate::<PAIR, true>(law, &t, &g, &mut hb.each_mut(), dt, &mut e);
+        for k in 0..LANES {
+            let (mut ha, mut hs) = (cs[k].1, cs[k].1);
+            let (oa, ea) = evaluate_audited::<PAIR, true>(law, &t, &g[k], &mut ha, dt);
+            let ea = ea.expect("audited");
+            let o = evaluate_with::<PAIR>(law, &t, &g[k], &mut hs, dt);
+            assert_eq!(
+                bits(&out[k], &hb[k]),
+                bits(&o, &hs),
+                "round {round} lane {k}"
+            );
+            assert_eq!(bits(&oa, &ha), bits(&o, &hs), "round {round} lane {k}");
+            let en = |a: &Audited<f64>| {
+                let (x, m) = (a.energy, a.mechanisms);
+                let v = [
+                    m.damping,
+                    m.sliding[0],
+                    m.sliding[1],
+                    m.sliding[2],
+                    m.rolling[0],
+                    m.rolling[1],
+                    m.twisting,
+                ];
+                [
+                    x.normal,
+                    x.sliding,
+                    x.rolling,
+                    x.twisting,
+                    x.stored,
+                    x.unbalanced,
+                ]
+                .into_iter()
+                .chain(v.iter().flat_map(|v| [v.x, v.y, v.z]))
+                .map(f64::to_bits)
+                .collect::<Vec<_>>()
+            };
+            assert_eq!(en(&e[k]), en(&ea), "round {round} lane {k} {law:?}");
+            dissipating += (ea.energy.sliding > 0.0 && ea.energy.normal > 0.0) as usize;
+        }
+    }
+    assert!(dissipating > 1000, "{dissipating}");
+}
+
+#[test]
+fn audit_same_bits_as_the_scalar_kernel() {
+    audit_same_bits::<true>(23, contact);
+}
+
+#[test]
+fn walls_audit_same_bits_as_the_scalar_kernel() {
+    audit_same_bits::<false>(29, wall_contact);
 }

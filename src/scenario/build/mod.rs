@@ -122,6 +122,7 @@ pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
             gravity: run.gravity,
             skin: s.neighbor.skin.unwrap_or(0.5 * rmin),
             reorder_interval: s.neighbor.reorder_interval,
+            energy_audit: s.output.energy_audit,
         },
         law: contact
             .law
