@@ -10,6 +10,7 @@ use scree::contact::{Bending, ContactLaw, Damping, NormalModel, PairCoeffs, Roll
 use scree::energy::EnergyAudit;
 use scree::scenario::Loaded;
 use scree::sim::Simulation;
+use support::binary::{arg, scree_ok, tmpdir, write};
 use support::*;
 
 fn audit(sim: &Simulation) -> &EnergyAudit {
@@ -357,4 +358,36 @@ fn audit_leaves_the_trajectory_and_ignores_the_thread_count() {
     };
     assert_eq!(bits(audit(&one)), bits(audit(&two)));
     assert!(audit(&one).dissipated_total() > 0.0);
+}
+
+/// `scree run` with and without the audit: every row without it is the
+/// start of the row with it, to the bit (the header too), and the audit's
+/// columns follow.
+#[test]
+fn series_keeps_its_columns_with_the_audit() {
+    let d = tmpdir("energy", "columns");
+    let sc = write(&d, "box.toml", scenarios::BOX);
+    let run = |audit: bool| {
+        let out = d.join(format!("audit-{audit}"));
+        scree_ok(&[
+            "run",
+            arg(&sc),
+            "--out",
+            arg(&out),
+            "-q",
+            "--set",
+            &format!("output.energy_audit={audit}"),
+        ]);
+        std::fs::read_to_string(out.join("series.csv")).unwrap()
+    };
+    let (off, on) = (run(false), run(true));
+    let (off, on): (Vec<&str>, Vec<&str>) = (off.lines().collect(), on.lines().collect());
+    assert_eq!(off.len(), on.len());
+    assert!(off.len() > 3);
+    for (a, b) in off.iter().zip(&on) {
+        assert!(b.starts_with(&format!("{a},")), "{a}\n{b}");
+    }
+    assert!(
+        on[0].ends_with("work_floor,work_unbalanced,energy_spring,energy_potential,energy_closure")
+    );
 }

@@ -26,7 +26,8 @@ fn tmpdir(tag: &str) -> PathBuf {
 }
 
 /// Spheres falling into a corner between a floor and a slanted side wall,
-/// with the paper's full law (friction, EPSD rolling, twisting).
+/// with the paper's full law (friction, EPSD rolling, twisting) and the
+/// energy audit, whose sums a resume must carry.
 fn scenario(count: u32, duration: f64) -> String {
     format!(
         r#"[run]
@@ -52,6 +53,7 @@ mu_r = 0.1
 [output]
 series_interval = 0.01
 frame_interval = 0.05
+energy_audit = true
 
 [checkpoint]
 interval = 0.1
