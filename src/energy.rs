@@ -60,13 +60,7 @@ impl BodyLoads {
     /// Adds an owned contact's energy.
     #[inline(always)]
     pub fn own(&mut self, e: &StepEnergy<f64>) {
-        let s = &mut self.energy;
-        s.normal += e.normal;
-        s.sliding += e.sliding;
-        s.rolling += e.rolling;
-        s.twisting += e.twisting;
-        s.stored += e.stored;
-        s.unbalanced += e.unbalanced;
+        self.energy += *e;
     }
 
     /// The body's part of the pass's energy: its owned contacts' and the

@@ -10,8 +10,7 @@
 
 mod support;
 
-use glam::DVec3;
-use scree::contact::{ContactLaw, PairCoeffs};
+use scree::contact::ContactLaw;
 use scree::sim::Simulation;
 use support::*;
 
@@ -69,19 +68,7 @@ fn run_with(
         .build()
         .unwrap();
     pool.install(|| {
-        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.1, 0.1, 0.15));
-        let mut p = lattice_pack(600, lo, hi, 0.0121, 0.004, 0.006, 0.3, 5);
-        for v in &mut p.v {
-            v.z -= 0.5;
-        }
-        let mut sim = SimBuilder::new()
-            .skin(5e-4)
-            .reorder_interval(50)
-            .law(law)
-            .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5))
-            .particles(p)
-            .walls(box_walls(lo, hi, false))
-            .build();
+        let mut sim = falling_box().law(law).build();
         // the force pass split over the threads whenever there is more than one
         sim.parallel_min_pairs = 0;
         sim.batch_pairs = batch;

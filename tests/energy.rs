@@ -325,17 +325,7 @@ fn audit_leaves_the_trajectory_and_ignores_the_thread_count() {
             .build()
             .unwrap();
         pool.install(|| {
-            let (lo, hi) = (DVec3::ZERO, DVec3::new(0.1, 0.1, 0.15));
-            let mut p = lattice_pack(600, lo, hi, 0.0121, 0.004, 0.006, 0.3, 5);
-            for v in &mut p.v {
-                v.z -= 0.5;
-            }
-            let mut b = SimBuilder::new()
-                .skin(5e-4)
-                .reorder_interval(50)
-                .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5))
-                .particles(p)
-                .walls(box_walls(lo, hi, false));
+            let mut b = falling_box();
             if audit {
                 b = b.audit();
             }

@@ -58,16 +58,38 @@ pub struct StepEnergy<R> {
 }
 
 impl<R: Real> StepEnergy<R> {
-    pub fn zero() -> Self {
-        let z = R::splat(0.0);
+    /// The six terms in field order.
+    pub fn terms(&self) -> [R; 6] {
+        [
+            self.normal,
+            self.sliding,
+            self.rolling,
+            self.twisting,
+            self.stored,
+            self.unbalanced,
+        ]
+    }
+
+    /// From [`Self::terms`].
+    pub fn from_terms([normal, sliding, rolling, twisting, stored, unbalanced]: [R; 6]) -> Self {
         StepEnergy {
-            normal: z,
-            sliding: z,
-            rolling: z,
-            twisting: z,
-            stored: z,
-            unbalanced: z,
+            normal,
+            sliding,
+            rolling,
+            twisting,
+            stored,
+            unbalanced,
         }
+    }
+}
+
+impl std::ops::AddAssign for StepEnergy<f64> {
+    fn add_assign(&mut self, e: Self) {
+        let mut t = self.terms();
+        for (a, b) in t.iter_mut().zip(e.terms()) {
+            *a += b;
+        }
+        *self = Self::from_terms(t);
     }
 }
 
@@ -115,13 +137,20 @@ pub struct Mechanisms<R> {
 }
 
 impl<R: Real> Mechanisms<R> {
-    pub fn zero() -> Self {
-        let z = V3::zero();
+    /// The seven vectors in field order.
+    pub fn vectors(&self) -> [V3<R>; 7] {
+        let [s0, s1, s2] = self.sliding;
+        let [r0, r1] = self.rolling;
+        [self.damping, s0, s1, s2, r0, r1, self.twisting]
+    }
+
+    /// From [`Self::vectors`].
+    pub fn from_vectors([d, s0, s1, s2, r0, r1, t]: [V3<R>; 7]) -> Self {
         Mechanisms {
-            damping: z,
-            sliding: [z; 3],
-            rolling: [z; 2],
-            twisting: z,
+            damping: d,
+            sliding: [s0, s1, s2],
+            rolling: [r0, r1],
+            twisting: t,
         }
     }
 }

@@ -216,44 +216,12 @@ fn run<const PAIR: bool, const ALL: bool, const AUDIT: bool>(
 ) -> [ContactOut; LANES] {
     let (o, st, e) = law::contact::<L, PAIR, ALL, AUDIT>(law, t, kin, &Lanes(h), dt);
     if let Some(e) = e {
-        let en = &e.energy;
-        let parts = [
-            en.normal,
-            en.sliding,
-            en.rolling,
-            en.twisting,
-            en.stored,
-            en.unbalanced,
-        ];
-        let [n, s, r, t, u, w] = parts.map(L::to_array);
-        let m = &e.mechanisms;
-        let vs = [
-            m.damping,
-            m.sliding[0],
-            m.sliding[1],
-            m.sliding[2],
-            m.rolling[0],
-            m.rolling[1],
-            m.twisting,
-        ]
-        .map(scatter);
-        let v = |j: usize, k: usize| V3::from(vs[j][k]);
+        let terms = e.energy.terms().map(L::to_array);
+        let vs = e.mechanisms.vectors().map(scatter);
         for k in 0..LANES {
             energy[k] = Audited {
-                energy: StepEnergy {
-                    normal: n[k],
-                    sliding: s[k],
-                    rolling: r[k],
-                    twisting: t[k],
-                    stored: u[k],
-                    unbalanced: w[k],
-                },
-                mechanisms: Mechanisms {
-                    damping: v(0, k),
-                    sliding: [v(1, k), v(2, k), v(3, k)],
-                    rolling: [v(4, k), v(5, k)],
-                    twisting: v(6, k),
-                },
+                energy: StepEnergy::from_terms(terms.map(|t| t[k])),
+                mechanisms: Mechanisms::from_vectors(vs.map(|v| V3::from(v[k]))),
             };
         }
     }

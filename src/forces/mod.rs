@@ -370,13 +370,7 @@ fn totals(bufs: &[RangeBuf]) -> (usize, f64) {
 fn energy_of(mech: &[BodyLoads]) -> StepEnergy<f64> {
     let mut e = StepEnergy::default();
     for b in mech {
-        let x = &b.energy;
-        e.normal += x.normal;
-        e.sliding += x.sliding;
-        e.rolling += x.rolling;
-        e.twisting += x.twisting;
-        e.stored += x.stored;
-        e.unbalanced += x.unbalanced;
+        e += b.energy;
     }
     e
 }

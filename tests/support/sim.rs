@@ -334,3 +334,21 @@ pub fn resting_on_floor(
         .sphere(DVec3::new(0.0, 0.0, r - d0), v, w, r, rho)
         .floor()
 }
+
+/// 600 spheres (4-6 mm) on a lattice in an open box 0.1 x 0.1 x 0.15 m,
+/// thrown down at 0.5 m/s with some scatter, with friction, rolling and
+/// twisting: the multi-threaded bit-identity cases. Skin 0.5 mm, cell
+/// re-ordering every 50 steps.
+pub fn falling_box() -> SimBuilder {
+    let (lo, hi) = (DVec3::ZERO, DVec3::new(0.1, 0.1, 0.15));
+    let mut p = lattice_pack(600, lo, hi, 0.0121, 0.004, 0.006, 0.3, 5);
+    for v in &mut p.v {
+        v.z -= 0.5;
+    }
+    SimBuilder::new()
+        .skin(5e-4)
+        .reorder_interval(50)
+        .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5))
+        .particles(p)
+        .walls(box_walls(lo, hi, false))
+}

@@ -371,28 +371,11 @@ fn audit_same_bits<const PAIR: bool>(seed: u64, make: fn(&mut ChaCha8Rng) -> (Ge
             );
             assert_eq!(bits(&oa, &ha), bits(&o, &hs), "round {round} lane {k}");
             let en = |a: &Audited<f64>| {
-                let (x, m) = (a.energy, a.mechanisms);
-                let v = [
-                    m.damping,
-                    m.sliding[0],
-                    m.sliding[1],
-                    m.sliding[2],
-                    m.rolling[0],
-                    m.rolling[1],
-                    m.twisting,
-                ];
-                [
-                    x.normal,
-                    x.sliding,
-                    x.rolling,
-                    x.twisting,
-                    x.stored,
-                    x.unbalanced,
-                ]
-                .into_iter()
-                .chain(v.iter().flat_map(|v| [v.x, v.y, v.z]))
-                .map(f64::to_bits)
-                .collect::<Vec<_>>()
+                let (x, m) = (a.energy.terms(), a.mechanisms.vectors());
+                x.into_iter()
+                    .chain(m.iter().flat_map(|v| [v.x, v.y, v.z]))
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
             };
             assert_eq!(en(&e[k]), en(&ea), "round {round} lane {k} {law:?}");
             dissipating += (ea.energy.sliding > 0.0 && ea.energy.normal > 0.0) as usize;
