@@ -241,12 +241,8 @@ fn wall_unbalanced(m: &Matrix) -> Finding {
             .iter()
             .map(|o| {
                 let n = &o.combo.name;
-                format!(
-                    "{n} balanced {:.3} N m, model {:.3} N m ({:+.0} %)",
-                    m.get(n, "drum_torque"),
-                    m.get(n, "drum_model_torque"),
-                    100.0 * dev(n)
-                )
+                let (b, t) = (m.get(n, "drum_torque"), m.get(n, "drum_model_torque"));
+                format!("{n} balanced {b:.3} N m, model {t:.3} N m ({:.2} times)", t / b)
             })
             .collect::<Vec<_>>()
             .join("; "),
