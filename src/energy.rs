@@ -70,7 +70,7 @@ impl BodyLoads {
     /// (m/s^2) and angular acceleration `alpha` (rad/s^2) of the step, as
     /// dissipation (the negative of that work).
     #[inline(always)]
-    pub fn energy(&self, a: DVec3, alpha: DVec3, dt: f64) -> StepEnergy<f64> {
+    pub fn pass_energy(&self, a: DVec3, alpha: DVec3, dt: f64) -> StepEnergy<f64> {
         let h = -0.5 * dt * dt;
         let e = &self.energy;
         StepEnergy {

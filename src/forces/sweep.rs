@@ -143,7 +143,7 @@ fn sweep<const AUDIT: bool>(
         // with the leapfrog's term
         for (k, b) in mech.iter_mut().enumerate() {
             let (m, inertia) = (sh.m[lo + k], sh.inertia[lo + k]);
-            b.energy = b.energy(f[k] / m, t[k] / inertia, sh.dt);
+            b.energy = b.pass_energy(f[k] / m, t[k] / inertia, sh.dt);
         }
     }
     if let Some(c) = &sh.closing {
