@@ -2,6 +2,7 @@
 
 use super::AnalyzeArgs;
 use crate::analysis::{Metrics, RunDir};
+use crate::driver::lock;
 use crate::error::{Error, failed, input};
 
 /// Human-readable lines of the metrics.
@@ -32,6 +33,12 @@ pub fn text(m: &Metrics) -> String {
 
 pub fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
     let run = RunDir::open(&a.dir).map_err(input)?;
+    if let Some(h) = lock::holder(&a.dir) {
+        eprintln!(
+            "note: the run in {} is still going ({h}); these metrics are of its outputs so far",
+            a.dir.display()
+        );
+    }
     let m = run.metrics().map_err(failed)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default());

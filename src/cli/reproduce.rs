@@ -7,7 +7,7 @@
 
 use super::ReproduceArgs;
 use crate::analysis::paper::{self, CASES, Combo, Outcome, Report};
-use crate::driver::{self, Run};
+use crate::driver::{self, Run, lock};
 use crate::error::{Error, failed, input};
 use crate::scenario::{Loaded, ScenarioErrors};
 use std::path::PathBuf;
@@ -35,6 +35,15 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
             )));
         }
         walls = run_all(a, &base, &jobs)?;
+    } else {
+        for job in &jobs {
+            if let Some(h) = lock::holder(&job.dir) {
+                eprintln!(
+                    "note: the run in {} is still going ({h}); the report is of its outputs so far",
+                    job.dir.display()
+                );
+            }
+        }
     }
     let outcomes = jobs
         .iter()

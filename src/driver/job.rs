@@ -1,6 +1,7 @@
 //! A run directory with its simulation: started from a scenario or resumed
 //! from a checkpoint, then advanced to its end with a summary.
 
+use super::lock::RunLock;
 use super::{Outcome, Plan, advance_with, control_for, pick_checkpoint, scenario_text};
 use crate::checkpoint;
 use crate::error::{Error, failed, input};
@@ -21,6 +22,13 @@ pub struct Run {
     pub plan: Plan,
     /// The resolved scenario text of `DIR/scenario.toml` and the checkpoints.
     pub scenario_text: String,
+    /// Held while the run exists: no second writer in its directory.
+    _lock: RunLock,
+}
+
+/// This process's command line, for the lock's record.
+fn command_line() -> String {
+    std::env::args().collect::<Vec<_>>().join(" ")
 }
 
 /// Where a resumed run starts.
@@ -45,6 +53,10 @@ impl Run {
     /// A fresh run of `sim` (prepared from `loaded`) into `dir`: creates the
     /// output directory and writes `scenario.toml`.
     pub fn create(loaded: Loaded, sim: Simulation, dir: &Path, force: bool) -> Result<Run, Error> {
+        // refused before anything is written: a directory in the way, then
+        // another writer holding it
+        OutputDir::check_target(dir, force).map_err(input)?;
+        let lock = RunLock::acquire(dir, &command_line())?;
         let out = OutputDir::create(dir, force, loaded.scenario.output.plane_display_half)
             .map_err(input)?;
         let text = scenario_text(&loaded);
@@ -56,6 +68,7 @@ impl Run {
             out,
             dir: dir.to_path_buf(),
             scenario_text: text,
+            _lock: lock,
         })
     }
 
@@ -75,6 +88,8 @@ impl Run {
                 dir.display()
             ))
         })?;
+        // before the checkpoint is read and the outputs cut back to it
+        let lock = RunLock::acquire(dir, &command_line())?;
         let loaded = Loaded::from_text(&spath.display().to_string(), &text, &[])?;
         let (path, mut ck) = pick_checkpoint(dir, from)?;
         if let Err(e) = ck.check_scenario(&text) {
@@ -137,6 +152,7 @@ impl Run {
             dir: dir.to_path_buf(),
             plan,
             scenario_text: text,
+            _lock: lock,
         };
         Ok((run, at))
     }

@@ -12,6 +12,7 @@ mod checkpoints;
 mod checks;
 mod control;
 mod job;
+pub mod lock;
 mod run_loop;
 mod signals;
 

@@ -40,6 +40,10 @@ pub const OWN_FILES: [&str; 7] = [
     "checkpoints",
 ];
 
+/// The run lock of a directory (`crate::driver::lock`): not an output,
+/// never removed, ignored when a directory is tested for being empty.
+pub const LOCK_FILE: &str = ".scree.lock";
+
 /// Why the output could not be written; every message names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -81,29 +85,12 @@ impl OutputDir {
     /// keeps anything else. `plane_half` (m) is the half side of the square
     /// drawn for each infinite plane.
     pub fn create(dir: &Path, force: bool, plane_half: f64) -> Result<Self, OutputError> {
-        match fs::metadata(dir) {
-            Ok(m) if !m.is_dir() => {
-                return Err(OutputError::NotADirectory {
-                    path: dir.to_path_buf(),
-                });
+        if Self::check_target(dir, force)? {
+            for name in OWN_FILES {
+                let path = dir.join(name);
+                remove(&path)?;
+                remove(&atomic::tmp_path(&path))?;
             }
-            Ok(_) => {
-                let mut entries = ctx(fs::read_dir(dir), "read directory", dir)?;
-                if entries.next().is_some() {
-                    if !force {
-                        return Err(OutputError::NotEmpty {
-                            path: dir.to_path_buf(),
-                        });
-                    }
-                    for name in OWN_FILES {
-                        let path = dir.join(name);
-                        remove(&path)?;
-                        remove(&atomic::tmp_path(&path))?;
-                    }
-                }
-            }
-            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
-            Err(e) => return ctx(Err(e), "inspect", dir),
         }
         let frames = dir.join("frames");
         ctx(fs::create_dir_all(&frames), "create directory", &frames)?;
@@ -115,6 +102,32 @@ impl OutputDir {
             frames: 0,
             series: None,
         })
+    }
+
+    /// Whether [`Self::create`] may write into `dir`, without writing:
+    /// refused if it is not a directory, or holds anything but the run lock
+    /// ([`LOCK_FILE`]) and `force` is not given. Returns whether it holds
+    /// something (then `force` was given).
+    pub fn check_target(dir: &Path, force: bool) -> Result<bool, OutputError> {
+        match fs::metadata(dir) {
+            Ok(m) if !m.is_dir() => Err(OutputError::NotADirectory {
+                path: dir.to_path_buf(),
+            }),
+            Ok(_) => {
+                let entries = ctx(fs::read_dir(dir), "read directory", dir)?;
+                let held = entries
+                    .flatten()
+                    .any(|e| e.file_name() != std::ffi::OsStr::new(LOCK_FILE));
+                if held && !force {
+                    return Err(OutputError::NotEmpty {
+                        path: dir.to_path_buf(),
+                    });
+                }
+                Ok(held)
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
+            Err(e) => ctx(Err(e), "inspect", dir),
+        }
     }
 
     /// The directory.
