@@ -3,7 +3,6 @@
 //! contact), [`super::batch`] on the packed lanes.
 
 use super::audit::{self, Mechanisms, StepEnergy};
-
 use super::real::{Real, V3};
 use super::{
     ContactLaw, Geometry, History, NormalModel, PairTable, Rolling, normal, rolling, sliding,
@@ -283,7 +282,7 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
         fn_el: sp.fn_el,
     };
     // `None` without the audit: nothing of it is built or returned
-    let energy = AUDIT.then(|| {
+    let audited = AUDIT.then(|| {
         let parts = audit::Parts {
             f_norm,
             fn_el: sp.fn_el,
@@ -310,7 +309,7 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
             },
         }
     });
-    (out, *h, energy)
+    (out, *h, audited)
 }
 
 /// What the law gives the energy audit ([`audit`]).
