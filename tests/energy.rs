@@ -73,6 +73,42 @@ fn head_on_impact_dissipates_in_the_normal_dashpot() {
     }
 }
 
+/// An oblique Hertz-Mindlin impact on the floor (glass, e = 0.5, mu_s =
+/// 0.3, NRD): the kinetic energy lost goes to the normal dashpot and to
+/// sliding (within 1e-3 of it), with the Mindlin rescaling of the
+/// tangential spring on the way in; both take part.
+#[test]
+fn hertz_oblique_impact_dissipation_is_the_energy_lost() {
+    let c = hertz_rigid_wall(GLASS, 0.5, 0.3);
+    let imp = ImpactBuilder::on_floor(0.005, GLASS.rho)
+        .velocity(DVec3::new(0.6, 0.0, -1.0))
+        .coeffs(c)
+        .law(ContactLaw {
+            normal: NormalModel::Hertz,
+            ..hooke_law(Damping::Nrd)
+        })
+        .dt(1e-7)
+        .audit()
+        .run_impact(100_000);
+    let a = audit(&imp.sim);
+    let lost = imp.ke0 - imp.ke1;
+    assert!(
+        a.dissipated[0] > 0.1 * lost && a.dissipated[1] > 0.1 * lost,
+        "{:?}",
+        a.dissipated
+    );
+    assert!(
+        rel_err(a.dissipated_total(), lost) < 1e-3,
+        "{} J vs {lost} J",
+        a.dissipated_total()
+    );
+    assert!(
+        closure(&imp.sim).abs() < 1e-3 * lost,
+        "closure {}",
+        closure(&imp.sim)
+    );
+}
+
 /// A sphere set sliding on the floor without spin slides until its contact
 /// point sticks, after `d = v0^2 / (7 mu g)`, then rolls at `5/7 v0`
 /// (rolling friction off): sliding dissipates `mu m g d = m v0^2 / 7`
