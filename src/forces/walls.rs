@@ -11,7 +11,7 @@ use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::WallCandidate;
-use crate::walls::WallSet;
+use crate::walls::{Shape, WallSet};
 use glam::DVec3;
 
 /// The range's wall contacts in candidate order (by particle, then
@@ -51,8 +51,11 @@ pub(super) fn sweep<const AUDIT: bool>(
         let k = c.particle as usize;
         // the rest of the body only for a candidate that touches
         let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
-        let forget = |h: &History, overlap: f64| {
+        let forget = |h: &History, removed: Option<&Shape>| {
             if AUDIT {
+                // a removed surface still overlapping takes its normal spring too
+                let hit = removed.and_then(|s| s.hit(sh.x[k], sh.r[k], 0.0));
+                let overlap = hit.map_or(0.0, |h| h.overlap);
                 let e = contact::audit::discarded(sh.law, sh.tw, h, sh.r[k], overlap);
                 sums.mech[k - sums.lo].own(&e);
             }
@@ -232,7 +235,7 @@ fn wall_one<const AUDIT: bool>(
 
 /// The geometry of a particle's wall candidate and what its load needs, if
 /// it touches; else forgets the candidate's history, after passing it to
-/// `forget` with the overlap (m) it still has if its surface was removed.
+/// `forget` with the surface's shape if the surface was removed.
 /// The particle's centre and radius decide; `rest` (velocity, angular
 /// velocity, mass, inertia) is read only for a candidate that touches.
 #[inline(always)]
@@ -241,7 +244,7 @@ fn wall_touch(
     (x, radius): (DVec3, f64),
     rest: impl FnOnce() -> (DVec3, DVec3, f64, f64),
     c: &mut WallCandidate,
-    forget: impl FnOnce(&History, f64),
+    forget: impl FnOnce(&History, Option<&Shape>),
 ) -> Option<(Geometry, WallLoad)> {
     let surf = &walls.surfaces[c.surface as usize];
     let hit = if surf.active {
@@ -251,11 +254,7 @@ fn wall_touch(
     };
     let Some(hit) = hit else {
         if c.hist.started {
-            let left = (!surf.active)
-                .then(|| surf.shape.hit(x, radius, 0.0))
-                .flatten()
-                .map_or(0.0, |h| h.overlap);
-            forget(&c.hist, left);
+            forget(&c.hist, (!surf.active).then_some(&surf.shape));
             c.hist = History::default();
         }
         return None;
