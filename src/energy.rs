@@ -19,6 +19,7 @@
 //! are summed in storage order. Neither order depends on the thread count.
 
 use crate::contact::{Mechanisms, StepEnergy};
+use crate::walls::WallMotion;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -109,13 +110,13 @@ impl EnergyAudit {
     }
 
     /// Adds one force pass: its contacts' energy `e`, and the work of each
-    /// wall's drive over `dt` (s) from the wall's load `torque` (N m, the
-    /// reaction of what the particles receive about its rotation point)
-    /// and angular velocity `omega` (rad/s).
+    /// wall's drive over `dt` (s) from the wall's load (`force` (N) and
+    /// `torque` (N m) about its reference point, the reaction of what the
+    /// particles receive) and its motion: `-(F . v_c + T . omega) dt`.
     pub fn add_pass(
         &mut self,
         e: &StepEnergy<f64>,
-        (torque, omega): (&[DVec3], &[DVec3]),
+        (force, torque, motion): (&[DVec3], &[DVec3], &[WallMotion]),
         dt: f64,
     ) {
         for (d, x) in self
@@ -127,9 +128,10 @@ impl EnergyAudit {
         }
         self.work_unbalanced += e.unbalanced;
         self.stored = e.stored;
-        for (w, (t, o)) in self.work_walls.iter_mut().zip(torque.iter().zip(omega)) {
+        for (k, w) in self.work_walls.iter_mut().enumerate() {
             // the drive supplies the negative of the load
-            *w -= t.dot(*o) * dt;
+            let m = &motion[k];
+            *w -= (force[k].dot(m.v_reference) + torque[k].dot(m.omega)) * dt;
         }
     }
 
@@ -165,10 +167,25 @@ mod tests {
     #[test]
     fn drive_work_opposes_the_load() {
         let mut a = EnergyAudit::new(1);
-        let w = DVec3::new(0.0, 2.0, 0.0);
+        let m = WallMotion {
+            omega: DVec3::new(0.0, 2.0, 0.0),
+            ..Default::default()
+        };
         let load = DVec3::new(0.0, -3.0, 0.0);
-        a.add_pass(&StepEnergy::default(), (&[load], &[w]), 0.5);
+        let f = [DVec3::new(5.0, 0.0, 0.0)];
+        a.add_pass(&StepEnergy::default(), (&f, &[load], &[m]), 0.5);
         assert_eq!(a.work_walls, vec![3.0]);
         assert_eq!(a.closure(0.0, 0.0), -3.0);
+        // and a pushing plate's drive works against the force it feels
+        let m = WallMotion {
+            v_reference: DVec3::new(0.5, 0.0, 0.0),
+            ..Default::default()
+        };
+        a.add_pass(
+            &StepEnergy::default(),
+            (&[-f[0]], &[DVec3::ZERO], &[m]),
+            2.0,
+        );
+        assert_eq!(a.work_walls, vec![8.0]);
     }
 }

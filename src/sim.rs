@@ -333,7 +333,11 @@ impl Simulation {
         self.contacts = contacts;
         self.max_overlap_ratio = ratio;
         if let (Some(a), Some(e)) = (&mut self.energy, energy) {
-            let walls = (&self.wall_torque[..], &self.walls.omega[..]);
+            let walls = (
+                &self.wall_force[..],
+                &self.wall_torque[..],
+                &self.walls.motion[..],
+            );
             a.add_pass(&e, walls, self.params.dt);
         }
     }

@@ -118,15 +118,13 @@ fn rolling_on_floor_sign() {
     // is all but its damping part
     (c.mu_s, c.mu_r, c.eta_r, c.kr) = (0.5, 10.0, 0.7, Some(1e-3));
     let g = Geometry::wall(
-        n,
-        1e-6,
-        r,
-        m,
-        0.4 * m * r * r,
-        v * DVec3::X,
-        (v / r) * DVec3::Y,
-        DVec3::new(0.3, -0.2, 0.0), // r_j = p - c_w of a static plane
-        DVec3::ZERO,
+        (n, 1e-6),
+        (r, m, 0.4 * m * r * r, v * DVec3::X, (v / r) * DVec3::Y),
+        (
+            DVec3::new(0.3, -0.2, 0.0),
+            DVec3::ZERO, // r_j = p - c_w of a static plane
+            DVec3::ZERO,
+        ),
     );
     for b in MODES {
         let vb = bending_velocity(b, g.w_i, g.r_i, g.w_j, g.r_j, n, g.r_roll);
@@ -236,7 +234,11 @@ fn drum_wall_through_evaluate() {
         } else {
             (w * DVec3::Z).cross(DVec3::new(0.0, -(rd - r), 0.0))
         };
-        let g = Geometry::wall(n, 1e-6, r, m, 0.4 * m * r * r, v, wi, rd * n, w * DVec3::Z);
+        let g = Geometry::wall(
+            (n, 1e-6),
+            (r, m, 0.4 * m * r * r, v, wi),
+            (rd * n, DVec3::ZERO, w * DVec3::Z),
+        );
         let l = law(
             NormalModel::Hooke,
             Damping::Rd,

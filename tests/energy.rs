@@ -278,7 +278,7 @@ fn bed_about_axis(sim: &Simulation, c: DVec3, axis: DVec3) -> (f64, f64) {
 fn balanced_drum_torque_matches_the_bed_angular_momentum() {
     for bending in ["objective", "ssr", "rsr"] {
         let mut sim = small_drum(bending, "epsd", 1.0);
-        let rot = sim.walls.walls[0].rotation.unwrap();
+        let rot = sim.walls.walls[0].spin().unwrap();
         let (c, axis) = (rot.point, rot.axis);
         let dt = sim.params.dt;
         let n0 = (0.6 / dt).round() as u64;

@@ -194,7 +194,11 @@ fn epsd_slider_limit_and_elastic_unloading() {
         let n = -DVec3::Z;
         let geom = |w: DVec3| {
             if wall {
-                Geometry::wall(n, d, r, m, i, DVec3::ZERO, w, DVec3::ZERO, DVec3::ZERO)
+                Geometry::wall(
+                    (n, d),
+                    (r, m, i, DVec3::ZERO, w),
+                    (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO),
+                )
             } else {
                 // j spins opposite: SSR V_b = 2 R w x n, objective R_r 2 w x n; no slip
                 Geometry::particles(n, d, (r, m, i, DVec3::ZERO, w), (r, m, i, DVec3::ZERO, -w))

@@ -15,7 +15,7 @@ use scree::contact::{ContactLaw, PairCoeffs};
 use scree::output::OutputDir;
 use scree::sim::Simulation;
 use scree::state::Particles;
-use scree::walls::{Cylinder, Disk, Plate, Rotation, Shape, Wall, WallSet};
+use scree::walls::{Cylinder, Disk, Motion, Plate, Rotation, Shape, Wall, WallSet};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -71,13 +71,13 @@ fn drum() -> Simulation {
                 radius: 0.012,
             }),
         ],
-        rotation: Some(Rotation {
+        motion: vec![Motion::Spin(Rotation {
             point: DVec3::ZERO,
             axis,
             omega: 3.0,
             start: 0.0,
             ramp: 0.002,
-        }),
+        })],
         remove_at: None,
     };
     let floor = plane_wall("floor", DVec3::new(0.0, 0.0, -0.013), DVec3::Z);

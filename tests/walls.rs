@@ -13,7 +13,7 @@ mod support;
 use glam::DVec3;
 use scree::contact::{Damping, PairCoeffs};
 use scree::sim::Simulation;
-use scree::walls::{Cylinder, Plate, Rotation, Shape, WallSet};
+use scree::walls::{Cylinder, Motion, Plate, Rotation, Shape, WallSet};
 use support::*;
 
 const KN: f64 = 1.0e4;
@@ -30,7 +30,7 @@ fn plate() -> Plate {
 
 fn wall_of(name: &str, shapes: Vec<Shape>, rotation: Option<Rotation>) -> WallSet {
     WallSet::new(vec![scree::walls::Wall {
-        rotation,
+        motion: rotation.map(Motion::Spin).into_iter().collect(),
         ..wall(name, shapes)
     }])
 }

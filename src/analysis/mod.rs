@@ -140,7 +140,7 @@ impl RunDir {
     }
 }
 
-/// Tells the case from a scenario's walls: the first rotating wall makes a
+/// Tells the case from a scenario's walls: the first spinning wall makes a
 /// drum; otherwise the first horizontal plate that is never removed is a ledge.
 pub fn case_of(loaded: &Loaded) -> Result<Case, String> {
     let g = loaded.setup.params.gravity;
@@ -149,8 +149,7 @@ pub fn case_of(loaded: &Loaded) -> Result<Case, String> {
         return Err("the scenario has no gravity: cannot tell up from down".into());
     }
     let walls = &loaded.setup.walls;
-    if let Some(w) = walls.iter().find(|w| w.rotation.is_some()) {
-        let r = w.rotation.expect("checked");
+    if let Some((w, r)) = walls.iter().find_map(|w| w.spin().map(|r| (w, r))) {
         let spin = if r.omega < 0.0 { -r.axis } else { r.axis };
         return Ok(Case::Drum {
             wall: w.name.clone(),

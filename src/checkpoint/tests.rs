@@ -16,7 +16,7 @@ pub(crate) fn small_sim() -> Simulation {
             point: DVec3::ZERO,
             normal: DVec3::Z,
         })],
-        rotation: None,
+        motion: Vec::new(),
         remove_at: None,
     };
     let mut c = PairCoeffs::hooke(1e4, 3e3, 0.5);

@@ -246,19 +246,15 @@ impl Geometry {
         }
     }
 
-    /// Geometry of a wall contact: `n` from the particle to the contact point
-    /// `p`, wall axis point `c_w` nearest `p`, wall angular velocity `omega`.
-    #[allow(clippy::too_many_arguments)]
+    /// Geometry of a wall contact: `n` from the particle to the contact
+    /// point `p` and the overlap; the particle's radius, mass, inertia,
+    /// velocity and angular velocity; the wall's branch `p - c_w` from its
+    /// branch origin `c_w`, the velocity of its body at `c_w` and its angular
+    /// velocity `omega` (the surface moves at `v_wall + omega x (p - c_w)`).
     pub fn wall(
-        n: DVec3,
-        overlap: f64,
-        radius: f64,
-        mass: f64,
-        inertia: f64,
-        v: DVec3,
-        w: DVec3,
-        p_minus_c: DVec3,
-        omega: DVec3,
+        (n, overlap): (DVec3, f64),
+        (radius, mass, inertia, v, w): (f64, f64, f64, DVec3, DVec3),
+        (p_minus_c, v_wall, omega): (DVec3, DVec3, DVec3),
     ) -> Self {
         Geometry {
             n,
@@ -267,7 +263,7 @@ impl Geometry {
             r_j: p_minus_c,
             v_i: v,
             w_i: w,
-            v_j: DVec3::ZERO,
+            v_j: v_wall,
             w_j: omega,
             m_eff: mass,
             m_roll: 1.4 * mass,

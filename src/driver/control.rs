@@ -14,10 +14,13 @@ pub fn control_for(loaded: &Loaded, dir: &Path, scenario_text: &str, sim: &Simul
     let s = &loaded.scenario;
     let dt = loaded.setup.params.dt;
     let c = &s.contact;
-    // a turning wall does work on the particles: energy is then not conserved
+    // a moving wall does work on the particles: energy is then not conserved
     let undamped = [&c.pp, &c.wp].iter().all(|k| {
         k.restitution == 1.0 && k.mu_s == 0.0 && k.mu_r == 0.0 && k.mu_t == 0.0 && k.mu_v == 0.0
-    }) && s.walls.iter().all(|w| w.rotation.is_none());
+    }) && s
+        .walls
+        .iter()
+        .all(|w| w.rotation.is_none() && w.motion.is_empty());
     Control {
         checkpoint_dir: Some(checkpoint::dir_of(dir)),
         checkpoint_every: if s.checkpoint.interval > 0.0 {

@@ -260,13 +260,14 @@ fn wall_touch(
         return None;
     };
     let (v, w, mass, inertia) = rest();
-    let wall = &walls.walls[surf.wall as usize];
-    let omega = walls.omega[surf.wall as usize];
-    let r_j = hit.p - wall.lever_origin(hit.p);
-    let g = Geometry::wall(hit.n, hit.overlap, radius, mass, inertia, v, w, r_j, omega);
-    let origin = wall
-        .rotation
-        .map_or_else(|| wall.lever_origin(hit.p), |r| r.point);
+    let motion = &walls.motion[surf.wall as usize];
+    let (c_w, v_wall) = motion.lever_origin(hit.p);
+    let g = Geometry::wall(
+        (hit.n, hit.overlap),
+        (radius, mass, inertia, v, w),
+        (hit.p - c_w, v_wall, motion.omega),
+    );
+    let origin = motion.reference;
     let load = WallLoad {
         wall: surf.wall,
         lever: hit.p - origin,

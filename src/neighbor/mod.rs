@@ -9,7 +9,7 @@ pub mod store;
 use crate::contact::history::{pair_key, wall_key};
 use crate::contact::{History, PairConst};
 use crate::state::Particles;
-use crate::walls::WallSet;
+use crate::walls::{Pose, WallSet};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -52,8 +52,8 @@ pub struct NeighborList {
     pub wall_start: Vec<u32>,
     /// Positions at the last build.
     pub(crate) x_build: Vec<DVec3>,
-    /// Wall angles at the last build.
-    angle_build: Vec<f64>,
+    /// Wall angles and poses at the last build.
+    angle_build: Vec<(f64, Pose)>,
     /// Number of builds so far.
     pub builds: u64,
 }
@@ -75,8 +75,8 @@ impl NeighborList {
 
     /// True if nothing was built yet for `n` particles, or some particle
     /// moved more than half the skin since the last build (`moved2`: the
-    /// largest squared displacement, m^2), or a non-invariant wall surface
-    /// did.
+    /// largest squared displacement, m^2), or a wall surface did
+    /// ([`crate::walls::Surface::moved_since`]).
     pub fn needs_rebuild(&self, moved2: f64, n: usize, walls: &WallSet) -> bool {
         if self.x_build.len() != n || self.angle_build.len() != walls.surfaces.len() {
             return true;
@@ -88,7 +88,10 @@ impl NeighborList {
             .surfaces
             .iter()
             .zip(&self.angle_build)
-            .any(|(s, a)| !s.invariant && (s.angle - a).abs() * s.reach > 0.5 * self.skin)
+            .any(|(s, (a, pose))| {
+                let single = walls.motion[s.wall as usize].axis.is_some();
+                s.moved_since(*a, pose, single) > 0.5 * self.skin
+            })
     }
 
     /// Rebuilds both lists, carrying every history over by key.
@@ -233,7 +236,7 @@ impl NeighborList {
 
         self.x_build.clear();
         self.x_build.extend_from_slice(&p.x);
-        self.angle_build = walls.surfaces.iter().map(|s| s.angle).collect();
+        self.angle_build = walls.surfaces.iter().map(|s| (s.angle, s.pose)).collect();
         self.builds += 1;
     }
 

@@ -298,7 +298,7 @@ mod tests {
                 point: DVec3::ZERO,
                 normal: DVec3::Z,
             })],
-            rotation: None,
+            motion: Vec::new(),
             remove_at: None,
         };
         let c = PairCoeffs::hooke(1e4, 3e3, 0.5);

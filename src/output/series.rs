@@ -183,24 +183,33 @@ pub fn row(sim: &Simulation) -> String {
     for (k, wall) in sim.walls.walls.iter().enumerate() {
         let f = sim.wall_force[k];
         let tq = sim.wall_torque[k];
-        // torques of the particles about the axis; the drive supplies their
-        // negative, so its power is -torque_axis * speed
-        let axis = wall.rotation.map(|r| r.axis);
-        let speed = wall.rotation.map_or(0.0, |r| r.speed(t));
-        let about_axis = |v: DVec3| axis.map_or(0.0, |a| v.dot(a));
-        let power = |torque_axis: f64| {
-            if speed == 0.0 {
-                0.0
-            } else {
-                -torque_axis * speed
-            }
+        // torques of the particles about the drive's axis; the drive
+        // supplies their negative, so its power is -torque_axis * speed for
+        // a wall turning about one axis, -(F . v_c + T . omega) about the
+        // reference point c for any other motion
+        let drive = wall.drive_axis(t);
+        let about_axis = |v: DVec3| drive.map_or(0.0, |(a, _)| v.dot(a));
+        let m = &sim.walls.motion[k];
+        let power = |torque: DVec3, torque_axis: f64| match (m.axis, drive) {
+            (Some(_), Some((_, speed))) if speed != 0.0 => -torque_axis * speed,
+            (None, _) if !wall.motion.is_empty() => -(f.dot(m.v_reference) + torque.dot(m.omega)),
+            _ => 0.0,
         };
         let (balanced, model) = (about_axis(tq), about_axis(sim.wall_torque_model[k]));
         cols.extend(
-            [f.x, f.y, f.z, tq.x, tq.y, tq.z, balanced, power(balanced)]
-                .into_iter()
-                .chain([model, power(model)])
-                .map(num),
+            [
+                f.x,
+                f.y,
+                f.z,
+                tq.x,
+                tq.y,
+                tq.z,
+                balanced,
+                power(tq, balanced),
+            ]
+            .into_iter()
+            .chain([model, power(sim.wall_torque_model[k], model)])
+            .map(num),
         );
     }
     if let Some(a) = &sim.energy {
@@ -248,7 +257,7 @@ mod tests {
     use crate::output::test_dir;
     use crate::sim::SimParams;
     use crate::state::Particles;
-    use crate::walls::{Plane, Rotation, Shape, Wall, WallSet};
+    use crate::walls::{Motion, Plane, Rotation, Shape, Wall, WallSet};
     use glam::DVec3;
 
     fn sim() -> Simulation {
@@ -267,13 +276,13 @@ mod tests {
                 point: DVec3::ZERO,
                 normal: DVec3::Z,
             })],
-            rotation: Some(Rotation {
+            motion: vec![Motion::Spin(Rotation {
                 point: DVec3::ZERO,
                 axis: DVec3::Z,
                 omega: 2.0,
                 start: 0.0,
                 ramp: 0.0,
-            }),
+            })],
             remove_at: None,
         };
         let side = Wall {
@@ -282,7 +291,7 @@ mod tests {
                 point: DVec3::new(-1.0, 0.0, 0.0),
                 normal: DVec3::X,
             })],
-            rotation: None,
+            motion: Vec::new(),
             remove_at: None,
         };
         let c = PairCoeffs::hooke(1e4, 3e3, 0.5);

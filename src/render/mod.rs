@@ -360,7 +360,7 @@ mod tests {
                 radius: 0.1485,
                 half_length: 0.1,
             })],
-            rotation: None,
+            motion: Vec::new(),
             remove_at: None,
         };
         let walls = WallSet::new(vec![drum]);

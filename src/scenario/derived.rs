@@ -88,7 +88,7 @@ pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_spee
     let g = setup.params.gravity.length();
     let mut drums = Vec::new();
     for w in &setup.walls {
-        if let (Some(rot), Some(Shape::Cylinder(cyl))) = (w.rotation, w.shapes.first()) {
+        if let (Some(rot), Some(Shape::Cylinder(cyl))) = (w.spin(), w.shapes.first()) {
             drums.push(DrumInfo {
                 wall: w.name.clone(),
                 rpm: rot.omega * 60.0 / (2.0 * PI),

@@ -17,6 +17,16 @@ pub enum WallKind {
     Cylinder,
 }
 
+/// A wall motion's `kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MotionKind {
+    Spin,
+    Angles,
+    Velocity,
+    Path,
+}
+
 /// An insertion region's `kind`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -99,6 +109,10 @@ mod tests {
         assert_eq!(names::<Bending>(), ["rsr", "ssr", "objective"]);
         assert_eq!(names::<WallKind>(), ["plane", "plate", "cylinder"]);
         assert_eq!(names::<RegionKind>(), ["box", "cylinder"]);
+        assert_eq!(
+            names::<MotionKind>(),
+            ["spin", "angles", "velocity", "path"]
+        );
         assert_eq!(
             names::<Distribution>(),
             ["fixed", "uniform", "normal", "lognormal"]

@@ -331,6 +331,10 @@ pub struct WallSpec {
     pub caps: bool,
     /// Prescribed rotation.
     pub rotation: Option<RotationSpec>,
+    /// Programmed motion, composed in order, each later one in the frame
+    /// of the earlier ones (instead of `rotation`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub motion: Vec<MotionSpec>,
     /// Time (s) from which the wall is removed.
     pub remove_at: Option<f64>,
 }
@@ -351,6 +355,35 @@ pub struct RotationSpec {
     /// Duration of the linear ramp up to `rpm` (s).
     #[serde(default)]
     pub ramp: f64,
+}
+
+/// `[[walls.motion]]`: one programmed motion.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// `spin`, `angles`, `velocity` or `path`.
+    pub kind: String,
+    /// Spin: speed (rev/min).
+    pub rpm: Option<f64>,
+    /// Spin, angles: axis direction; default: the cylinder's axis (the
+    /// plane's or plate's normal, z for a mesh).
+    pub axis: Option<[f64; 3]>,
+    /// Spin, angles: a point on the axis (m); default: the wall's centre.
+    pub point: Option<[f64; 3]>,
+    /// Spin, velocity: start time (s); default 0.
+    pub start: Option<f64>,
+    /// Spin: duration of the linear ramp up to `rpm` (s); default 0.
+    pub ramp: Option<f64>,
+    /// Angles: the program `[[time (s), angle (degrees)], ...]`, times
+    /// increasing; the angle is held before the first and after the last.
+    pub angles: Option<Vec<[f64; 2]>>,
+    /// Velocity: the translation velocity (m/s).
+    pub velocity: Option<[f64; 3]>,
+    /// Velocity: stop time (s); default: never.
+    pub stop: Option<f64>,
+    /// Path: the displacement program `[[time (s), x, y, z (m)], ...]`,
+    /// times increasing; held before the first and after the last.
+    pub path: Option<Vec<[f64; 4]>>,
 }
 
 fn default_seed() -> u64 {

@@ -286,3 +286,90 @@ fn scenario_value_and_range_problems_are_reported_together() {
         ],
     );
 }
+
+/// BOX with a motion list on its floor.
+fn with_motion(motion: &str) -> String {
+    format!("{BOX}{motion}")
+}
+
+#[test]
+fn scenario_motion_list_composes_in_order() {
+    let text = with_motion(
+        r#"
+[[walls.motion]]
+kind = "spin"
+rpm = 8.0
+axis = [0.0, 0.0, 1.0]
+
+[[walls.motion]]
+kind = "angles"
+axis = [1.0, 0.0, 0.0]
+point = [0.0, 0.0, 0.5]
+angles = [[0.0, 0.0], [0.01, 30.0]]
+
+[[walls.motion]]
+kind = "path"
+path = [[0.0, 0.0, 0.0, 0.0], [0.02, 0.0, 0.0, 0.1]]
+"#,
+    );
+    let l = Loaded::from_text("s.toml", &text, &[]).unwrap();
+    let m = &l.setup.walls[0].motion;
+    assert_eq!(m.len(), 3);
+    match &m[1] {
+        crate::walls::Motion::Angles { program, .. } => {
+            assert_eq!(program.points[1], (0.01, 30f64.to_radians()))
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn scenario_bad_motion_names_the_key_and_what_is_allowed() {
+    let e = refused(&with_motion("\n[[walls.motion]]\nkind = \"twirl\"\n"), &[]);
+    has(
+        &e,
+        &[
+            "walls[0].motion[0].kind",
+            "\"spin\", \"angles\", \"velocity\", \"path\"",
+        ],
+    );
+    let e = refused(
+        &with_motion(
+            "\n[[walls.motion]]\nkind = \"velocity\"\nvelocity = [0.1, 0.0, 0.0]\nrpm = 3.0\n",
+        ),
+        &[],
+    );
+    has(
+        &e,
+        &[
+            "walls[0].motion[0].rpm",
+            "not used for motion kind = \"velocity\"",
+        ],
+    );
+    let e = refused(
+        &with_motion("\n[[walls.motion]]\nkind = \"angles\"\nangles = [[0.0, 0.0], [0.0, 10.0]]\n"),
+        &[],
+    );
+    has(
+        &e,
+        &[
+            "walls[0].motion[0].angles[1]",
+            "must be after the previous row's 0 s",
+        ],
+    );
+    let e = refused(&with_motion("\n[[walls.motion]]\nkind = \"spin\"\n"), &[]);
+    has(
+        &e,
+        &[
+            "walls[0].motion[0].rpm",
+            "missing; required for motion kind = \"spin\"",
+        ],
+    );
+    let e = refused(
+        &with_motion(
+            "\n[walls.rotation]\nrpm = 1.0\n[[walls.motion]]\nkind = \"spin\"\nrpm = 2.0\n",
+        ),
+        &[],
+    );
+    has(&e, &["either rotation or motion"]);
+}

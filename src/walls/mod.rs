@@ -8,10 +8,12 @@
 //! velocity at the contact point `p` is `W_w x (p - c_w)`.
 
 pub mod cylinder;
+pub mod motion;
 pub mod plane;
 pub mod plate;
 
 pub use cylinder::{Cylinder, Disk};
+pub use motion::{Kinematics, Motion, Pose, Program, Rotation};
 pub use plane::Plane;
 pub use plate::Plate;
 
@@ -80,6 +82,48 @@ impl Shape {
         }
     }
 
+    /// The shape carried by the rigid pose `p`.
+    pub fn moved(&self, p: &Pose) -> Shape {
+        let rotated = self.rotated(p.q, p.pivot);
+        if p.shift == DVec3::ZERO {
+            rotated
+        } else {
+            rotated.translated(p.shift)
+        }
+    }
+
+    /// The shape shifted by `d` (m).
+    pub fn translated(&self, d: DVec3) -> Shape {
+        match *self {
+            Shape::Plane(s) => Shape::Plane(Plane {
+                point: s.point + d,
+                ..s
+            }),
+            Shape::Plate(s) => Shape::Plate(Plate {
+                center: s.center + d,
+                ..s
+            }),
+            Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
+                center: s.center + d,
+                ..s
+            }),
+            Shape::Disk(s) => Shape::Disk(Disk {
+                center: s.center + d,
+                ..s
+            }),
+        }
+    }
+
+    /// A ball (centre, radius in m) holding the surface; infinite for a plane.
+    pub fn bounding_sphere(&self) -> (DVec3, f64) {
+        match self {
+            Shape::Plane(s) => (s.point, f64::INFINITY),
+            Shape::Plate(s) => (s.center, s.half[0].hypot(s.half[1])),
+            Shape::Cylinder(s) => (s.center, s.half_length.hypot(s.radius)),
+            Shape::Disk(s) => (s.center, s.radius),
+        }
+    }
+
     /// Reference point for a static wall's torque.
     pub fn center(&self) -> DVec3 {
         match self {
@@ -129,54 +173,15 @@ impl Shape {
     }
 }
 
-/// Prescribed rotation about a fixed axis.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rotation {
-    /// A point on the axis (m).
-    pub point: DVec3,
-    /// Unit axis; positive rotation is anticlockwise looking against it.
-    pub axis: DVec3,
-    /// Final angular speed (rad/s).
-    pub omega: f64,
-    /// Start time (s).
-    pub start: f64,
-    /// Duration of the linear ramp from 0 to `omega` (s); 0 for a step.
-    pub ramp: f64,
-}
-
-impl Rotation {
-    /// Angular speed (rad/s) at time `t`.
-    pub fn speed(&self, t: f64) -> f64 {
-        let s = t - self.start;
-        if s <= 0.0 {
-            0.0
-        } else if s < self.ramp {
-            self.omega * s / self.ramp
-        } else {
-            self.omega
-        }
-    }
-
-    /// Rotation angle (rad) at time `t`, the exact integral of [`Self::speed`].
-    pub fn angle(&self, t: f64) -> f64 {
-        let s = t - self.start;
-        if s <= 0.0 {
-            0.0
-        } else if s < self.ramp {
-            0.5 * self.omega * s * s / self.ramp
-        } else {
-            self.omega * (s - 0.5 * self.ramp)
-        }
-    }
-}
-
 /// One rigid wall.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall {
     pub name: String,
     /// Surfaces in the reference (t <= start) configuration.
     pub shapes: Vec<Shape>,
-    pub rotation: Option<Rotation>,
+    /// Programmed motion, composed in order ([`motion::compose`]); empty
+    /// for a wall at rest.
+    pub motion: Vec<Motion>,
     /// Time (s) from which the wall no longer exists.
     pub remove_at: Option<f64>,
 }
@@ -186,19 +191,66 @@ impl Wall {
         self.remove_at.is_none_or(|r| t < r)
     }
 
-    /// Angular velocity vector (rad/s) at time `t`.
-    pub fn omega(&self, t: f64) -> DVec3 {
-        self.rotation.map_or(DVec3::ZERO, |r| r.axis * r.speed(t))
+    /// The rotation if the wall's whole motion is one turn at a speed.
+    pub fn spin(&self) -> Option<Rotation> {
+        match self.motion.as_slice() {
+            [Motion::Spin(r)] => Some(*r),
+            _ => None,
+        }
     }
 
-    /// Point about which this wall's torque is reported, and from which the
-    /// wall branch vector `r_j = p - c_w` is measured: the axis point nearest
-    /// `p` for a rotating wall, the first surface's centre for a static one.
-    #[inline]
-    pub fn lever_origin(&self, p: DVec3) -> DVec3 {
-        match self.rotation {
-            Some(r) => r.point + (p - r.point).dot(r.axis) * r.axis,
-            None => self.shapes.first().map_or(DVec3::ZERO, |s| s.center()),
+    /// Point and axis if the whole motion is one rotation about a fixed
+    /// axis (at a speed or by a program of angles).
+    pub fn single_axis(&self) -> Option<(DVec3, DVec3)> {
+        match self.motion.as_slice() {
+            [m] => m.axis(),
+            _ => None,
+        }
+    }
+
+    /// The first motion that turns about an axis, with its index: the
+    /// drive whose axis torque and speed the outputs report.
+    pub fn drive(&self) -> Option<(usize, &Motion)> {
+        self.motion
+            .iter()
+            .enumerate()
+            .find(|(_, m)| m.axis().is_some())
+    }
+
+    /// The drive's axis in the world at time `t` (it moves with the
+    /// translations before it, never turns) and its angular speed (rad/s).
+    pub fn drive_axis(&self, t: f64) -> Option<(DVec3, f64)> {
+        self.drive().map(|(_, m)| {
+            let (_, axis) = m.axis().expect("a drive has an axis");
+            (axis, m.speed(t))
+        })
+    }
+
+    /// Angular velocity vector (rad/s) at time `t`.
+    pub fn omega(&self, t: f64) -> DVec3 {
+        match self.single_axis() {
+            Some((_, axis)) => axis * self.motion[0].speed(t),
+            None => motion::compose(&self.motion, t).omega,
+        }
+    }
+
+    /// The point (m) about which this wall's torque is reported at time
+    /// `t`: the drive's axis point (carried by the translations before
+    /// it), else the first surface's reference centre carried by the
+    /// motion.
+    pub fn reference_point(&self, t: f64) -> DVec3 {
+        let centre = self.shapes.first().map_or(DVec3::ZERO, |s| s.center());
+        match (self.drive(), self.motion.is_empty()) {
+            (_, true) => centre,
+            (Some((k, m)), _) => {
+                let (point, _) = m.axis().expect("a drive has an axis");
+                if k == 0 {
+                    point
+                } else {
+                    motion::compose(&self.motion[..k], t).pose.apply(point)
+                }
+            }
+            (None, _) => motion::compose(&self.motion, t).pose.apply(centre),
         }
     }
 }
@@ -209,13 +261,62 @@ pub struct Surface {
     /// Index of the owning wall.
     pub wall: u32,
     pub shape: Shape,
+    /// The shape in the wall's reference configuration.
+    pub reference: Shape,
     pub active: bool,
-    /// Angle of the wall when this pose was computed (rad).
+    /// Angle of a wall turning about one axis when this pose was computed
+    /// (rad); 0 for other walls.
     pub angle: f64,
+    /// The wall's pose when this surface's pose was computed.
+    pub pose: Pose,
     /// True if the wall's motion leaves this surface in place.
     pub invariant: bool,
-    /// Largest distance from the rotation axis (m).
+    /// Largest distance from the axis of a wall turning about one axis
+    /// (m); 0 for other walls.
     pub reach: f64,
+}
+
+impl Surface {
+    /// A bound (m) on how far this surface moved from the pose `then`
+    /// (`angle_then` for a wall turning about one axis) to now.
+    pub fn moved_since(&self, angle_then: f64, then: &Pose, single_axis: bool) -> f64 {
+        if self.invariant {
+            0.0
+        } else if single_axis {
+            (self.angle - angle_then).abs() * self.reach
+        } else {
+            let (c, r) = self.reference.bounding_sphere();
+            self.pose.moved_since(then, c, r)
+        }
+    }
+}
+
+/// What the force pass needs of each wall's motion at the current time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WallMotion {
+    /// Angular velocity (rad/s).
+    pub omega: DVec3,
+    /// The point about which the wall's torque is reported (m).
+    pub reference: DVec3,
+    /// Velocity of the wall's body at `reference` (m/s); zero for a wall
+    /// at rest or turning about one fixed axis.
+    pub v_reference: DVec3,
+    /// Point and unit axis if the wall turns about one fixed axis: its
+    /// surface velocity is then `omega x (p - c)` about the axis point `c`
+    /// nearest `p`.
+    pub axis: Option<(DVec3, DVec3)>,
+}
+
+impl WallMotion {
+    /// The wall's branch origin `c_w` for a contact at `p` (the spec's `r_j
+    /// = p - c_w`) and the velocity of the wall's body there (m/s).
+    #[inline]
+    pub fn lever_origin(&self, p: DVec3) -> (DVec3, DVec3) {
+        match self.axis {
+            Some((c, a)) => (c + (p - c).dot(a) * a, DVec3::ZERO),
+            None => (self.reference, self.v_reference),
+        }
+    }
 }
 
 /// All walls and their surfaces at the current time.
@@ -225,6 +326,8 @@ pub struct WallSet {
     pub surfaces: Vec<Surface>,
     /// Angular velocity of each wall at the current time (rad/s).
     pub omega: Vec<DVec3>,
+    /// Each wall's motion at the current time.
+    pub motion: Vec<WallMotion>,
 }
 
 impl WallSet {
@@ -232,18 +335,21 @@ impl WallSet {
         let mut surfaces = Vec::new();
         for (k, w) in walls.iter().enumerate() {
             for s in &w.shapes {
-                let (invariant, reach) = match w.rotation {
-                    Some(r) => (
-                        s.invariant_under(r.point, r.axis),
-                        s.reach_from_axis(r.point, r.axis),
+                let (invariant, reach) = match (w.single_axis(), w.motion.is_empty()) {
+                    (_, true) => (true, 0.0),
+                    (Some((point, axis)), _) => (
+                        s.invariant_under(point, axis),
+                        s.reach_from_axis(point, axis),
                     ),
-                    None => (true, 0.0),
+                    (None, _) => (false, 0.0),
                 };
                 surfaces.push(Surface {
                     wall: k as u32,
                     shape: *s,
+                    reference: *s,
                     active: true,
                     angle: 0.0,
+                    pose: Pose::default(),
                     invariant,
                     reach,
                 });
@@ -251,6 +357,7 @@ impl WallSet {
         }
         let mut set = WallSet {
             omega: vec![DVec3::ZERO; walls.len()],
+            motion: vec![WallMotion::default(); walls.len()],
             walls,
             surfaces,
         };
@@ -258,23 +365,44 @@ impl WallSet {
         set
     }
 
-    /// Poses, activity and angular velocities at time `t` (s).
+    /// Poses, activity and velocities at time `t` (s).
     pub fn update(&mut self, t: f64) {
-        for (k, w) in self.walls.iter().enumerate() {
-            self.omega[k] = w.omega(t);
-        }
         let mut idx = 0;
-        for w in &self.walls {
+        for (k, w) in self.walls.iter().enumerate() {
+            let single = w.single_axis();
+            let kin = match single {
+                Some(_) => None,
+                None if w.motion.is_empty() => None,
+                None => Some(motion::compose(&w.motion, t)),
+            };
+            self.omega[k] = kin.map_or_else(|| w.omega(t), |k| k.omega);
+            let reference = w.reference_point(t);
+            self.motion[k] = WallMotion {
+                omega: self.omega[k],
+                reference,
+                v_reference: kin.map_or(DVec3::ZERO, |k| k.velocity_at(reference)),
+                axis: single,
+            };
             let active = w.active(t);
-            let angle = w.rotation.map_or(0.0, |r| r.angle(t));
-            for s in &w.shapes {
+            let angle = single.map_or(0.0, |_| w.motion[0].angle(t));
+            for _ in &w.shapes {
                 let surf = &mut self.surfaces[idx];
                 surf.active = active;
-                if !surf.invariant && surf.angle != angle {
-                    let r = w
-                        .rotation
-                        .expect("non-invariant surfaces belong to rotating walls");
-                    surf.shape = s.rotated(DQuat::from_axis_angle(r.axis, angle), r.point);
+                if let Some((point, axis)) = single {
+                    if !surf.invariant && surf.angle != angle {
+                        let q = DQuat::from_axis_angle(axis, angle);
+                        surf.shape = surf.reference.rotated(q, point);
+                    }
+                    surf.pose = Pose {
+                        q: DQuat::from_axis_angle(axis, angle),
+                        pivot: point,
+                        shift: DVec3::ZERO,
+                    };
+                } else if let Some(kin) = kin {
+                    if surf.pose != kin.pose {
+                        surf.shape = surf.reference.moved(&kin.pose);
+                    }
+                    surf.pose = kin.pose;
                 }
                 surf.angle = angle;
                 idx += 1;
@@ -284,34 +412,19 @@ impl WallSet {
 
     /// Meshes of the active walls in their current pose, with wall index.
     pub fn meshes(&self, plane_half: f64) -> Vec<(u32, Mesh)> {
-        // invariant surfaces are drawn in their true rotated pose so the motion shows
+        // invariant surfaces are drawn in their true pose so the motion shows
         let mut out = Vec::new();
-        for (idx, s) in self.surfaces.iter().enumerate() {
+        for s in &self.surfaces {
             if !s.active {
                 continue;
             }
-            let w = &self.walls[s.wall as usize];
-            let shape = match (w.rotation, s.invariant) {
-                (Some(r), true) => self
-                    .reference_shape(idx)
-                    .rotated(DQuat::from_axis_angle(r.axis, s.angle), r.point),
-                _ => s.shape,
+            let shape = if s.invariant && s.pose != Pose::default() {
+                s.reference.moved(&s.pose)
+            } else {
+                s.shape
             };
             out.push((s.wall, shape.mesh(plane_half)));
         }
         out
-    }
-
-    fn reference_shape(&self, idx: usize) -> Shape {
-        let mut k = 0;
-        for w in &self.walls {
-            for s in &w.shapes {
-                if k == idx {
-                    return *s;
-                }
-                k += 1;
-            }
-        }
-        unreachable!("surface index out of range")
     }
 }

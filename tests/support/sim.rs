@@ -188,7 +188,7 @@ pub fn wall(name: &str, shapes: Vec<Shape>) -> Wall {
     Wall {
         name: name.into(),
         shapes,
-        rotation: None,
+        motion: Vec::new(),
         remove_at: None,
     }
 }

@@ -70,15 +70,9 @@ fn wall_contact(rng: &mut ChaCha8Rng) -> (Geometry, History) {
         _ => vec3(rng, vs * 50.0),
     };
     let g = Geometry::wall(
-        pair.n,
-        pair.overlap,
-        r,
-        m,
-        0.4 * m * r * r,
-        pair.v_i,
-        pair.w_i,
-        vec3(rng, 0.5),
-        omega,
+        (pair.n, pair.overlap),
+        (r, m, 0.4 * m * r * r, pair.v_i, pair.w_i),
+        (vec3(rng, 0.5), DVec3::ZERO, omega),
     );
     (g, h)
 }

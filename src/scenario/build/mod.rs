@@ -6,6 +6,7 @@
 
 mod check;
 mod contact;
+mod motion;
 mod particles;
 mod placement;
 mod sections;

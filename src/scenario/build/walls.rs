@@ -1,11 +1,11 @@
 //! The validator of `[[walls]]`: unique names, the keys each wall kind
-//! needs, end caps, the prescribed rotation and the removal time.
+//! needs, end caps, the motion ([`super::motion`]) and the removal time.
 
 use super::check::{Check, item, join};
 use crate::scenario::load::Seg;
 use crate::scenario::names::WallKind;
-use crate::scenario::schema::{RotationSpec, WallSpec};
-use crate::walls::{Cylinder, Disk, Plane, Plate, Rotation, Shape, Wall};
+use crate::scenario::schema::WallSpec;
+use crate::walls::{Cylinder, Disk, Plane, Plate, Shape, Wall};
 use glam::DVec3;
 
 /// The walls that pass; each one that does not leaves its problems in `c`.
@@ -65,17 +65,14 @@ fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
     if w.caps && kind != WallKind::Cylinder {
         c.bad(join(base, &["caps"]), "only a cylinder has end caps");
     }
-    let rotation = w
-        .rotation
-        .as_ref()
-        .map(|r| rotation(c, &join(base, &["rotation"]), r, center, default_axis));
+    let motion = super::motion::motions(c, base, w, center, default_axis);
     let remove_at = w
         .remove_at
         .map(|t| c.non_negative(join(base, &["remove_at"]), t, " s"));
     Some(Wall {
         name: w.name.clone(),
         shapes,
-        rotation,
+        motion,
         remove_at,
     })
 }
@@ -156,29 +153,4 @@ fn cylinder(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shap
         center,
         default_axis: axis,
     })
-}
-
-/// `[walls.rotation]`: speed, axis and point (defaults from the shape), start and ramp.
-fn rotation(
-    c: &mut Check,
-    rb: &[Seg],
-    r: &RotationSpec,
-    center: DVec3,
-    default_axis: DVec3,
-) -> Rotation {
-    let rpm = c.range(join(rb, &["rpm"]), r.rpm, -1e6, false, 1e6, " rev/min");
-    let axis = match r.axis {
-        Some(a) => c.direction(join(rb, &["axis"]), a),
-        None => default_axis,
-    };
-    let point = r
-        .point
-        .map_or(center, |pt| c.vec3(join(rb, &["point"]), pt));
-    Rotation {
-        point,
-        axis,
-        omega: rpm * std::f64::consts::TAU / 60.0,
-        start: c.non_negative(join(rb, &["start"]), r.start, " s"),
-        ramp: c.non_negative(join(rb, &["ramp"]), r.ramp, " s"),
-    }
 }
