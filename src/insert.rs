@@ -193,6 +193,7 @@ pub fn insert(
     let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
     let mut p = Particles::default();
     let mut reports = Vec::new();
+    let mut near = Vec::new();
     for (gi, g) in groups.iter().enumerate() {
         let mut placed = 0u64;
         let mut mass = 0.0;
@@ -228,12 +229,7 @@ pub fn insert(
                         }
                     }
                 }
-                if clear
-                    && walls
-                        .surfaces
-                        .iter()
-                        .any(|s| s.active && s.shape.hit(x, r, 0.0).is_some())
-                {
+                if clear && walls.overlaps(x, r, &mut near) {
                     clear = false;
                 }
                 if clear {

@@ -10,7 +10,7 @@ use crate::contact::{self, ContactLaw, History, PairCoeffs, PairTable};
 use crate::energy::{self, EnergyAudit};
 use crate::forces::{self, ForcePass, WallLoads};
 use crate::integrate;
-use crate::neighbor::{CellGrid, NO_SLOT, NeighborList};
+use crate::neighbor::{CellGrid, MeshHistory, NO_SLOT, NeighborList};
 use crate::state::Particles;
 use crate::team::{Team, TeamSlot};
 use crate::walls::WallSet;
@@ -439,12 +439,13 @@ impl Simulation {
         step: u64,
         pair_hist: &[(u64, History)],
         wall_hist: &[(u64, History)],
+        mesh_hist: &[MeshHistory],
         last: LastEvaluation,
     ) -> Self {
         let mut sim = Self::assemble(params, law, pp, wp, particles, walls, step, last);
         sim.walls.update(sim.time());
         sim.nl
-            .build_with(&sim.particles, &sim.walls, pair_hist, wall_hist);
+            .build_with(&sim.particles, &sim.walls, pair_hist, wall_hist, mesh_hist);
         sim
     }
 

@@ -78,6 +78,7 @@ fn drum() -> Simulation {
             start: 0.0,
             ramp: 0.002,
         })],
+        mesh: None,
         remove_at: None,
     };
     let floor = plane_wall("floor", DVec3::new(0.0, 0.0, -0.013), DVec3::Z);

@@ -111,6 +111,7 @@ pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulatio
             ck.meta.step,
             &ck.body.pair_hist,
             &ck.body.wall_hist,
+            &ck.body.mesh_hist,
             ck.body.last.clone(),
         );
         drop(ck);

@@ -20,6 +20,7 @@
 //! checksum matched.
 
 use crate::contact::History;
+use crate::neighbor::MeshHistory;
 use crate::sim::{LastEvaluation, Simulation};
 use crate::state::Particles;
 use serde::{Deserialize, Serialize};
@@ -33,7 +34,7 @@ pub use files::{dir_of, file_name, list, write_rotating};
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"SCREECKP";
 /// Version of the layout above and of [`Meta`] / [`Body`].
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// Bytes before the meta block.
 pub const PREFIX: usize = 28;
 /// Largest meta block accepted (bytes).
@@ -57,6 +58,7 @@ pub struct Meta {
     pub particles: u64,
     pub pair_histories: u64,
     pub wall_histories: u64,
+    pub mesh_histories: u64,
 }
 
 /// What the output files held when the checkpoint was taken.
@@ -77,6 +79,11 @@ pub struct Body {
     pub pair_hist: Vec<(u64, History)>,
     /// Started wall-contact histories by wall key, sorted by key.
     pub wall_hist: Vec<(u64, History)>,
+    /// Started mesh-contact histories by key and slot, sorted.
+    pub mesh_hist: Vec<MeshHistory>,
+    /// The digest of each wall's mesh (0 for an analytic wall), in wall
+    /// order: a run resumes only on the meshes it started with.
+    pub mesh_digests: Vec<u32>,
     /// Observables of the last force evaluation.
     pub last: LastEvaluation,
     pub outputs: OutputState,
@@ -90,6 +97,8 @@ struct BodyRef<'a> {
     particles: &'a Particles,
     pair_hist: &'a [(u64, History)],
     wall_hist: &'a [(u64, History)],
+    mesh_hist: &'a [MeshHistory],
+    mesh_digests: &'a [u32],
     last: &'a LastEvaluation,
     outputs: &'a OutputState,
     scenario: &'a str,
@@ -101,6 +110,8 @@ impl<'a> BodyRef<'a> {
             particles: &b.particles,
             pair_hist: &b.pair_hist,
             wall_hist: &b.wall_hist,
+            mesh_hist: &b.mesh_hist,
+            mesh_digests: &b.mesh_digests,
             last: &b.last,
             outputs: &b.outputs,
             scenario: &b.scenario,
@@ -115,6 +126,8 @@ pub struct Snapshot<'a> {
     particles: &'a Particles,
     pair_hist: Vec<(u64, History)>,
     wall_hist: Vec<(u64, History)>,
+    mesh_hist: Vec<MeshHistory>,
+    mesh_digests: Vec<u32>,
     last: LastEvaluation,
     outputs: OutputState,
     scenario: &'a str,
@@ -123,7 +136,8 @@ pub struct Snapshot<'a> {
 impl<'a> Snapshot<'a> {
     /// Captures the simulation's state (no force evaluation, nothing changes).
     pub fn of(sim: &'a Simulation, outputs: OutputState, scenario: &'a str) -> Self {
-        let (pair_hist, wall_hist) = sim.nl.histories();
+        let h = sim.nl.histories();
+        let (pair_hist, wall_hist, mesh_hist) = (h.pairs, h.walls, h.meshes);
         Snapshot {
             meta: Meta {
                 scree_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -133,10 +147,13 @@ impl<'a> Snapshot<'a> {
                 particles: sim.particles.len() as u64,
                 pair_histories: pair_hist.len() as u64,
                 wall_histories: wall_hist.len() as u64,
+                mesh_histories: mesh_hist.len() as u64,
             },
             particles: &sim.particles,
             pair_hist,
             wall_hist,
+            mesh_hist,
+            mesh_digests: mesh_digests(&sim.walls),
             last: sim.last_evaluation(),
             outputs,
             scenario,
@@ -148,6 +165,8 @@ impl<'a> Snapshot<'a> {
             particles: self.particles,
             pair_hist: &self.pair_hist,
             wall_hist: &self.wall_hist,
+            mesh_hist: &self.mesh_hist,
+            mesh_digests: &self.mesh_digests,
             last: &self.last,
             outputs: &self.outputs,
             scenario: self.scenario,
@@ -297,6 +316,15 @@ impl fmt::Display for CheckpointError {
     }
 }
 
+/// The digest of each wall's mesh, 0 for an analytic wall.
+pub fn mesh_digests(walls: &crate::walls::WallSet) -> Vec<u32> {
+    walls
+        .walls
+        .iter()
+        .map(|w| w.mesh.as_ref().map_or(0, |m| m.digest))
+        .collect()
+}
+
 /// FNV-1a 64-bit hash of a scenario text.
 pub fn scenario_hash(text: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -318,6 +346,8 @@ impl Checkpoint {
                 particles: snap.particles.clone(),
                 pair_hist: snap.pair_hist,
                 wall_hist: snap.wall_hist,
+                mesh_hist: snap.mesh_hist,
+                mesh_digests: snap.mesh_digests,
                 last: snap.last,
                 outputs: snap.outputs,
                 scenario: scenario.to_string(),
@@ -386,6 +416,7 @@ impl Checkpoint {
             .and_then(|a| {
                 meta.pair_histories
                     .checked_add(meta.wall_histories)?
+                    .checked_add(meta.mesh_histories)?
                     .checked_mul(MIN_HISTORY_BYTES)?
                     .checked_add(a)
             });
@@ -393,7 +424,9 @@ impl Checkpoint {
             return damaged(&format!(
                 "{} particles and {} histories cannot fit in {body_len} bytes",
                 meta.particles,
-                meta.pair_histories.saturating_add(meta.wall_histories)
+                meta.pair_histories
+                    .saturating_add(meta.wall_histories)
+                    .saturating_add(meta.mesh_histories)
             ));
         }
         let body: Body = postcard::from_bytes(body_bytes)
@@ -416,6 +449,7 @@ impl Checkpoint {
         }
         if body.pair_hist.len() as u64 != meta.pair_histories
             || body.wall_hist.len() as u64 != meta.wall_histories
+            || body.mesh_hist.len() as u64 != meta.mesh_histories
             || body.last.wall_force.len() != body.last.wall_torque.len()
             || body.last.wall_force.len() != body.last.wall_torque_model.len()
         {

@@ -17,6 +17,7 @@ pub(crate) fn small_sim() -> Simulation {
             normal: DVec3::Z,
         })],
         motion: Vec::new(),
+        mesh: None,
         remove_at: None,
     };
     let mut c = PairCoeffs::hooke(1e4, 3e3, 0.5);
@@ -58,6 +59,7 @@ fn round_trips_and_resumes_bit_identically() {
         back.meta.step,
         &back.body.pair_hist,
         &back.body.wall_hist,
+        &back.body.mesh_hist,
         back.body.last.clone(),
     );
     assert_eq!(b.last_evaluation(), a.last_evaluation());

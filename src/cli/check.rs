@@ -65,6 +65,46 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
             w.froude
         ));
     }
+    for m in &d.meshes {
+        line(format!(
+            "mesh `{}` ({}): {} triangles, box [{:.4e}, {:.4e}, {:.4e}] to [{:.4e}, {:.4e}, {:.4e}] m, area {:.4e} m^2",
+            m.wall,
+            m.file,
+            m.triangles,
+            m.min[0],
+            m.min[1],
+            m.min[2],
+            m.max[0],
+            m.max[1],
+            m.max[2],
+            m.area
+        ));
+        let cleaned = [
+            (m.degenerate_dropped, "zero-area triangles dropped"),
+            (m.duplicate_dropped, "duplicate triangles dropped"),
+            (m.vertices_merged, "coincident vertex copies merged"),
+            (
+                m.open_edges,
+                "open edges (allowed: a surface need not be closed)",
+            ),
+            (
+                m.nonmanifold_edges,
+                "edges shared by more than two triangles",
+            ),
+            (
+                m.inconsistent_edges,
+                "edges whose triangles' normals disagree (contact works from both sides)",
+            ),
+        ];
+        for (count, what) in cleaned {
+            if count > 0 {
+                line(format!("mesh `{}`: {count} {what}", m.wall));
+            }
+        }
+        for w in &m.warnings {
+            line(format!("warning: mesh `{}`: {w}", m.wall));
+        }
+    }
     for n in &d.notes {
         line(format!("note: {n}"));
     }

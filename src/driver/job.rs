@@ -120,6 +120,18 @@ impl Run {
                 path.display()
             )));
         }
+        let digests = crate::checkpoint::mesh_digests(&walls);
+        if let Some(k) =
+            (0..walls.walls.len()).find(|&k| b.mesh_digests.get(k) != Some(&digests[k]))
+        {
+            let w = &walls.walls[k];
+            let source = w.mesh.as_ref().map_or("no mesh", |m| m.source.as_str());
+            return Err(input(format!(
+                "checkpoint {} was taken with another mesh for wall \"{}\" than its file now holds ({source}): a run resumes only on the meshes it started with",
+                path.display(),
+                w.name
+            )));
+        }
         let sim = Simulation::restore(
             setup.params,
             setup.law,
@@ -130,6 +142,7 @@ impl Run {
             ck.meta.step,
             &ck.body.pair_hist,
             &ck.body.wall_hist,
+            &ck.body.mesh_hist,
             ck.body.last.clone(),
         );
         let names: Vec<&str> = setup.walls.iter().map(|w| w.name.as_str()).collect();

@@ -1,7 +1,7 @@
 //! The force pass of a step: every touching particle pair (the packed
 //! kernel, [`LANES`](batch::LANES) at a time), then per particle its wall
 //! contacts in surface order (touching ones through the packed kernel
-//! too), then gravity; then, if asked ([`PassOptions::kick`],
+//! too), its mesh contacts (`meshes`), then gravity; then, if asked ([`PassOptions::kick`],
 //! [`PassOptions::drift`]), the step's closing kick and the next step's
 //! opening kick and drift of each range's particles, whose forces are
 //! complete by then.
@@ -48,6 +48,7 @@
 //! displacements, [`PassOptions::near_moved2`]): the pairs that can touch,
 //! in list order, so the same bits with fewer distance tests.
 
+mod meshes;
 mod near;
 mod pairs;
 mod partition;
@@ -132,6 +133,12 @@ impl ForcePass {
                 .sum::<usize>()
     }
 
+    /// Mesh contacts of the last pass beyond a candidate's
+    /// [`crate::neighbor::MESH_SLOTS`], evaluated without history.
+    pub fn mesh_overflow(&self) -> usize {
+        self.bufs.iter().map(|b| b.mesh.overflow).sum()
+    }
+
     /// Listed pairs whose distance the last pass tested.
     pub fn tested(&self) -> usize {
         self.tested
@@ -188,6 +195,8 @@ struct Shared<'a> {
     m: &'a [f64],
     inertia: &'a [f64],
     pairs: &'a [[u32; 2]],
+    /// The mesh candidates' triangles.
+    mesh_tris: &'a [u32],
     slot: &'a [u32],
     pconst: &'a [PairConst],
     hist: Hist,
@@ -329,6 +338,7 @@ fn views<'a>(
         m: mass,
         inertia,
         pairs: &nl.pairs,
+        mesh_tris: &nl.mesh_tris,
         slot: &nl.slot,
         pconst: &nl.store.pconst,
         hist: Hist(nl.store.hist.as_mut_ptr()),
@@ -338,16 +348,19 @@ fn views<'a>(
     let mut ranges = Vec::with_capacity(nranges);
     let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
     let mut cands = &mut nl.walls[..];
+    let mut mcands = &mut nl.meshes[..];
     let mut mech = mech;
     for k in 0..nranges {
         let (lo, hi) = (bounds[k], bounds[k + 1]);
         let nw = (nl.wall_start[hi] - nl.wall_start[lo]) as usize;
+        let nm = (nl.mesh_start[hi] - nl.mesh_start[lo]) as usize;
         ranges.push(Range {
             lo,
             f: cut(&mut f, hi - lo),
             t: cut(&mut t, hi - lo),
             coord: cut(&mut coord, hi - lo),
             cands: cut(&mut cands, nw),
+            mcands: cut(&mut mcands, nm),
             closing: scratch.next(hi - lo),
             mech: cut(&mut mech, if opt.audit { hi - lo } else { 0 }),
         });

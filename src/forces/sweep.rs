@@ -1,14 +1,15 @@
 //! One range's sweep, on a thread of the team: its pairs (`pairs`), its
-//! particles' walls (`walls`) and gravity, then their kicks
+//! particles' walls (`walls`), their meshes (`meshes`) and gravity, then
+//! their kicks
 //! (`integrate::close_range`); and the buffer of what it leaves for after
 //! the pass.
 
 use super::near::Near;
-use super::{Shared, pairs, walls};
+use super::{Shared, meshes, pairs, walls};
 use crate::contact::History;
 use crate::energy::BodyLoads;
 use crate::integrate::{self, ClosingOut};
-use crate::neighbor::WallCandidate;
+use crate::neighbor::{MeshCandidate, WallCandidate};
 use crate::team::Team;
 use glam::DVec3;
 use std::time::Instant;
@@ -21,6 +22,7 @@ pub(super) struct Range<'a> {
     pub(super) t: &'a mut [DVec3],
     pub(super) coord: &'a mut [u32],
     pub(super) cands: &'a mut [WallCandidate],
+    pub(super) mcands: &'a mut [MeshCandidate],
     pub(super) closing: ClosingOut<'a>,
     /// The particles' mechanism loads, if the pass audits energy (else empty).
     pub(super) mech: &'a mut [BodyLoads],
@@ -35,8 +37,11 @@ pub(super) struct RangeBuf {
     pub(super) deaths: Vec<u32>,
     /// New histories of cross-range pairs, by slot.
     pub(super) deferred: Vec<(u32, History)>,
-    /// Loads of the range's wall contacts in candidate order.
+    /// Loads of the range's wall contacts in candidate order, the mesh
+    /// contacts' after the analytic walls'.
     pub(super) loads: Vec<walls::Load>,
+    /// Scratch of the mesh contacts, and what they counted.
+    pub(super) mesh: meshes::MeshScratch,
     /// The range's near list: the entries of its pairs closer than the
     /// near skin, or holding a history, at the last near build (list order).
     pub(super) near: Vec<u32>,
@@ -126,6 +131,7 @@ fn sweep<const AUDIT: bool>(
         t,
         coord,
         cands,
+        mcands,
         closing,
         mech,
     } = rg;
@@ -133,7 +139,12 @@ fn sweep<const AUDIT: bool>(
         mech.fill(BodyLoads::default());
     }
     let counts = pairs::sweep::<AUDIT>(sh, list, near, (lo, f, t, coord), mech, buf);
-    let (contacts, ratio) = walls::sweep::<AUDIT>(sh, cands, (lo, f, t, coord), mech, buf, counts);
+    let counts = walls::sweep::<AUDIT>(sh, cands, (lo, f, t, coord), mech, buf, counts);
+    let (contacts, ratio) = if mcands.is_empty() {
+        counts
+    } else {
+        meshes::sweep::<AUDIT>(sh, mcands, (lo, f, t, coord), mech, buf, counts)
+    };
     let n = f.len();
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
         *fk += sh.gravity * *m;

@@ -11,7 +11,7 @@ use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::WallCandidate;
-use crate::walls::{Shape, WallSet};
+use crate::walls::{Hit, Shape, WallSet};
 use glam::DVec3;
 
 /// The range's wall contacts in candidate order (by particle, then
@@ -156,7 +156,7 @@ struct WallBatch {
 
 /// What a wall contact's load on its wall needs besides the law's output.
 #[derive(Clone, Copy, Debug, Default)]
-struct WallLoad {
+pub(super) struct WallLoad {
     wall: u32,
     /// Contact point relative to the wall's torque reference point (m).
     lever: DVec3,
@@ -165,29 +165,42 @@ struct WallLoad {
 }
 
 /// Where a range's wall contacts add up.
-struct WallSums<'a> {
-    f: &'a mut [DVec3],
-    t: &'a mut [DVec3],
-    coord: &'a mut [u32],
-    mech: &'a mut [BodyLoads],
-    lo: usize,
-    buf: &'a mut RangeBuf,
+pub(super) struct WallSums<'a> {
+    pub(super) f: &'a mut [DVec3],
+    pub(super) t: &'a mut [DVec3],
+    pub(super) coord: &'a mut [u32],
+    pub(super) mech: &'a mut [BodyLoads],
+    pub(super) lo: usize,
+    pub(super) buf: &'a mut RangeBuf,
 }
 
 impl WallSums<'_> {
     /// Gives lane `l`'s energy and mechanisms to its particle.
-    /// The law takes the particle's surface velocity at `x_i + r_i` and the
-    /// wall's at the contact point `p`: the moment of the contact force
-    /// about the one point relative to the other, `((p - x_i - r_i) x F) .
-    /// W_w`, is work that the drive's balanced load does not see (counted
-    /// as unbalanced).
     #[inline(always)]
     fn audit(&mut self, q: &WallBatch, l: usize, o: &ContactOut, e: &Audited<f64>, dt: f64) {
-        let (g, at) = (&q.g[l], &q.load[l]);
+        self.audit_one(q.at[l].0, &q.g[l], &q.load[l], o, e, dt);
+    }
+
+    /// Gives a wall contact's energy and mechanisms to its particle `k`
+    /// (storage index). The law takes the particle's surface velocity at
+    /// `x_i + r_i` and the wall's at the contact point `p`: the moment of
+    /// the contact force about the one point relative to the other, `((p -
+    /// x_i - r_i) x F) . W_w`, is work that the drive's balanced load does
+    /// not see (counted as unbalanced).
+    #[inline(always)]
+    pub(super) fn audit_one(
+        &mut self,
+        k: usize,
+        g: &Geometry,
+        at: &WallLoad,
+        o: &ContactOut,
+        e: &Audited<f64>,
+        dt: f64,
+    ) {
         let offset = at.lever - at.centre - g.r_i;
         let mut energy = e.energy;
         energy.unbalanced += offset.cross(o.force_i).dot(g.w_j) * dt;
-        let m = &mut self.mech[q.at[l].0 - self.lo];
+        let m = &mut self.mech[k - self.lo];
         m.own(&energy);
         m.add_i(&e.mechanisms);
     }
@@ -196,7 +209,13 @@ impl WallSums<'_> {
     /// wall (the law kept the history in the candidate).
     #[inline(always)]
     fn add(&mut self, q: &WallBatch, l: usize, o: &ContactOut) {
-        let (k, g) = (q.at[l].0, &q.g[l]);
+        self.add_one(q.at[l].0, &q.g[l], &q.load[l], o);
+    }
+
+    /// Adds a wall contact's output to its particle `k` (storage index)
+    /// and lists the load on the wall.
+    #[inline(always)]
+    pub(super) fn add_one(&mut self, k: usize, g: &Geometry, at: &WallLoad, o: &ContactOut) {
         let i = k - self.lo;
         self.f[i] += o.force_i;
         self.t[i] += o.torque_i;
@@ -205,7 +224,6 @@ impl WallSums<'_> {
         // contact force at p plus the pseudo-torques (rolling, twisting)
         // it puts on body j
         let f_t = o.force_i - o.force_i.dot(g.n) * g.n;
-        let at = &q.load[l];
         let model_torque = at.lever.cross(-o.force_i) + o.torque_j + g.r_j.cross(f_t);
         self.buf.loads.push(Load {
             wall: at.wall,
@@ -259,8 +277,21 @@ fn wall_touch(
         }
         return None;
     };
-    let (v, w, mass, inertia) = rest();
-    let motion = &walls.motion[surf.wall as usize];
+    Some(contact_at(walls, surf.wall, hit, (x, radius), rest()))
+}
+
+/// The geometry of a wall contact `hit` of the wall `wall` with the
+/// particle (centre, radius; velocity, angular velocity, mass, inertia),
+/// and what its load needs.
+#[inline(always)]
+pub(super) fn contact_at(
+    walls: &WallSet,
+    wall: u32,
+    hit: Hit,
+    (x, radius): (DVec3, f64),
+    (v, w, mass, inertia): (DVec3, DVec3, f64, f64),
+) -> (Geometry, WallLoad) {
+    let motion = &walls.motion[wall as usize];
     let (c_w, v_wall) = motion.lever_origin(hit.p);
     let g = Geometry::wall(
         (hit.n, hit.overlap),
@@ -269,9 +300,9 @@ fn wall_touch(
     );
     let origin = motion.reference;
     let load = WallLoad {
-        wall: surf.wall,
+        wall,
         lever: hit.p - origin,
         centre: x - origin,
     };
-    Some((g, load))
+    (g, load)
 }

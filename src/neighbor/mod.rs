@@ -4,16 +4,18 @@
 //! and particle re-ordering.
 
 pub mod grid;
+pub mod mesh;
 pub mod store;
 
 use crate::contact::history::{pair_key, wall_key};
 use crate::contact::{History, PairConst};
 use crate::state::Particles;
-use crate::walls::{Pose, WallSet};
+use crate::walls::{Pose, Shape, WallSet};
 use glam::DVec3;
 use rayon::prelude::*;
 
 pub use grid::CellGrid;
+pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot};
 pub use store::{NO_SLOT, PairStore};
 
 /// Listed pairs from which a list build sorts them in parallel.
@@ -50,6 +52,12 @@ pub struct NeighborList {
     pub walls: Vec<WallCandidate>,
     /// For each particle, its slice of `walls`.
     pub wall_start: Vec<u32>,
+    /// Mesh candidates sorted by (particle storage index, surface).
+    pub meshes: Vec<MeshCandidate>,
+    /// For each particle, its slice of `meshes`.
+    pub mesh_start: Vec<u32>,
+    /// The mesh candidates' triangles (indices into their meshes).
+    pub mesh_tris: Vec<u32>,
     /// Positions at the last build.
     pub(crate) x_build: Vec<DVec3>,
     /// Wall angles and poses at the last build.
@@ -98,7 +106,9 @@ impl NeighborList {
     pub fn build(&mut self, p: &Particles, walls: &WallSet) {
         let keys = self.store.started_keys();
         let old_walls = self.wall_histories();
+        let old_meshes = self.mesh_histories();
         self.build_lists(p, walls, &keys, None, &old_walls);
+        self.build_meshes(p, walls, &old_meshes);
     }
 
     /// Builds both lists. `old` are the keys of the pair histories to carry
@@ -255,6 +265,7 @@ impl NeighborList {
         walls: &WallSet,
         pair_hist: &[(u64, History)],
         wall_hist: &[(u64, History)],
+        mesh_hist: &[MeshHistory],
     ) {
         let mut keys: Vec<(u64, u32)> = (pair_hist.iter().enumerate())
             .map(|(k, e)| (e.0, k as u32))
@@ -264,12 +275,95 @@ impl NeighborList {
         let mut old_walls = wall_hist.to_vec();
         old_walls.sort_unstable_by_key(|e| e.0);
         self.build_lists(p, walls, &keys, Some(&hist), &old_walls);
+        let mut old_meshes = mesh_hist.to_vec();
+        old_meshes.sort_unstable_by_key(|e| (e.0, e.1));
+        self.build_meshes(p, walls, &old_meshes);
     }
 
-    /// The started histories by key, sorted: `(pairs, wall contacts)`, for checkpoints.
-    #[allow(clippy::type_complexity)]
-    pub fn histories(&self) -> (Vec<(u64, History)>, Vec<(u64, History)>) {
-        (self.store.started_by_key(), self.wall_histories())
+    /// The started histories by key, sorted, for checkpoints.
+    pub fn histories(&self) -> Histories {
+        Histories {
+            pairs: self.store.started_by_key(),
+            walls: self.wall_histories(),
+            meshes: self.mesh_histories(),
+        }
+    }
+
+    /// The started mesh-contact histories, sorted by key and slot.
+    fn mesh_histories(&self) -> Vec<MeshHistory> {
+        let mut out = Vec::new();
+        for c in &self.meshes {
+            c.histories(&mut out);
+        }
+        out.sort_unstable_by_key(|e| (e.0, e.1));
+        out
+    }
+
+    /// Builds the mesh candidates: per particle and active mesh surface,
+    /// the triangles within `radius + skin` (in the mesh's frame), with
+    /// the histories of `old` (sorted by key and slot) carried over.
+    fn build_meshes(&mut self, p: &Particles, walls: &WallSet, old: &[MeshHistory]) {
+        let n = p.len();
+        self.meshes.clear();
+        self.mesh_tris.clear();
+        self.mesh_start.clear();
+        self.mesh_start.resize(n + 1, 0);
+        let surfaces: Vec<(u32, MeshShapeRef)> = (walls.surfaces.iter().enumerate())
+            .filter(|(_, s)| s.active)
+            .filter_map(
+                |(k, s)| match (&s.shape, &walls.walls[s.wall as usize].mesh) {
+                    (Shape::Mesh(m), Some(d)) => Some((k as u32, (*m, &*d.mesh))),
+                    _ => None,
+                },
+            )
+            .collect();
+        if !surfaces.is_empty() {
+            let chunk = n.div_ceil(8 * rayon::current_num_threads()).max(256);
+            let skin = self.skin;
+            // per chunk: (particle, surface, triangle count) and the triangles
+            let found: Vec<ChunkMeshes> = (0..n.div_ceil(chunk))
+                .into_par_iter()
+                .map(|c| {
+                    let (mut out, mut tris) = (Vec::new(), Vec::new());
+                    for k in c * chunk..((c + 1) * chunk).min(n) {
+                        let reach = p.radius[k] + skin;
+                        for &(s, (m, mesh)) in &surfaces {
+                            let xb = m.to_mesh(p.x[k]);
+                            if (xb - m.center).length() >= m.radius + reach {
+                                continue;
+                            }
+                            let before = tris.len();
+                            mesh.near(xb, reach, &mut tris);
+                            if tris.len() > before {
+                                out.push((k as u32, s, (tris.len() - before) as u32));
+                            }
+                        }
+                    }
+                    (out, tris)
+                })
+                .collect();
+            for (cands, tris) in found {
+                let mut at = 0usize;
+                for (k, s, len) in cands {
+                    let id = p.id[k as usize];
+                    let key = crate::contact::history::wall_key(id, s);
+                    self.meshes.push(MeshCandidate {
+                        particle: k,
+                        id,
+                        surface: s,
+                        tri_start: (self.mesh_tris.len() + at) as u32,
+                        tri_len: len,
+                        slots: mesh::slots_of(old, key),
+                    });
+                    at += len as usize;
+                    self.mesh_start[k as usize + 1] += 1;
+                }
+                self.mesh_tris.extend_from_slice(&tris);
+            }
+        }
+        for k in 0..n {
+            self.mesh_start[k + 1] += self.mesh_start[k];
+        }
     }
 
     /// The started wall-contact histories by key, sorted.
@@ -295,9 +389,27 @@ impl NeighborList {
             + b(&self.pair_start)
             + b(&self.walls)
             + b(&self.wall_start)
+            + b(&self.meshes)
+            + b(&self.mesh_start)
+            + b(&self.mesh_tris)
             + b(&self.x_build)
             + b(&self.angle_build)
     }
+}
+
+/// One chunk's mesh candidates, `(particle, surface, triangle count)`,
+/// and their triangles in that order.
+type ChunkMeshes = (Vec<(u32, u32, u32)>, Vec<u32>);
+
+/// A mesh surface's pose and triangles.
+type MeshShapeRef<'a> = (crate::walls::MeshShape, &'a crate::walls::trimesh::TriMesh);
+
+/// The started contact histories of a neighbour list, each sorted by key.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Histories {
+    pub pairs: Vec<(u64, History)>,
+    pub walls: Vec<(u64, History)>,
+    pub meshes: Vec<MeshHistory>,
 }
 
 /// Constants of the pair of storage indices `a`, `b`, from the radius,

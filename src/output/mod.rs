@@ -299,6 +299,7 @@ mod tests {
                 normal: DVec3::Z,
             })],
             motion: Vec::new(),
+            mesh: None,
             remove_at: None,
         };
         let c = PairCoeffs::hooke(1e4, 3e3, 0.5);

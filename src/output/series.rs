@@ -283,6 +283,7 @@ mod tests {
                 start: 0.0,
                 ramp: 0.0,
             })],
+            mesh: None,
             remove_at: None,
         };
         let side = Wall {
@@ -292,6 +293,7 @@ mod tests {
                 normal: DVec3::X,
             })],
             motion: Vec::new(),
+            mesh: None,
             remove_at: None,
         };
         let c = PairCoeffs::hooke(1e4, 3e3, 0.5);

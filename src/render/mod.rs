@@ -361,6 +361,7 @@ mod tests {
                 half_length: 0.1,
             })],
             motion: Vec::new(),
+            mesh: None,
             remove_at: None,
         };
         let walls = WallSet::new(vec![drum]);

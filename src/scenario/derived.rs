@@ -1,5 +1,6 @@
 //! Quantities derived from a scenario: contact duration and the time-step
-//! margin, particle inventory, and each drum's critical speed (eq. 28).
+//! margin, particle inventory, each drum's critical speed (eq. 28) and
+//! each mesh's extent.
 
 use super::build::Setup;
 use crate::contact::NormalModel;
@@ -18,6 +19,29 @@ pub struct DrumInfo {
     pub critical_rpm: f64,
     /// Froude number `w^2 R / g`.
     pub froude: f64,
+}
+
+/// A mesh wall's triangles as read (m, after scale and placement).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct MeshInfo {
+    pub wall: String,
+    pub file: String,
+    /// Triangles after cleaning.
+    pub triangles: usize,
+    /// Bounding box corners (m).
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+    /// Surface area (m^2).
+    pub area: f64,
+    /// What the cleaning did and found.
+    pub degenerate_dropped: usize,
+    pub duplicate_dropped: usize,
+    pub vertices_merged: usize,
+    pub open_edges: usize,
+    pub nonmanifold_edges: usize,
+    pub inconsistent_edges: usize,
+    /// Warnings on the mesh (its size against the particles).
+    pub warnings: Vec<String>,
 }
 
 /// What `scree check` prints.
@@ -43,6 +67,7 @@ pub struct Derived {
     pub dt_max: f64,
     pub skin: f64,
     pub drums: Vec<DrumInfo>,
+    pub meshes: Vec<MeshInfo>,
     /// Notes on the model combination.
     pub notes: Vec<String>,
 }
@@ -121,6 +146,47 @@ pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_spee
         dt_max: max_dt_fraction * critical_time,
         skin: setup.params.skin,
         drums,
+        meshes: mesh_infos(setup, rmax),
         notes,
     }
+}
+
+/// Each mesh wall's report, with a warning where its size is implausible
+/// against the largest particle radius `rmax` (m): a mesh in mm read as m
+/// is a thousand times too big, one in m scaled by 0.001 too small.
+fn mesh_infos(setup: &Setup, rmax: f64) -> Vec<MeshInfo> {
+    let mut out = Vec::new();
+    for w in &setup.walls {
+        let Some(data) = &w.mesh else { continue };
+        let r = &data.mesh.report;
+        let size = (r.max - r.min).max_element();
+        let mut warnings = Vec::new();
+        if rmax > 0.0 && size < 4.0 * rmax {
+            warnings.push(format!(
+                "its largest extent {size:.4e} m is under two particle diameters ({:.4e} m): is scale right (a file in m read with scale = 0.001)?",
+                4.0 * rmax
+            ));
+        }
+        if rmax > 0.0 && size > 1e4 * rmax {
+            warnings.push(format!(
+                "its largest extent {size:.4e} m is over 10,000 particle radii: is scale right (a file in mm needs scale = 0.001)?"
+            ));
+        }
+        out.push(MeshInfo {
+            wall: w.name.clone(),
+            file: data.source.clone(),
+            triangles: data.mesh.len(),
+            min: r.min.to_array(),
+            max: r.max.to_array(),
+            area: r.area,
+            degenerate_dropped: r.degenerate_dropped,
+            duplicate_dropped: r.duplicate_dropped,
+            vertices_merged: r.vertices_merged,
+            open_edges: r.open_edges,
+            nonmanifold_edges: r.nonmanifold_edges,
+            inconsistent_edges: r.inconsistent_edges,
+            warnings,
+        });
+    }
+    out
 }

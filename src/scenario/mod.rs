@@ -30,6 +30,35 @@ pub struct Loaded {
     pub setup: Setup,
 }
 
+/// Makes each mesh wall's relative `file` relative to the scenario file's
+/// folder `dir` instead of the working directory, in the scenario and in
+/// its resolved table (which the run directory and checkpoints keep, so
+/// that a resumed run finds the same file).
+fn absolute_files(
+    dir: Option<&std::path::Path>,
+    s: &mut schema::Scenario,
+    resolved: &mut toml::Table,
+) {
+    let Some(dir) = dir else { return };
+    let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+    let tables = resolved.get_mut("walls").and_then(|w| w.as_array_mut());
+    let mut tables = tables
+        .map(|t| t.iter_mut().collect::<Vec<_>>())
+        .unwrap_or_default();
+    for (k, w) in s.walls.iter_mut().enumerate() {
+        let Some(f) = &w.file else { continue };
+        let p = std::path::Path::new(f);
+        if p.is_absolute() {
+            continue;
+        }
+        let full = dir.join(p).display().to_string();
+        if let Some(t) = tables.get_mut(k).and_then(|t| t.as_table_mut()) {
+            t.insert("file".into(), toml::Value::String(full.clone()));
+        }
+        w.file = Some(full);
+    }
+}
+
 impl Loaded {
     /// Parses and checks `text` (named `name` in messages) with `--set` overrides.
     pub fn from_text(name: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioErrors> {
@@ -38,7 +67,12 @@ impl Loaded {
             .map(|s| Override::parse(s))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| ScenarioErrors(vec![e]))?;
-        let (scenario, resolved) = load::parse(name, text, &overrides)?;
+        let (mut scenario, mut resolved) = load::parse(name, text, &overrides)?;
+        absolute_files(
+            std::path::Path::new(name).parent(),
+            &mut scenario,
+            &mut resolved,
+        );
         let setup = build::build(&scenario).map_err(|issues| {
             ScenarioErrors(
                 issues

@@ -15,6 +15,7 @@ pub enum WallKind {
     Plane,
     Plate,
     Cylinder,
+    Mesh,
 }
 
 /// A wall motion's `kind`.
@@ -107,7 +108,7 @@ mod tests {
         assert_eq!(names::<Damping>(), ["rd", "nrd"]);
         assert_eq!(names::<Rolling>(), ["none", "cdt", "viscous", "epsd"]);
         assert_eq!(names::<Bending>(), ["rsr", "ssr", "objective"]);
-        assert_eq!(names::<WallKind>(), ["plane", "plate", "cylinder"]);
+        assert_eq!(names::<WallKind>(), ["plane", "plate", "cylinder", "mesh"]);
         assert_eq!(names::<RegionKind>(), ["box", "cylinder"]);
         assert_eq!(
             names::<MotionKind>(),

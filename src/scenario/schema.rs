@@ -308,8 +308,22 @@ pub struct RegionSpec {
 pub struct WallSpec {
     /// Name used in output columns (letters, digits, `_`, `-`).
     pub name: String,
-    /// `plane`, `plate` or `cylinder`.
+    /// `plane`, `plate`, `cylinder` or `mesh`.
     pub kind: String,
+    /// Mesh: the STL (binary or ASCII) or OBJ file, relative to the
+    /// scenario file.
+    pub file: Option<String>,
+    /// Mesh: metres per file unit (0.001 for a file in mm); default 1.
+    pub scale: Option<f64>,
+    /// Mesh: axis of a rotation applied after `scale`; default none.
+    pub rotate_axis: Option<[f64; 3]>,
+    /// Mesh: angle of that rotation (degrees).
+    pub rotate_degrees: Option<f64>,
+    /// Mesh: translation applied last (m); default none.
+    pub translate: Option<[f64; 3]>,
+    /// Mesh: contacts whose normals differ by less than this angle
+    /// (degrees) are one contact; default 5.
+    pub smooth_angle: Option<f64>,
     /// Plane: a point on it (m).
     pub point: Option<[f64; 3]>,
     /// Plane: normal into the domain; plate: face normal.

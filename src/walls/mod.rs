@@ -11,6 +11,8 @@ pub mod cylinder;
 pub mod motion;
 pub mod plane;
 pub mod plate;
+pub mod tessellate;
+pub mod trimesh;
 
 pub use cylinder::{Cylinder, Disk};
 pub use motion::{Kinematics, Motion, Pose, Program, Rotation};
@@ -18,6 +20,8 @@ pub use plane::Plane;
 pub use plate::Plate;
 
 use glam::{DQuat, DVec3};
+use std::sync::Arc;
+use trimesh::TriMesh;
 
 /// A sphere-surface contact: unit normal from the sphere centre towards the
 /// surface, overlap (m, positive in contact) and the surface point `p`.
@@ -42,6 +46,84 @@ pub enum Shape {
     Plate(Plate),
     Cylinder(Cylinder),
     Disk(Disk),
+    /// A triangle mesh (its wall's [`Wall::mesh`]) in a pose; its contacts
+    /// come from [`TriMesh::contacts`], not from [`Shape::hit`].
+    Mesh(MeshShape),
+}
+
+/// Where a mesh wall's triangles are: `x -> q x + t` from the mesh's
+/// reference frame, and the reference ball that holds them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshShape {
+    pub q: DQuat,
+    pub t: DVec3,
+    /// Centre (m, reference frame) and radius (m) of a ball holding the mesh.
+    pub center: DVec3,
+    pub radius: f64,
+}
+
+impl MeshShape {
+    /// The reference-frame point at the world point `x`.
+    #[inline]
+    pub fn to_mesh(&self, x: DVec3) -> DVec3 {
+        self.q.inverse() * (x - self.t)
+    }
+
+    /// The world point at the reference-frame point `x`.
+    #[inline]
+    pub fn to_world(&self, x: DVec3) -> DVec3 {
+        self.q * x + self.t
+    }
+}
+
+/// A mesh wall's triangles, shared between copies of the wall set, with
+/// a digest of their coordinates (a checkpoint resumes only on the same
+/// mesh).
+#[derive(Clone, Debug)]
+pub struct MeshData {
+    pub mesh: Arc<TriMesh>,
+    /// CRC-32 of the vertices' and triangles' bytes.
+    pub digest: u32,
+    /// The file it was read from, for messages.
+    pub source: String,
+}
+
+impl MeshData {
+    pub fn new(mesh: TriMesh, source: String) -> Self {
+        let mut h = crc32fast::Hasher::new();
+        for v in &mesh.vertices {
+            for c in v.to_array() {
+                h.update(&c.to_le_bytes());
+            }
+        }
+        for t in &mesh.triangles {
+            for i in t {
+                h.update(&i.to_le_bytes());
+            }
+        }
+        MeshData {
+            digest: h.finalize(),
+            mesh: Arc::new(mesh),
+            source,
+        }
+    }
+
+    /// The shape of this mesh at rest.
+    pub fn shape(&self) -> Shape {
+        let (center, radius) = self.mesh.bounding_sphere();
+        Shape::Mesh(MeshShape {
+            q: DQuat::IDENTITY,
+            t: DVec3::ZERO,
+            center,
+            radius,
+        })
+    }
+}
+
+impl PartialEq for MeshData {
+    fn eq(&self, o: &Self) -> bool {
+        self.digest == o.digest && self.mesh.len() == o.mesh.len()
+    }
 }
 
 impl Shape {
@@ -52,6 +134,7 @@ impl Shape {
             Shape::Plate(s) => s.hit(x, r, margin),
             Shape::Cylinder(s) => s.hit(x, r, margin),
             Shape::Disk(s) => s.hit(x, r, margin),
+            Shape::Mesh(_) => None,
         }
     }
 
@@ -77,6 +160,11 @@ impl Shape {
             Shape::Disk(s) => Shape::Disk(Disk {
                 center: p(s.center),
                 normal: q * s.normal,
+                ..s
+            }),
+            Shape::Mesh(s) => Shape::Mesh(MeshShape {
+                q: q * s.q,
+                t: p(s.t),
                 ..s
             }),
         }
@@ -111,6 +199,7 @@ impl Shape {
                 center: s.center + d,
                 ..s
             }),
+            Shape::Mesh(s) => Shape::Mesh(MeshShape { t: s.t + d, ..s }),
         }
     }
 
@@ -121,6 +210,7 @@ impl Shape {
             Shape::Plate(s) => (s.center, s.half[0].hypot(s.half[1])),
             Shape::Cylinder(s) => (s.center, s.half_length.hypot(s.radius)),
             Shape::Disk(s) => (s.center, s.radius),
+            Shape::Mesh(s) => (s.to_world(s.center), s.radius),
         }
     }
 
@@ -131,6 +221,7 @@ impl Shape {
             Shape::Plate(s) => s.center,
             Shape::Cylinder(s) => s.center,
             Shape::Disk(s) => s.center,
+            Shape::Mesh(s) => s.to_world(s.center),
         }
     }
 
@@ -146,6 +237,8 @@ impl Shape {
             Shape::Plate(_) => false,
             Shape::Cylinder(s) => parallel(s.axis) && on_axis(s.center),
             Shape::Disk(s) => parallel(s.normal) && on_axis(s.center),
+            // facets are never invariant under a rotation
+            Shape::Mesh(_) => false,
         }
     }
 
@@ -160,6 +253,7 @@ impl Shape {
             Shape::Plate(s) => off(s.center) + s.half[0].hypot(s.half[1]),
             Shape::Cylinder(s) => off(s.center) + s.half_length.hypot(s.radius),
             Shape::Disk(s) => off(s.center) + s.radius,
+            Shape::Mesh(s) => off(s.to_world(s.center)) + s.radius,
         }
     }
 
@@ -169,6 +263,8 @@ impl Shape {
             Shape::Plate(s) => s.mesh(),
             Shape::Cylinder(s) => s.mesh(),
             Shape::Disk(s) => s.mesh(),
+            // drawn from the triangles by `WallSet::meshes`
+            Shape::Mesh(_) => Mesh::default(),
         }
     }
 }
@@ -182,6 +278,8 @@ pub struct Wall {
     /// Programmed motion, composed in order ([`motion::compose`]); empty
     /// for a wall at rest.
     pub motion: Vec<Motion>,
+    /// A mesh wall's triangles (its one shape is a [`Shape::Mesh`]).
+    pub mesh: Option<MeshData>,
     /// Time (s) from which the wall no longer exists.
     pub remove_at: Option<f64>,
 }
@@ -410,6 +508,25 @@ impl WallSet {
         }
     }
 
+    /// True if a sphere (centre `x`, radius `r`, m) overlaps an active
+    /// surface; `scratch` holds a mesh query's triangles.
+    pub fn overlaps(&self, x: DVec3, r: f64, scratch: &mut Vec<u32>) -> bool {
+        self.surfaces
+            .iter()
+            .filter(|s| s.active)
+            .any(|s| match &s.shape {
+                Shape::Mesh(m) => {
+                    let Some(data) = &self.walls[s.wall as usize].mesh else {
+                        return false;
+                    };
+                    scratch.clear();
+                    data.mesh.near(m.to_mesh(x), r, scratch);
+                    !scratch.is_empty()
+                }
+                shape => shape.hit(x, r, 0.0).is_some(),
+            })
+    }
+
     /// Meshes of the active walls in their current pose, with wall index.
     pub fn meshes(&self, plane_half: f64) -> Vec<(u32, Mesh)> {
         // invariant surfaces are drawn in their true pose so the motion shows
@@ -423,8 +540,20 @@ impl WallSet {
             } else {
                 s.shape
             };
-            out.push((s.wall, shape.mesh(plane_half)));
+            let mesh = match (&shape, &self.walls[s.wall as usize].mesh) {
+                (Shape::Mesh(m), Some(data)) => triangles_of(m, &data.mesh),
+                _ => shape.mesh(plane_half),
+            };
+            out.push((s.wall, mesh));
         }
         out
+    }
+}
+
+/// The triangles of `mesh` in the pose `m`, for display.
+fn triangles_of(m: &MeshShape, mesh: &TriMesh) -> Mesh {
+    Mesh {
+        points: mesh.vertices.iter().map(|&v| m.to_world(v)).collect(),
+        polys: mesh.triangles.iter().map(|t| t.to_vec()).collect(),
     }
 }

@@ -189,6 +189,7 @@ pub fn wall(name: &str, shapes: Vec<Shape>) -> Wall {
         name: name.into(),
         shapes,
         motion: Vec::new(),
+        mesh: None,
         remove_at: None,
     }
 }
@@ -351,4 +352,62 @@ pub fn falling_box() -> SimBuilder {
         .coeffs(PairCoeffs::hooke(1.0e4, 4.0e3, 0.3).friction(0.5, 0.1, 0.1, 0.5))
         .particles(p)
         .walls(box_walls(lo, hi, false))
+}
+
+/// A static mesh wall of the triangles `tris` (m), default options.
+pub fn mesh_wall(name: &str, tris: &[[DVec3; 3]]) -> Wall {
+    use scree::walls::MeshData;
+    use scree::walls::trimesh::{MeshOptions, from_triangles};
+    let m = from_triangles(tris, &MeshOptions::default()).expect("a valid test mesh");
+    let data = MeshData::new(m, name.into());
+    Wall {
+        shapes: vec![data.shape()],
+        mesh: Some(data),
+        ..wall(name, Vec::new())
+    }
+}
+
+/// The square `|x|, |y| <= half` at `z = 0` as an `n` by `n` grid whose
+/// inner corners are moved by up to `jitter` cells in x and y (the
+/// surface stays flat), each cell split along a diagonal chosen at
+/// random; the corner nearest `keep` is put exactly at `keep` (a vertex
+/// under a sphere). Deterministic for a given `seed`.
+pub fn floor_triangles(
+    half: f64,
+    n: usize,
+    jitter: f64,
+    seed: u64,
+    keep: Option<DVec3>,
+) -> Vec<[DVec3; 3]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let cell = 2.0 * half / n as f64;
+    let mut at = vec![vec![DVec3::ZERO; n + 1]; n + 1];
+    for (i, row) in at.iter_mut().enumerate() {
+        for (j, p) in row.iter_mut().enumerate() {
+            let mut x = -half + cell * i as f64;
+            let mut y = -half + cell * j as f64;
+            if i > 0 && i < n && j > 0 && j < n {
+                x += jitter * cell * rng.random_range(-1.0..1.0);
+                y += jitter * cell * rng.random_range(-1.0..1.0);
+            }
+            *p = DVec3::new(x, y, 0.0);
+        }
+    }
+    if let Some(k) = keep {
+        let i = ((k.x + half) / cell).round() as usize;
+        let j = ((k.y + half) / cell).round() as usize;
+        at[i][j] = DVec3::new(k.x, k.y, 0.0);
+    }
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b, c, d) = (at[i][j], at[i + 1][j], at[i + 1][j + 1], at[i][j + 1]);
+            if rng.random_range(0..2) == 0 {
+                out.extend([[a, b, c], [a, c, d]]);
+            } else {
+                out.extend([[a, b, d], [b, c, d]]);
+            }
+        }
+    }
+    out
 }

@@ -6,6 +6,7 @@
 
 mod check;
 mod contact;
+mod mesh;
 mod motion;
 mod particles;
 mod placement;

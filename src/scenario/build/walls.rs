@@ -5,7 +5,7 @@ use super::check::{Check, item, join};
 use crate::scenario::load::Seg;
 use crate::scenario::names::WallKind;
 use crate::scenario::schema::WallSpec;
-use crate::walls::{Cylinder, Disk, Plane, Plate, Shape, Wall};
+use crate::walls::{Cylinder, Disk, MeshData, Plane, Plate, Shape, Wall};
 use glam::DVec3;
 
 /// The walls that pass; each one that does not leaves its problems in `c`.
@@ -34,6 +34,8 @@ struct Shapes {
     shapes: Vec<Shape>,
     center: DVec3,
     default_axis: DVec3,
+    /// A mesh wall's triangles.
+    mesh: Option<MeshData>,
 }
 
 fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
@@ -53,14 +55,35 @@ fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
     }
     let kind = c.choice::<WallKind>(join(base, &["kind"]), &w.kind)?;
     let why = format!("for wall kind = \"{}\"", w.kind);
+    if kind != WallKind::Mesh {
+        for (key, set) in super::mesh::mesh_keys(w) {
+            if set {
+                c.bad(
+                    join(base, &[key]),
+                    "only a mesh wall (kind = \"mesh\") reads it",
+                );
+            }
+        }
+    }
     let Shapes {
         shapes,
         center,
         default_axis,
+        mesh,
     } = match kind {
         WallKind::Plane => plane(c, base, w, &why)?,
         WallKind::Plate => plate(c, base, w, &why)?,
         WallKind::Cylinder => cylinder(c, base, w, &why)?,
+        WallKind::Mesh => {
+            let data = super::mesh::mesh(c, base, w, &why)?;
+            let shape = data.shape();
+            Shapes {
+                center: shape.center(),
+                shapes: vec![shape],
+                default_axis: DVec3::Z,
+                mesh: Some(data),
+            }
+        }
     };
     if w.caps && kind != WallKind::Cylinder {
         c.bad(join(base, &["caps"]), "only a cylinder has end caps");
@@ -73,6 +96,7 @@ fn wall(c: &mut Check, base: &[Seg], w: &WallSpec) -> Option<Wall> {
         name: w.name.clone(),
         shapes,
         motion,
+        mesh,
         remove_at,
     })
 }
@@ -90,6 +114,7 @@ fn plane(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shapes>
         })],
         center,
         default_axis: normal,
+        mesh: None,
     })
 }
 
@@ -119,6 +144,7 @@ fn plate(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shapes>
         })],
         center,
         default_axis: normal,
+        mesh: None,
     })
 }
 
@@ -152,5 +178,6 @@ fn cylinder(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<Shap
         shapes,
         center,
         default_axis: axis,
+        mesh: None,
     })
 }

@@ -1,0 +1,280 @@
+//! Building a [`TriMesh`] from a triangle soup: placement, cleaning, topology.
+
+use super::grid::Grid;
+use super::{MeshError, MeshOptions, MeshReport, TriMesh};
+use glam::{DQuat, DVec3};
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+/// Relative tolerance: vertices closer than `TOL * diagonal` (m) are one
+/// vertex, and closest points that near a vertex or edge snap onto it.
+const TOL: f64 = 1e-9;
+
+/// Builds a mesh from triangles given as corner positions (file units; `opts`
+/// places them), with the same cleaning as [`super::load`]:
+///
+/// - a non-finite coordinate is an error naming the triangle (0-based);
+/// - vertices closer than `1e-9` of the bounding-box diagonal are merged, the
+///   first occurrence kept (so a triangle soup gets its topology back);
+/// - triangles with two merged corners, or thinner than that tolerance (height
+///   over their longest edge), are dropped as degenerate;
+/// - a triangle with the same vertex set as an earlier one is dropped;
+/// - edges get ids in first-seen order, and open, non-manifold and
+///   inconsistently oriented edges are counted in the [`MeshReport`].
+///
+/// An empty result is an error. Errors name the path `<triangles>`.
+pub fn from_triangles(tris: &[[DVec3; 3]], opts: &MeshOptions) -> Result<TriMesh, MeshError> {
+    build(tris, opts, Path::new("<triangles>"))
+}
+
+fn bad(path: &Path, why: String) -> MeshError {
+    MeshError::BadOptions {
+        path: path.to_path_buf(),
+        why,
+    }
+}
+
+/// The validated placement: scale, unit rotation, translation.
+fn placement(opts: &MeshOptions, path: &Path) -> Result<(f64, DQuat, DVec3), MeshError> {
+    if !(opts.scale.is_finite() && opts.scale > 0.0) {
+        return Err(bad(
+            path,
+            format!("scale must be positive and finite, got {}", opts.scale),
+        ));
+    }
+    let q = opts.rotate;
+    if !q.is_finite() || !q.length().is_finite() || q.length() == 0.0 {
+        return Err(bad(
+            path,
+            format!("rotation must be a finite non-zero quaternion, got {q:?}"),
+        ));
+    }
+    if !opts.translate.is_finite() {
+        return Err(bad(
+            path,
+            format!("translation must be finite, got {:?}", opts.translate),
+        ));
+    }
+    let a = opts.smooth_angle;
+    if !(a.is_finite() && (0.0..=std::f64::consts::PI).contains(&a)) {
+        return Err(bad(
+            path,
+            format!("smooth_angle must be between 0 and pi rad, got {a}"),
+        ));
+    }
+    Ok((opts.scale, q.normalize(), opts.translate))
+}
+
+/// Merges near-coincident points deterministically: hashed into cells of
+/// side `2 tol`, a point can only be within `tol` of points in the 8 cells on
+/// its nearer sides; it maps onto the lowest-numbered kept point within `tol`,
+/// or becomes a new one. Returns the kept points and the map from input points.
+fn merge_points(pts: &[DVec3], min: DVec3, tol: f64) -> (Vec<DVec3>, Vec<u32>) {
+    let inv = 0.5 / tol;
+    let mut heads: HashMap<[i64; 3], u32> = HashMap::with_capacity(pts.len() / 2);
+    let mut next: Vec<u32> = Vec::new();
+    let mut kept: Vec<DVec3> = Vec::new();
+    let mut map = Vec::with_capacity(pts.len());
+    let tol2 = tol * tol;
+    for &p in pts {
+        let f = (p - min) * inv;
+        let cell = [f.x.floor(), f.y.floor(), f.z.floor()];
+        let side = [
+            if f.x - cell[0] < 0.5 { -1 } else { 1 },
+            if f.y - cell[1] < 0.5 { -1 } else { 1 },
+            if f.z - cell[2] < 0.5 { -1 } else { 1 },
+        ];
+        let key = cell.map(|c| c as i64);
+        let mut found = u32::MAX;
+        for k in 0..8 {
+            let nb = [
+                key[0] + if k & 1 != 0 { side[0] } else { 0 },
+                key[1] + if k & 2 != 0 { side[1] } else { 0 },
+                key[2] + if k & 4 != 0 { side[2] } else { 0 },
+            ];
+            let mut i = heads.get(&nb).copied().unwrap_or(u32::MAX);
+            while i != u32::MAX {
+                if i < found && (kept[i as usize] - p).length_squared() < tol2 {
+                    found = i;
+                }
+                i = next[i as usize];
+            }
+        }
+        if found == u32::MAX {
+            found = kept.len() as u32;
+            kept.push(p);
+            next.push(heads.insert(key, found).unwrap_or(u32::MAX));
+        }
+        map.push(found);
+    }
+    (kept, map)
+}
+
+pub(crate) fn build(
+    soup: &[[DVec3; 3]],
+    opts: &MeshOptions,
+    path: &Path,
+) -> Result<TriMesh, MeshError> {
+    let (scale, rot, shift) = placement(opts, path)?;
+    let mut pts = Vec::with_capacity(3 * soup.len());
+    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for (i, t) in soup.iter().enumerate() {
+        for &p in t {
+            let q = rot * (scale * p) + shift;
+            if !p.is_finite() || !q.is_finite() {
+                return Err(MeshError::NonFinite {
+                    path: path.to_path_buf(),
+                    triangle: i,
+                });
+            }
+            lo = lo.min(q);
+            hi = hi.max(q);
+            pts.push(q);
+        }
+    }
+    let mut report = MeshReport {
+        triangles_read: soup.len(),
+        ..MeshReport::default()
+    };
+    let none_left = |r: &MeshReport| MeshError::NoTriangles {
+        path: PathBuf::from(path),
+        read: r.triangles_read,
+        degenerate: r.degenerate_dropped,
+        duplicate: r.duplicate_dropped,
+    };
+    let diag = (hi - lo).length();
+    if soup.is_empty() || !diag.is_finite() || diag <= 0.0 {
+        report.degenerate_dropped = soup.len();
+        return Err(none_left(&report));
+    }
+    let tol = TOL * diag;
+    let (merged, map) = merge_points(&pts, lo, tol);
+    report.vertices_merged = pts.len() - merged.len();
+
+    // Drop degenerate and duplicate triangles.
+    let mut seen: HashSet<[u32; 3]> = HashSet::with_capacity(soup.len());
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(soup.len());
+    for i in 0..soup.len() {
+        let t = [map[3 * i], map[3 * i + 1], map[3 * i + 2]];
+        let p = t.map(|k| merged[k as usize]);
+        let longest = (p[1] - p[0])
+            .length()
+            .max((p[2] - p[1]).length())
+            .max((p[0] - p[2]).length());
+        let twice_area = (p[1] - p[0]).cross(p[2] - p[0]).length();
+        if t[0] == t[1]
+            || t[1] == t[2]
+            || t[2] == t[0]
+            || twice_area.is_nan()
+            || twice_area < tol * longest
+        {
+            report.degenerate_dropped += 1;
+            continue;
+        }
+        let mut key = t;
+        key.sort_unstable();
+        if !seen.insert(key) {
+            report.duplicate_dropped += 1;
+            continue;
+        }
+        tris.push(t);
+    }
+    drop(seen);
+    if tris.is_empty() {
+        return Err(none_left(&report));
+    }
+
+    // Compact the vertices to those still used, keeping their order.
+    let mut new_id = vec![u32::MAX; merged.len()];
+    for t in &tris {
+        for &v in t {
+            new_id[v as usize] = 0;
+        }
+    }
+    let mut vertices = Vec::new();
+    for (old, id) in new_id.iter_mut().enumerate() {
+        if *id == 0 {
+            *id = vertices.len() as u32;
+            vertices.push(merged[old]);
+        }
+    }
+    for t in &mut tris {
+        *t = t.map(|v| new_id[v as usize]);
+    }
+    drop(new_id);
+    drop(merged);
+
+    // Edges in first-seen order; valences; orientation.
+    let mut edge_id: HashMap<[u32; 2], u32> = HashMap::with_capacity(tris.len() * 2);
+    let mut edges: Vec<[u32; 2]> = Vec::new();
+    let mut edge_valence: Vec<u32> = Vec::new();
+    let mut forward: Vec<u32> = Vec::new();
+    let mut tri_edges = Vec::with_capacity(tris.len());
+    let mut vertex_valence = vec![0u32; vertices.len()];
+    for t in &tris {
+        let mut ids = [0u32; 3];
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let key = [a.min(b), a.max(b)];
+            let id = *edge_id.entry(key).or_insert_with(|| {
+                edges.push(key);
+                edge_valence.push(0);
+                forward.push(0);
+                (edges.len() - 1) as u32
+            });
+            edge_valence[id as usize] += 1;
+            if a < b {
+                forward[id as usize] += 1;
+            }
+            ids[k] = id;
+            vertex_valence[t[k] as usize] += 1;
+        }
+        tri_edges.push(ids);
+    }
+    drop(edge_id);
+    for (v, f) in edge_valence.iter().zip(&forward) {
+        match v {
+            1 => report.open_edges += 1,
+            2 if *f != 1 => report.inconsistent_edges += 1,
+            2 => {}
+            _ => report.nonmanifold_edges += 1,
+        }
+    }
+
+    let mut normals = Vec::with_capacity(tris.len());
+    let mut area = 0.0;
+    for t in &tris {
+        let p = t.map(|k| vertices[k as usize]);
+        let c = (p[1] - p[0]).cross(p[2] - p[0]);
+        area += 0.5 * c.length();
+        normals.push(c.normalize());
+    }
+    let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for &v in &vertices {
+        min = min.min(v);
+        max = max.max(v);
+    }
+    let centre = 0.5 * (min + max);
+    let radius = vertices
+        .iter()
+        .map(|v| (*v - centre).length())
+        .fold(0.0, f64::max);
+    report.area = area;
+    report.min = min;
+    report.max = max;
+    let grid = Grid::build(&vertices, &tris, min, max);
+    Ok(TriMesh {
+        vertices,
+        triangles: tris,
+        report,
+        tri_edges,
+        edges,
+        edge_valence,
+        vertex_valence,
+        normals,
+        grid,
+        snap: tol,
+        cos_smooth: opts.smooth_angle.cos(),
+        sphere: (centre, radius),
+    })
+}
