@@ -17,6 +17,7 @@ use glam::{DQuat, DVec3};
 use scree::contact::{Damping, PairCoeffs};
 use scree::sim::Simulation;
 use scree::walls::{Motion, Plate, Program, Shape, Wall, WallSet, tessellate};
+use support::binary::{arg, scree_ok, write};
 use support::*;
 
 const KN: f64 = 1.0e4;
@@ -162,7 +163,10 @@ fn sphere_rolls_across_a_fine_irregular_floor_as_on_a_plane() {
             // v0 5/2 (mu - mu_r) / (mu + 5/2 (mu - mu_r)) (5/7 v0 without
             // rolling resistance)
             let spin = 2.5 * (0.3 - 0.05);
-            assert!(rel_err(v, 0.3 * spin / (0.3 + spin)) < 1e-3, "step {k}: rolls at {v}");
+            assert!(
+                rel_err(v, 0.3 * spin / (0.3 + spin)) < 1e-3,
+                "step {k}: rolls at {v}"
+            );
             rolled = true;
         }
     }
@@ -342,4 +346,127 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             "t = {t} s: {d} m off the programmed {angle} degrees"
         );
     }
+}
+
+/// The drum mesh that `scenarios/drum-60-mesh.toml` reads is what
+/// `examples/drum_mesh.rs` writes (cargo test builds the examples).
+#[test]
+fn shipped_drum_mesh_is_the_generator_output() {
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_scree"));
+    let example = bin.parent().unwrap().join("examples").join("drum_mesh");
+    let out = support::binary::tmpdir("mesh_walls", "drum").join("drum.stl");
+    let status = std::process::Command::new(&example)
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{example:?}: {status:?}");
+    let shipped =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/meshes/drum-60.stl");
+    assert!(
+        std::fs::read(&out).unwrap() == std::fs::read(&shipped).unwrap(),
+        "regenerate {shipped:?} with the example"
+    );
+}
+
+/// 300 spheres in the shipped drum mesh, which turns at 60 rpm about its
+/// axis while that axis rises at 1 cm/s (a composed motion), with the
+/// energy audit: the same bytes on 1 and 2 threads, and from a run
+/// stopped half-way and resumed, with the mesh histories saved.
+#[test]
+fn moving_mesh_runs_are_bit_identical_across_threads_and_resume() {
+    use scree::checkpoint::{self, Checkpoint};
+    let mesh =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/meshes/drum-60.stl");
+    let text = format!(
+        r#"[run]
+duration = 0.06
+dt = 1.0e-5
+
+[contact]
+kn = 16000.0
+ks = 6154.0
+eta_r = 1.5
+
+[contact.pp]
+restitution = 0.1
+mu_s = 0.8
+mu_r = 0.2
+mu_t = 0.2
+
+[contact.wp]
+restitution = 0.1
+mu_s = 0.8
+mu_r = 0.4
+mu_t = 0.4
+
+[output]
+series_interval = 0.005
+frame_interval = 0.02
+energy_audit = true
+
+[checkpoint]
+interval = 0.03
+
+[[particles]]
+count = 300
+density = 4500.0
+radius = {{ distribution = "uniform", min = 0.006, max = 0.008 }}
+region = {{ kind = "cylinder", center = [0.0, 0.0, -0.08], axis = [0.0, 1.0, 0.0], radius = 0.06, length = 0.19 }}
+
+[[walls]]
+name = "drum"
+kind = "mesh"
+file = {mesh:?}
+
+[[walls.motion]]
+kind = "velocity"
+velocity = [0.0, 0.0, 0.01]
+
+[[walls.motion]]
+kind = "spin"
+rpm = 60.0
+axis = [0.0, -1.0, 0.0]
+point = [0.0, 0.0, 0.0]
+"#
+    );
+    let d = support::binary::tmpdir("mesh_walls", "resume");
+    let sc = write(&d, "s.toml", &text);
+    let (a, b, c) = (d.join("two"), d.join("one"), d.join("split"));
+    scree_ok(&["run", arg(&sc), "--out", arg(&a), "--threads", "2", "-q"]);
+    scree_ok(&["run", arg(&sc), "--out", arg(&b), "--threads", "1", "-q"]);
+    let half = ["--set", "run.duration=0.04"];
+    scree_ok(
+        &[
+            &["run", arg(&sc), "--out", arg(&c), "--threads", "1", "-q"][..],
+            &half,
+        ]
+        .concat(),
+    );
+    scree_ok(&["resume", arg(&c), "--until", "0.06", "--threads", "2", "-q"]);
+    for dir in [&b, &c] {
+        for f in [
+            "series.csv",
+            "walls.pvd",
+            "frames/particles_000003.vtu",
+            "frames/walls_000003.vtu",
+        ] {
+            let (x, y) = (
+                std::fs::read(a.join(f)).unwrap(),
+                std::fs::read(dir.join(f)).unwrap(),
+            );
+            assert!(x == y, "{f} differs between {a:?} and {dir:?}");
+        }
+    }
+    let newest = |dir: &std::path::Path| {
+        let list = checkpoint::list(&checkpoint::dir_of(dir));
+        Checkpoint::read(&list[0].1).unwrap()
+    };
+    let (ca, cc) = (newest(&a), newest(&c));
+    assert_eq!(ca.meta.step, 6000);
+    assert!(!ca.body.mesh_hist.is_empty(), "no mesh contacts saved");
+    assert_eq!(ca.body.mesh_hist, cc.body.mesh_hist);
+    assert_eq!(ca.body.particles, cc.body.particles);
+    // the drive did work: the spin's power is in the series
+    let series = std::fs::read_to_string(a.join("series.csv")).unwrap();
+    assert!(series.lines().next().unwrap().contains("work_drum"));
 }

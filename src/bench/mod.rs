@@ -24,6 +24,8 @@ pub struct Case {
     /// Copies of the prepared bed along the drum axis (the long drum).
     pub copies: usize,
     pub default_steps: u64,
+    /// The bytes of the mesh file of the case's wall `drum`, built in.
+    pub mesh: Option<&'static [u8]>,
 }
 
 const DRUM: &str = include_str!("../../bench/drum.toml");
@@ -36,6 +38,16 @@ pub const CASES: &[Case] = &[
         prepare_until: 0.6,
         copies: 1,
         default_steps: 5000,
+        mesh: None,
+    },
+    Case {
+        name: "drum-mesh",
+        file: "bench/drum-mesh.toml",
+        text: include_str!("../../bench/drum-mesh.toml"),
+        prepare_until: 0.6,
+        copies: 1,
+        default_steps: 5000,
+        mesh: Some(include_bytes!("../../scenarios/meshes/drum-60.stl")),
     },
     Case {
         name: "long-drum",
@@ -44,6 +56,7 @@ pub const CASES: &[Case] = &[
         prepare_until: 0.6,
         copies: 30,
         default_steps: 500,
+        mesh: None,
     },
     Case {
         name: "ledge",
@@ -54,6 +67,7 @@ pub const CASES: &[Case] = &[
         prepare_until: 0.55,
         copies: 1,
         default_steps: 20000,
+        mesh: None,
     },
     Case {
         name: "box-2m",
@@ -62,11 +76,12 @@ pub const CASES: &[Case] = &[
         prepare_until: 0.002,
         copies: 1,
         default_steps: 20,
+        mesh: None,
     },
 ];
 
 /// Cases run when no `--case` is given (box-2m needs minutes and ~2 GB).
-pub const DEFAULT_CASES: &[&str] = &["drum", "long-drum", "ledge"];
+pub const DEFAULT_CASES: &[&str] = &["drum", "drum-mesh", "long-drum", "ledge"];
 
 #[cfg(test)]
 mod tests {

@@ -80,11 +80,36 @@ fn cache_dir() -> PathBuf {
     }
 }
 
+/// The case's built-in mesh written into the cache folder (unless it is
+/// there already), for its scenario to read.
+fn mesh_file(case: &Case, bytes: &[u8]) -> Result<PathBuf, Error> {
+    let dir = cache_dir();
+    let path = std::path::absolute(dir.join(format!("{}.stl", case.name)))
+        .map_err(|e| Error::Failed(format!("bench cache folder {}: {e}", dir.display())))?;
+    if std::fs::read(&path).ok().as_deref() != Some(bytes) {
+        std::fs::create_dir_all(&dir)
+            .and_then(|()| std::fs::write(&path, bytes))
+            .map_err(|e| Error::Failed(format!("cannot write {}: {e}", path.display())))?;
+    }
+    Ok(path)
+}
+
 /// Prepares a case's starting state, or reads it from the cache
 /// (`cache_dir()`, a scree checkpoint keyed by the scenario text,
 /// the overrides, the preparation time, the scree version and
 /// `PREPARATION`).
 pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulation, Error> {
+    let mut sets = sets.to_vec();
+    if let Some(bytes) = case.mesh {
+        sets.insert(
+            0,
+            format!(
+                "walls.drum.file={:?}",
+                mesh_file(case, bytes)?.display().to_string()
+            ),
+        );
+    }
+    let sets = &sets[..];
     let loaded = Loaded::from_text(case.file, case.text, sets)?;
     let key = format!(
         "{}|{}|{}|{}|{}",

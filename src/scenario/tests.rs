@@ -373,3 +373,64 @@ fn scenario_bad_motion_names_the_key_and_what_is_allowed() {
     );
     has(&e, &["either rotation or motion"]);
 }
+
+/// BOX with a mesh wall reading `file` (the floor plane stays).
+fn with_mesh(file: &str, more: &str) -> String {
+    format!("{BOX}\n[[walls]]\nname = \"chute\"\nkind = \"mesh\"\nfile = {file:?}\n{more}")
+}
+
+#[test]
+fn scenario_bad_mesh_files_are_named_with_the_key() {
+    let dir = std::env::temp_dir().join(format!("scree-scenario-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let name = dir.join("s.toml").display().to_string();
+    let refused_at = |text: &str| match Loaded::from_text(&name, text, &[]) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    };
+    // missing, relative to the scenario's folder
+    let e = refused_at(&with_mesh("nowhere.stl", ""));
+    has(&e, &["walls[1].file", "nowhere.stl"]);
+    // garbage and empty files
+    std::fs::write(dir.join("junk.stl"), b"\x01\x02 not a mesh").unwrap();
+    has(
+        &refused_at(&with_mesh("junk.stl", "")),
+        &["walls[1].file", "junk.stl"],
+    );
+    std::fs::write(dir.join("empty.stl"), b"").unwrap();
+    has(
+        &refused_at(&with_mesh("empty.stl", "")),
+        &["walls[1].file", "empty.stl"],
+    );
+    // a good file with bad placement keys
+    let tri = [[glam::DVec3::ZERO, glam::DVec3::X, glam::DVec3::Y]];
+    crate::walls::trimesh::write_stl(&dir.join("tri.stl"), &tri).unwrap();
+    let e = refused_at(&with_mesh(
+        "tri.stl",
+        "scale = 0.0\nrotate_axis = [0.0, 0.0, 1.0]\n",
+    ));
+    has(
+        &e,
+        &[
+            "walls[1].scale",
+            "value 0 is out of range",
+            "walls[1].rotate_degrees",
+            "missing; required with rotate_axis",
+        ],
+    );
+    let ok = Loaded::from_text(&name, &with_mesh("tri.stl", "scale = 0.001\n"), &[]).unwrap();
+    let m = ok.setup.walls[1].mesh.as_ref().unwrap();
+    assert_eq!(m.mesh.len(), 1);
+    assert!((m.mesh.report.max.x - 0.001).abs() < 1e-15);
+    assert_eq!(m.source, dir.join("tri.stl").display().to_string());
+    // mesh keys on another kind
+    let e = refused(
+        &BOX.replace(
+            "normal = [0.0, 0.0, 1.0]",
+            "normal = [0.0, 0.0, 1.0]\nfile = \"a.stl\"",
+        ),
+        &[],
+    );
+    has(&e, &["walls[0].file", "only a mesh wall"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

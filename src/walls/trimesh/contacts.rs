@@ -10,6 +10,7 @@ impl TriMesh {
     /// those within `r` of `x`, e.g. from [`TriMesh::near`]). `out` is cleared
     /// and filled, deepest first (ties by [`Feature`] order), so the order is
     /// deterministic. Allocates nothing once `scratch` and `out` have grown.
+    /// Repeated indices in `tris` are ignored; an index `>= self.len()` panics.
     ///
     /// 1. Each triangle's closest point `q` is found and classified (face,
     ///    edge, vertex), snapping to a vertex or edge within [`Self::snap`];

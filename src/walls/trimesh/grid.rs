@@ -29,8 +29,9 @@ impl Grid {
     ///
     /// The cell side starts at the mean edge length (a triangle then spans
     /// about one cell, so a query of a particle's size visits a handful of
-    /// cells and triangles) and grows until there are at most `4 n + 8` cells,
-    /// which bounds memory for meshes with a few large and many small triangles.
+    /// cells and triangles) and grows until there are at most `4 n + 8` cells
+    /// and `64 n + 4096` cell entries, which bounds memory for meshes with a
+    /// few large and many small triangles or with long slivers.
     pub(crate) fn build(vertices: &[DVec3], tris: &[[u32; 3]], min: DVec3, max: DVec3) -> Grid {
         let n = tris.len();
         let mut sum = 0.0;
@@ -44,33 +45,45 @@ impl Grid {
         if !h.is_finite() || h <= 0.0 {
             h = diag.max(1.0);
         }
+        let mut tri_box = Vec::with_capacity(n);
+        for t in tris {
+            let p = t.map(|i| vertices[i as usize]);
+            tri_box.push([p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2])]);
+        }
         let cap = (4 * n + 8) as f64;
+        let budget = 64 * n as u64 + 4096;
         let dims_for = |h: f64| -> [f64; 3] {
             let d = |e: f64| (e / h).ceil().clamp(1.0, MAX_DIM);
             [d(ext.x), d(ext.y), d(ext.z)]
         };
-        let mut d = dims_for(h);
-        while d[0] * d[1] * d[2] > cap {
-            h *= 1.25;
-            d = dims_for(h);
-        }
-        let dims = d.map(|v| v as usize);
-        let inv_h = 1.0 / h;
-        let cells = dims[0] * dims[1] * dims[2];
         let mut g = Grid {
             min,
             max,
-            inv_h,
-            dims,
-            cell_start: vec![0; cells + 1],
-            cell_tris: Vec::new(),
-            tri_box: Vec::with_capacity(n),
+            ..Grid::default()
         };
-        for t in tris {
-            let p = t.map(|i| vertices[i as usize]);
-            g.tri_box
-                .push([p[0].min(p[1]).min(p[2]), p[0].max(p[1]).max(p[2])]);
+        loop {
+            let d = dims_for(h);
+            g.dims = d.map(|v| v as usize);
+            g.inv_h = 1.0 / h;
+            // Few enough cells, and few enough entries: long slivers spanning
+            // many cells would otherwise blow up the lists (and overflow u32).
+            if d[0] * d[1] * d[2] <= cap {
+                let entries: u64 = tri_box
+                    .iter()
+                    .map(|[lo, hi]| {
+                        let (a, b) = (g.cell_of(*lo), g.cell_of(*hi));
+                        (0..3).map(|k| (b[k] - a[k] + 1) as u64).product::<u64>()
+                    })
+                    .sum();
+                if entries <= budget || g.dims == [1, 1, 1] {
+                    break;
+                }
+            }
+            h *= 1.25;
         }
+        let cells = g.dims[0] * g.dims[1] * g.dims[2];
+        g.cell_start = vec![0; cells + 1];
+        g.tri_box = tri_box;
         // Two passes: count, then fill, so the rows come out in ascending order.
         for pass in 0..2 {
             let mut fill = g.cell_start.clone();

@@ -16,11 +16,20 @@
 //! minimum over the surface*: a face interior point always is; an edge point is
 //! one only when every triangle sharing the edge finds its closest point on that
 //! edge (otherwise some neighbouring face comes closer); likewise for a vertex
-//! and all the triangles around it. On a flat tessellation exactly one feature
-//! passes this test, whatever the triangulation, and its distance is the
-//! plane's. At a concave crease two faces pass (two contacts, as for two
-//! planes); at a convex ridge only the edge passes (one contact, distance to the
-//! ridge line).
+//! and all the triangles around it.
+//!
+//! On a flat tessellation exactly one feature passes, whatever the
+//! triangulation: the distance from the centre to the plane's points has a
+//! single minimum, the foot point, which lies in exactly one feature (a face
+//! interior, an edge interior or a vertex). Every triangle containing the foot
+//! point finds it as its closest point, so that feature passes, with the plane's
+//! distance. Any other triangle's closest point lies on its boundary, on an edge
+//! or vertex it shares with a triangle nearer the foot point, which does not
+//! report that feature; so it fails. At a concave crease two faces pass (two
+//! contacts, as for two planes); at a convex ridge only the edge passes (one
+//! contact, at the distance to the ridge line); at a convex corner only the
+//! vertex. Orientation plays no part, so inconsistently oriented meshes and
+//! contacts from either side of a sheet work alike.
 //!
 //! Closest points within a small snap distance (`1e-9` of the bounding-box
 //! diagonal) of a vertex or edge are classified as that vertex or edge, so that
@@ -97,16 +106,16 @@ pub enum MeshError {
     Empty { path: PathBuf },
     #[error("mesh file {}: unknown format: {why}", path.display())]
     UnknownFormat { path: PathBuf, why: String },
-    #[error("mesh file {}: {}parse error: {message}", path.display(), line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+    #[error("mesh file {}: parse error{}: {message}", path.display(), line.map(|l| format!(" at line {l}")).unwrap_or_default())]
     Parse {
         path: PathBuf,
         /// 1-based line, where known.
         line: Option<usize>,
         message: String,
     },
-    #[error("mesh {}: triangle {triangle} (0-based, in file order) has a non-finite coordinate", path.display())]
+    #[error("mesh {}: triangle {triangle} (0-based, in input order) has a non-finite coordinate", path.display())]
     NonFinite { path: PathBuf, triangle: usize },
-    #[error("mesh {}: no triangles left after cleaning ({read} read, {degenerate} degenerate, {duplicate} duplicate)", path.display())]
+    #[error("mesh {}: {}", path.display(), no_triangles(*read, *degenerate, *duplicate))]
     NoTriangles {
         path: PathBuf,
         read: usize,
@@ -115,6 +124,16 @@ pub enum MeshError {
     },
     #[error("mesh {}: bad options: {why}", path.display())]
     BadOptions { path: PathBuf, why: String },
+}
+
+fn no_triangles(read: usize, degenerate: usize, duplicate: usize) -> String {
+    if read == 0 {
+        "contains no triangles".to_string()
+    } else {
+        format!(
+            "no triangles left after cleaning ({read} read, {degenerate} degenerate, {duplicate} duplicate)"
+        )
+    }
 }
 
 /// What cleaning found and did. Lengths in m, area in m^2.

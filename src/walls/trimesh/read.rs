@@ -148,7 +148,7 @@ fn read_ascii(mut bytes: Vec<u8>, path: &Path) -> Result<Vec<[DVec3; 3]>, MeshEr
                 }
             }
             let at = if line.is_some() {
-                format!("ASCII STL, in facet {k} (0-based), which begins on this line")
+                format!("ASCII STL facet {k} (0-based), which begins on that line")
             } else {
                 format!("ASCII STL, at the end of the file after {k} facets")
             };

@@ -59,6 +59,7 @@ fn cleaning_errors() {
     assert!(e.to_string().contains("triangle 7"), "{e}");
     let e = from_triangles(&[], &MeshOptions::default()).unwrap_err();
     assert!(matches!(e, MeshError::NoTriangles { .. }), "{e}");
+    assert!(e.to_string().contains("contains no triangles"), "{e}");
     let flat = [[v(0., 0., 0.), v(1., 0., 0.), v(2., 0., 0.)]];
     let e = from_triangles(&flat, &MeshOptions::default()).unwrap_err();
     assert!(e.to_string().contains("no triangles left"), "{e}");
@@ -152,5 +153,34 @@ proptest! {
         let mut out = Vec::new();
         m.near(p, reach, &mut out);
         prop_assert_eq!(out, brute(&m, p, reach));
+    }
+}
+
+#[test]
+fn grid_stays_small_for_slivers_and_mixed_sizes() {
+    let mut rng = Rng(3);
+    let mut t = Vec::new();
+    // Long slivers across the whole box, and a cloud of tiny triangles.
+    for i in 0..500 {
+        let o = v(rng.f(0., 1.), rng.f(0., 1.), 0.0);
+        let dz = 0.01 * (i as f64 + 1.0) / 500.0;
+        t.push([o, v(1.0 - o.x, 1.0 - o.y, 1.0), o + v(0.001, 0.0, dz)]);
+    }
+    for _ in 0..3000 {
+        let c = v(rng.f(0., 1.), rng.f(0., 1.), rng.f(0., 1.));
+        let s = 1e-3;
+        let mut p = || c + s * v(rng.f(-1., 1.), rng.f(-1., 1.), rng.f(-1., 1.));
+        t.push([p(), p(), p()]);
+    }
+    let m = mesh(&t);
+    let (dims, _, entries) = m.grid.stats();
+    assert!(dims.iter().product::<usize>() <= 4 * m.len() + 8);
+    assert!(entries <= 64 * m.len() + 4096, "{entries}");
+    for _ in 0..500 {
+        let x = v(rng.f(-0.1, 1.1), rng.f(-0.1, 1.1), rng.f(-0.1, 1.1));
+        let reach = rng.f(0.0, 0.05);
+        let mut out = Vec::new();
+        m.near(x, reach, &mut out);
+        assert_eq!(out, brute(&m, x, reach));
     }
 }

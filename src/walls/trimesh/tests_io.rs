@@ -206,3 +206,69 @@ fn nan_in_binary_names_the_triangle() {
     assert!(matches!(e, MeshError::NonFinite { triangle: 5, .. }), "{e}");
     assert!(e.to_string().contains("triangle 5"), "{e}");
 }
+
+/// Random OBJ-like and STL-like text: errors or meshes, never a panic
+/// (`SCREE_FUZZ=200000` for a longer run).
+#[test]
+fn fuzzed_text_never_panics() {
+    let d = Dir::new("fuzz");
+    let words = [
+        "v",
+        "f",
+        "vt",
+        "vn",
+        "o",
+        "g",
+        "s",
+        "usemtl",
+        "mtllib",
+        "solid",
+        "facet",
+        "normal",
+        "outer",
+        "loop",
+        "vertex",
+        "endloop",
+        "endfacet",
+        "endsolid",
+        "0",
+        "1",
+        "-1",
+        "2",
+        "3",
+        "1e40",
+        "-1e-40",
+        "nan",
+        "inf",
+        "1/2/3",
+        "1//2",
+        "-2/1",
+        "4294967296",
+        "0.5",
+        "x",
+        "#",
+        "\\",
+        "\t",
+    ];
+    let mut rng = Rng(11);
+    let n: usize = std::env::var("SCREE_FUZZ")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    for i in 0..n {
+        let mut text = String::new();
+        if i % 2 == 0 {
+            text.push_str("solid f\n");
+        }
+        for _ in 0..rng.next() % 40 {
+            for _ in 0..1 + rng.next() % 5 {
+                text.push_str(words[(rng.next() % words.len() as u64) as usize]);
+                text.push(' ');
+            }
+            text.push('\n');
+        }
+        for name in ["f.obj", "f.stl"] {
+            let _ = load(&d.file(name, text.as_bytes()), &opts());
+        }
+    }
+}
