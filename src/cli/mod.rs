@@ -36,7 +36,7 @@ pub enum Command {
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Case to run (repeatable): drum, long-drum, ledge, box-2m. Default: drum, long-drum, ledge.
+    /// Case to run (repeatable): drum, drum-mesh, long-drum, ledge, box-2m. Default: drum, drum-mesh, long-drum, ledge.
     #[arg(long)]
     pub case: Vec<String>,
     /// Thread counts to time, comma-separated.

@@ -2,16 +2,17 @@
 //! surface order; each one's contacts with the surface
 //! ([`crate::walls::trimesh::TriMesh::contacts`], in the mesh's frame),
 //! matched to the candidate's kept histories
-//! ([`crate::neighbor::MeshCandidate::assign`]) and evaluated through the
-//! scalar law, each added to its particle and its load listed on the wall
-//! after the range's analytic wall loads.
+//! ([`crate::neighbor::MeshSlots::assign`]) and evaluated through the
+//! packed kernel, each added to its particle and its load listed on the
+//! wall after the range's analytic wall loads.
 
-use super::walls::{WallSums, contact_at};
+use super::walls::{WallLoad, WallSums, contact_at};
 use super::{RangeBuf, Shared};
-use crate::contact::{self, History};
+use crate::contact::batch::{self, LANES};
+use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
-use crate::neighbor::MeshCandidate;
+use crate::neighbor::{MATCH_COS, MeshCandidate, MeshSlots};
 use crate::walls::trimesh::{MeshHit, Scratch};
 use crate::walls::{Hit, Shape};
 use glam::DVec3;
@@ -30,11 +31,13 @@ pub(super) struct MeshScratch {
 }
 
 /// The range's mesh contacts in candidate order (by particle, then
-/// surface, then the surface's contact order), each added to its particle
-/// `lo..lo + f.len()`. Counts them into `(contacts, ratio)` and returns those.
+/// surface, then the surface's contact order), evaluated [`LANES`] at a
+/// time through the packed kernel (one at a time where the law has no
+/// packed form), each added to its particle `lo..lo + f.len()` in that
+/// order. Counts them into `(contacts, ratio)` and returns those.
 pub(super) fn sweep<const AUDIT: bool>(
     sh: &Shared,
-    cands: &mut [MeshCandidate],
+    (cands, slots): (&mut [MeshCandidate], &mut [MeshSlots]),
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
     mech: &mut [BodyLoads],
     buf: &mut RangeBuf,
@@ -50,7 +53,8 @@ pub(super) fn sweep<const AUDIT: bool>(
         lo,
         buf,
     };
-    for c in cands.iter_mut() {
+    let mut q = MeshBatch::default();
+    for (ci, c) in cands.iter_mut().enumerate() {
         let k = c.particle as usize;
         let (x, r) = (sh.x[k], sh.r[k]);
         let surf = &sh.walls.surfaces[c.surface as usize];
@@ -64,6 +68,10 @@ pub(super) fn sweep<const AUDIT: bool>(
             .mesh;
         let tris = &sh.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
         mesh.contacts(tris, m.to_mesh(x), r, &mut ms.tri, &mut ms.hits);
+        if ms.hits.is_empty() && c.live == 0 {
+            // clear of the surface, nothing to forget: most candidates
+            continue;
+        }
         ms.normals.clear();
         ms.normals.extend(ms.hits.iter().map(|h| h.n));
         ms.slot_of.clear();
@@ -74,20 +82,31 @@ pub(super) fn sweep<const AUDIT: bool>(
                 mech[k - lo].own(&e);
             }
         };
-        c.assign(&ms.normals, &mut ms.slot_of, |h| forget(h, 0.0, sums.mech));
+        let kept = &mut slots[ci];
+        let one = c.live.trailing_zeros() as usize;
+        if ms.hits.len() == 1 && c.live == 1 << one && kept.0[one].n.dot(ms.normals[0]) > MATCH_COS
+        {
+            // the common case: one contact going on (what `assign` finds)
+            ms.slot_of[0] = Some(one);
+        } else {
+            kept.assign(&ms.normals, &mut ms.slot_of, |h| forget(h, 0.0, sums.mech));
+        }
         if !surf.active {
             // the surface was removed: every contact ends, its springs
             // (the normal one too) discarded
             for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
                 if let Some(s) = *s
-                    && c.slots[s].hist.started
+                    && kept.0[s].hist.started
                 {
-                    forget(&c.slots[s].hist, h.overlap, sums.mech);
+                    forget(&kept.0[s].hist, h.overlap, sums.mech);
                 }
             }
-            c.forget_all(|_| {});
+            kept.forget_all(|_| {});
+            c.live = 0;
             continue;
         }
+        // the slots that hold a history once the batch is evaluated
+        let mut live = kept.live();
         for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
             let hit = Hit {
                 n: m.q * h.n,
@@ -98,24 +117,89 @@ pub(super) fn sweep<const AUDIT: bool>(
             let (g, load) = contact_at(sh.walls, surf.wall, hit, (x, r), rest);
             contacts += 1;
             ratio = integrate::raised(ratio, g.overlap / g.radius_i);
-            let mut spare = History::default();
-            let hist = match *s {
+            let l = q.n;
+            (q.g[l], q.load[l], q.k[l]) = (g, load, k);
+            (q.at[l], q.hist[l]) = match *s {
                 Some(s) => {
-                    c.slots[s].n = h.n;
-                    &mut c.slots[s].hist
+                    slots[ci].0[s].n = h.n;
+                    live |= 1 << s;
+                    (Some((ci, s)), slots[ci].0[s].hist)
                 }
                 None => {
                     ms.overflow += 1;
-                    &mut spare
+                    (None, History::default())
                 }
             };
-            let (o, e) = contact::evaluate_audited::<false, AUDIT>(sh.law, sh.tw, &g, hist, sh.dt);
-            sums.add_one(k, &g, &load, &o);
-            if let Some(e) = e {
-                sums.audit_one(k, &g, &load, &o, &e, sh.dt);
+            q.n += 1;
+            if q.n == LANES || !sh.batched {
+                q.flush::<AUDIT>(sh, slots, &mut sums);
             }
         }
+        c.live = live;
     }
+    q.flush::<AUDIT>(sh, slots, &mut sums);
     sums.buf.mesh = ms;
     (contacts, ratio)
+}
+
+/// Mesh contacts waiting for their batch, in candidate order, each with a
+/// copy of its history (written back after the law).
+#[derive(Default)]
+struct MeshBatch {
+    n: usize,
+    g: [Geometry; LANES],
+    load: [WallLoad; LANES],
+    /// Storage index of the particle.
+    k: [usize; LANES],
+    /// Candidate and slot the history goes back to; `None` for a contact
+    /// beyond the candidate's slots (evaluated without history).
+    at: [Option<(usize, usize)>; LANES],
+    hist: [History; LANES],
+    energy: [Audited<f64>; LANES],
+}
+
+impl MeshBatch {
+    /// Evaluates the waiting contacts (a full batch through the packed
+    /// kernel, fewer one at a time), adds them up in order and puts the
+    /// histories back.
+    fn flush<const AUDIT: bool>(
+        &mut self,
+        sh: &Shared,
+        slots: &mut [MeshSlots],
+        sums: &mut WallSums,
+    ) {
+        let mut out = [ContactOut::default(); LANES];
+        if self.n == LANES && sh.batched {
+            let mut h = self.hist.each_mut();
+            out = batch::evaluate::<false, AUDIT>(
+                sh.law,
+                sh.tw,
+                &self.g,
+                &mut h,
+                sh.dt,
+                &mut self.energy,
+            );
+        } else {
+            let lanes = out.iter_mut().zip(&self.g).zip(&mut self.hist);
+            for (l, ((o, g), h)) in lanes.enumerate().take(self.n) {
+                let (one, e) =
+                    contact::evaluate_audited::<false, AUDIT>(sh.law, sh.tw, g, h, sh.dt);
+                *o = one;
+                if let Some(e) = e {
+                    self.energy[l] = e;
+                }
+            }
+        }
+        for (l, o) in out.iter().enumerate().take(self.n) {
+            let (k, g, load) = (self.k[l], &self.g[l], &self.load[l]);
+            sums.add_one(k, g, load, o);
+            if AUDIT {
+                sums.audit_one(k, g, load, o, &self.energy[l], sh.dt);
+            }
+            if let Some((ci, s)) = self.at[l] {
+                slots[ci].0[s].hist = self.hist[l];
+            }
+        }
+        self.n = 0;
+    }
 }

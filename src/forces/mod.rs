@@ -349,6 +349,7 @@ fn views<'a>(
     let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
     let mut cands = &mut nl.walls[..];
     let mut mcands = &mut nl.meshes[..];
+    let mut mslots = &mut nl.mesh_slots[..];
     let mut mech = mech;
     for k in 0..nranges {
         let (lo, hi) = (bounds[k], bounds[k + 1]);
@@ -361,6 +362,7 @@ fn views<'a>(
             coord: cut(&mut coord, hi - lo),
             cands: cut(&mut cands, nw),
             mcands: cut(&mut mcands, nm),
+            mslots: cut(&mut mslots, nm),
             closing: scratch.next(hi - lo),
             mech: cut(&mut mech, if opt.audit { hi - lo } else { 0 }),
         });

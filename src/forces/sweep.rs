@@ -9,7 +9,7 @@ use super::{Shared, meshes, pairs, walls};
 use crate::contact::History;
 use crate::energy::BodyLoads;
 use crate::integrate::{self, ClosingOut};
-use crate::neighbor::{MeshCandidate, WallCandidate};
+use crate::neighbor::{MeshCandidate, MeshSlots, WallCandidate};
 use crate::team::Team;
 use glam::DVec3;
 use std::time::Instant;
@@ -23,6 +23,8 @@ pub(super) struct Range<'a> {
     pub(super) coord: &'a mut [u32],
     pub(super) cands: &'a mut [WallCandidate],
     pub(super) mcands: &'a mut [MeshCandidate],
+    /// Their histories.
+    pub(super) mslots: &'a mut [MeshSlots],
     pub(super) closing: ClosingOut<'a>,
     /// The particles' mechanism loads, if the pass audits energy (else empty).
     pub(super) mech: &'a mut [BodyLoads],
@@ -132,6 +134,7 @@ fn sweep<const AUDIT: bool>(
         coord,
         cands,
         mcands,
+        mslots,
         closing,
         mech,
     } = rg;
@@ -143,7 +146,7 @@ fn sweep<const AUDIT: bool>(
     let (contacts, ratio) = if mcands.is_empty() {
         counts
     } else {
-        meshes::sweep::<AUDIT>(sh, mcands, (lo, f, t, coord), mech, buf, counts)
+        meshes::sweep::<AUDIT>(sh, (mcands, mslots), (lo, f, t, coord), mech, buf, counts)
     };
     let n = f.len();
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {

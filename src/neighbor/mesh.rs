@@ -5,7 +5,7 @@
 //! A contact with a mesh belongs to the surface, not to a triangle: a
 //! candidate keeps up to [`MESH_SLOTS`] contacts, each with its normal in
 //! the mesh's own frame, and a step's contacts take over the histories of
-//! the previous step's by nearest normal ([`MeshCandidate::assign`]). A
+//! the previous step's by nearest normal ([`MeshSlots::assign`]). A
 //! sphere rolling across an internal edge keeps its springs whichever
 //! triangle, edge or vertex its contact point lies on, and the histories
 //! are keyed by `(particle id, surface, slot)`, so they survive list
@@ -22,7 +22,7 @@ pub const MESH_SLOTS: usize = 4;
 
 /// Two normals closer than this angle's cosine (60 degrees) may be the
 /// same contact on consecutive steps; the nearest pair is matched first.
-const MATCH_COS: f64 = 0.5;
+pub const MATCH_COS: f64 = 0.5;
 
 /// One kept contact: its normal in the mesh frame and its history.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -32,7 +32,9 @@ pub struct MeshSlot {
     pub hist: History,
 }
 
-/// A particle near a mesh surface.
+/// A particle near a mesh surface. Its contacts' histories are in a
+/// parallel list ([`MeshSlots`], `NeighborList::mesh_slots`), read only
+/// when it touches or holds a history: a step walks the small candidates.
 #[derive(Clone, Copy, Debug)]
 pub struct MeshCandidate {
     /// Storage index of the particle.
@@ -44,8 +46,13 @@ pub struct MeshCandidate {
     /// The candidate's triangles: `NeighborList::mesh_tris[start..start + len]`.
     pub tri_start: u32,
     pub tri_len: u32,
-    pub slots: [MeshSlot; MESH_SLOTS],
+    /// Bit `s` set if slot `s` of its [`MeshSlots`] holds a started history.
+    pub live: u8,
 }
+
+/// The kept contacts of one [`MeshCandidate`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeshSlots(pub [MeshSlot; MESH_SLOTS]);
 
 /// A mesh contact history as saved: key ([`wall_key`] of particle id and
 /// surface), slot, normal in the mesh frame, history.
@@ -55,6 +62,15 @@ impl MeshCandidate {
     /// The key of this candidate's histories.
     pub fn key(&self) -> u64 {
         wall_key(self.id, self.surface)
+    }
+}
+
+impl MeshSlots {
+    /// The [`MeshCandidate::live`] mask of these slots.
+    pub fn live(&self) -> u8 {
+        (self.0.iter().enumerate())
+            .filter(|(_, s)| s.hist.started)
+            .fold(0, |m, (k, _)| m | 1 << k)
     }
 
     /// Matches this step's contacts (unit normals `n` in the mesh frame)
@@ -74,7 +90,7 @@ impl MeshCandidate {
         let mut taken = [false; MESH_SLOTS];
         loop {
             let mut best: Option<(f64, usize, usize)> = None;
-            for (s, slot) in self.slots.iter().enumerate() {
+            for (s, slot) in self.0.iter().enumerate() {
                 if taken[s] || !slot.hist.started {
                     continue;
                 }
@@ -89,7 +105,7 @@ impl MeshCandidate {
             taken[s] = true;
             out[c] = Some(s);
         }
-        for (s, slot) in self.slots.iter_mut().enumerate() {
+        for (s, slot) in self.0.iter_mut().enumerate() {
             if !taken[s] && slot.hist.started {
                 forget(&slot.hist);
                 *slot = MeshSlot::default();
@@ -101,7 +117,7 @@ impl MeshCandidate {
             {
                 taken[s] = true;
                 *o = Some(s);
-                self.slots[s] = MeshSlot {
+                self.0[s] = MeshSlot {
                     n: n[c],
                     hist: History::default(),
                 };
@@ -112,7 +128,7 @@ impl MeshCandidate {
     /// Forgets every slot (through `forget`): the particle left the
     /// surface's reach, or the surface was removed.
     pub fn forget_all(&mut self, mut forget: impl FnMut(&History)) {
-        for slot in &mut self.slots {
+        for slot in &mut self.0 {
             if slot.hist.started {
                 forget(&slot.hist);
                 *slot = MeshSlot::default();
@@ -120,22 +136,22 @@ impl MeshCandidate {
         }
     }
 
-    /// The started slots as saved.
-    pub fn histories(&self, out: &mut Vec<MeshHistory>) {
-        for (s, slot) in self.slots.iter().enumerate() {
+    /// The started slots as saved, under `key` ([`MeshCandidate::key`]).
+    pub fn histories(&self, key: u64, out: &mut Vec<MeshHistory>) {
+        for (s, slot) in self.0.iter().enumerate() {
             if slot.hist.started {
-                out.push((self.key(), s as u8, slot.n.to_array(), slot.hist));
+                out.push((key, s as u8, slot.n.to_array(), slot.hist));
             }
         }
     }
 }
 
 /// The slots saved under `key` in `old` (sorted by key and slot).
-pub fn slots_of(old: &[MeshHistory], key: u64) -> [MeshSlot; MESH_SLOTS] {
-    let mut slots = [MeshSlot::default(); MESH_SLOTS];
+pub fn slots_of(old: &[MeshHistory], key: u64) -> MeshSlots {
+    let mut slots = MeshSlots::default();
     let from = old.partition_point(|e| e.0 < key);
     for e in old[from..].iter().take_while(|e| e.0 == key) {
-        if let Some(s) = slots.get_mut(e.1 as usize) {
+        if let Some(s) = slots.0.get_mut(e.1 as usize) {
             *s = MeshSlot {
                 n: DVec3::from_array(e.2),
                 hist: e.3,
@@ -157,15 +173,8 @@ mod tests {
         }
     }
 
-    fn cand() -> MeshCandidate {
-        MeshCandidate {
-            particle: 0,
-            id: 7,
-            surface: 2,
-            tri_start: 0,
-            tri_len: 0,
-            slots: [MeshSlot::default(); MESH_SLOTS],
-        }
+    fn cand() -> MeshSlots {
+        MeshSlots::default()
     }
 
     /// Contacts keep the slot whose normal is nearest, new ones take free
@@ -173,11 +182,11 @@ mod tests {
     #[test]
     fn contacts_take_over_the_nearest_history() {
         let mut c = cand();
-        c.slots[0] = MeshSlot {
+        c.0[0] = MeshSlot {
             n: -DVec3::Z,
             hist: started(),
         };
-        c.slots[1] = MeshSlot {
+        c.0[1] = MeshSlot {
             n: DVec3::X,
             hist: started(),
         };
@@ -188,8 +197,8 @@ mod tests {
         c.assign(&n, &mut out, |_| forgotten += 1);
         assert_eq!(out[..2], [Some(1), Some(0)]);
         assert_eq!(forgotten, 1);
-        assert!(c.slots[0].hist.started && !c.slots[1].hist.started);
-        assert_eq!(c.slots[1].n, DVec3::Y);
+        assert!(c.0[0].hist.started && !c.0[1].hist.started);
+        assert_eq!(c.0[1].n, DVec3::Y);
     }
 
     /// More contacts than slots: the extra ones get none.
@@ -206,18 +215,15 @@ mod tests {
     #[test]
     fn histories_round_trip_by_key_and_slot() {
         let mut c = cand();
-        c.slots[2] = MeshSlot {
+        c.0[2] = MeshSlot {
             n: DVec3::Y,
             hist: started(),
         };
         let mut saved = Vec::new();
-        c.histories(&mut saved);
+        c.histories(42, &mut saved);
         assert_eq!(saved.len(), 1);
-        let slots = slots_of(&saved, c.key());
-        assert_eq!(slots, c.slots);
-        assert_eq!(
-            slots_of(&saved, c.key() + 1),
-            [MeshSlot::default(); MESH_SLOTS]
-        );
+        assert_eq!(c.live(), 0b100);
+        assert_eq!(slots_of(&saved, 42), c);
+        assert_eq!(slots_of(&saved, 43), MeshSlots::default());
     }
 }

@@ -15,7 +15,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 pub use grid::CellGrid;
-pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot};
+pub use mesh::{MATCH_COS, MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
 pub use store::{NO_SLOT, PairStore};
 
 /// Listed pairs from which a list build sorts them in parallel.
@@ -54,6 +54,8 @@ pub struct NeighborList {
     pub wall_start: Vec<u32>,
     /// Mesh candidates sorted by (particle storage index, surface).
     pub meshes: Vec<MeshCandidate>,
+    /// Their contacts' histories, in the same order.
+    pub mesh_slots: Vec<MeshSlots>,
     /// For each particle, its slice of `meshes`.
     pub mesh_start: Vec<u32>,
     /// The mesh candidates' triangles (indices into their meshes).
@@ -292,8 +294,8 @@ impl NeighborList {
     /// The started mesh-contact histories, sorted by key and slot.
     fn mesh_histories(&self) -> Vec<MeshHistory> {
         let mut out = Vec::new();
-        for c in &self.meshes {
-            c.histories(&mut out);
+        for (c, s) in self.meshes.iter().zip(&self.mesh_slots) {
+            s.histories(c.key(), &mut out);
         }
         out.sort_unstable_by_key(|e| (e.0, e.1));
         out
@@ -305,6 +307,7 @@ impl NeighborList {
     fn build_meshes(&mut self, p: &Particles, walls: &WallSet, old: &[MeshHistory]) {
         let n = p.len();
         self.meshes.clear();
+        self.mesh_slots.clear();
         self.mesh_tris.clear();
         self.mesh_start.clear();
         self.mesh_start.resize(n + 1, 0);
@@ -347,14 +350,16 @@ impl NeighborList {
                 for (k, s, len) in cands {
                     let id = p.id[k as usize];
                     let key = crate::contact::history::wall_key(id, s);
+                    let slots = mesh::slots_of(old, key);
                     self.meshes.push(MeshCandidate {
                         particle: k,
                         id,
                         surface: s,
                         tri_start: (self.mesh_tris.len() + at) as u32,
                         tri_len: len,
-                        slots: mesh::slots_of(old, key),
+                        live: slots.live(),
                     });
+                    self.mesh_slots.push(slots);
                     at += len as usize;
                     self.mesh_start[k as usize + 1] += 1;
                 }
@@ -390,6 +395,7 @@ impl NeighborList {
             + b(&self.walls)
             + b(&self.wall_start)
             + b(&self.meshes)
+            + b(&self.mesh_slots)
             + b(&self.mesh_start)
             + b(&self.mesh_tris)
             + b(&self.x_build)

@@ -242,12 +242,28 @@ pub(crate) fn build(
     }
 
     let mut normals = Vec::with_capacity(tris.len());
+    let mut offsets = Vec::with_capacity(tris.len());
+    let mut min_height = Vec::with_capacity(tris.len());
+    let mut edge_planes = Vec::with_capacity(tris.len());
     let mut area = 0.0;
     for t in &tris {
         let p = t.map(|k| vertices[k as usize]);
         let c = (p[1] - p[0]).cross(p[2] - p[0]);
         area += 0.5 * c.length();
-        normals.push(c.normalize());
+        let n = c.normalize();
+        normals.push(n);
+        offsets.push(n.dot(p[0]));
+        let longest = [p[1] - p[0], p[2] - p[1], p[0] - p[2]]
+            .iter()
+            .map(|e| e.length())
+            .fold(0.0, f64::max);
+        min_height.push(c.length() / longest);
+        // each edge's in-plane inward normal (left of the edge, about n)
+        // and its offset
+        edge_planes.push([0, 1, 2].map(|k| {
+            let m = n.cross(p[(k + 1) % 3] - p[k]).normalize();
+            [m.x, m.y, m.z, m.dot(p[k])]
+        }));
     }
     let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for &v in &vertices {
@@ -272,6 +288,9 @@ pub(crate) fn build(
         edge_valence,
         vertex_valence,
         normals,
+        offsets,
+        min_height,
+        edge_planes,
         grid,
         snap: tol,
         cos_smooth: opts.smooth_angle.cos(),

@@ -18,46 +18,56 @@ pub(crate) enum Region {
 /// 5.1.5. Robust for any non-degenerate triangle; no division by a quantity
 /// that can vanish unless the triangle has zero area (cleaned out beforehand).
 #[inline]
-pub(crate) fn closest_point(p: DVec3, [a, b, c]: [DVec3; 3]) -> (DVec3, Region) {
+pub(crate) fn closest_point(p: DVec3, tri: [DVec3; 3]) -> (DVec3, Region) {
+    let (q, region, _) = closest_point_bary(p, tri);
+    (q, region)
+}
+
+/// [`closest_point`] with, for a face point, its smallest barycentric
+/// coordinate (0 for an edge or vertex point): the point is at least that
+/// times the triangle's smallest height from every edge.
+#[inline]
+pub(crate) fn closest_point_bary(p: DVec3, [a, b, c]: [DVec3; 3]) -> (DVec3, Region, f64) {
     let ab = b - a;
     let ac = c - a;
     let ap = p - a;
     let d1 = ab.dot(ap);
     let d2 = ac.dot(ap);
     if d1 <= 0.0 && d2 <= 0.0 {
-        return (a, Region::Vertex(0));
+        return (a, Region::Vertex(0), 0.0);
     }
     let bp = p - b;
     let d3 = ab.dot(bp);
     let d4 = ac.dot(bp);
     if d3 >= 0.0 && d4 <= d3 {
-        return (b, Region::Vertex(1));
+        return (b, Region::Vertex(1), 0.0);
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
         let v = d1 / (d1 - d3);
-        return (a + v * ab, Region::Edge(0));
+        return (a + v * ab, Region::Edge(0), 0.0);
     }
     let cp = p - c;
     let d5 = ab.dot(cp);
     let d6 = ac.dot(cp);
     if d6 >= 0.0 && d5 <= d6 {
-        return (c, Region::Vertex(2));
+        return (c, Region::Vertex(2), 0.0);
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
         let w = d2 / (d2 - d6);
-        return (a + w * ac, Region::Edge(2));
+        return (a + w * ac, Region::Edge(2), 0.0);
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return (b + w * (c - b), Region::Edge(1));
+        return (b + w * (c - b), Region::Edge(1), 0.0);
     }
     let denom = 1.0 / (va + vb + vc);
     let v = vb * denom;
     let w = vc * denom;
-    (a + ab * v + ac * w, Region::Face)
+    let u = 1.0 - v - w;
+    (a + ab * v + ac * w, Region::Face, u.min(v).min(w))
 }
 
 /// Closest point to `p` on the segment `[a, b]` (m).

@@ -1,6 +1,6 @@
 //! Sphere-surface contacts: the local-minimum rule and the merge.
 
-use super::closest::{Region, closest_point, snapped};
+use super::closest::{Region, closest_point_bary, snapped};
 use super::{Candidate, Feature, MeshHit, Scratch, TriMesh};
 use glam::DVec3;
 
@@ -56,14 +56,36 @@ impl TriMesh {
                 continue;
             }
             prev = t;
-            let p = self.triangle(t);
-            let raw = closest_point(x, p);
-            // Snapping moves q by less than `snap`: skip far triangles first.
+            // Snapping moves q by less than `snap`: skip far triangles first,
+            // by the distance to the triangle's plane (a lower bound, cheaper
+            // than the closest point; most candidates of a step are clear)
             let reach = r + self.snap;
-            if (raw.0 - x).length_squared() >= reach * reach {
+            let k = t as usize;
+            let d = x.dot(self.normals[k]) - self.offsets[k];
+            if d.abs() >= reach {
                 continue;
             }
-            let (q, region) = snapped(x, p, raw, self.snap);
+            // and by how far outside its farthest edge the centre is
+            let out = self.edge_planes[k]
+                .iter()
+                .map(|e| e[3] - (e[0] * x.x + e[1] * x.y + e[2] * x.z))
+                .fold(0.0, f64::max);
+            if d * d + out * out >= reach * reach {
+                continue;
+            }
+            let p = self.triangle(t);
+            let (q0, region0, bary) = closest_point_bary(x, p);
+            if (q0 - x).length_squared() >= reach * reach {
+                continue;
+            }
+            // a face point farther than `snap` from every edge needs no
+            // snapping: its distance to an edge is at least its smallest
+            // barycentric coordinate times the smallest height
+            let (q, region) = if bary * self.min_height[k] > 2.0 * self.snap {
+                (q0, region0)
+            } else {
+                snapped(x, p, (q0, region0), self.snap)
+            };
             let dist = (q - x).length();
             if dist.is_nan() || dist >= r {
                 continue;
@@ -81,6 +103,19 @@ impl TriMesh {
                 dist,
             });
         }
+        if let [c] = cands[..] {
+            // the common case: one triangle within reach; its face, or an
+            // edge or vertex that only it has (an open boundary)
+            let alone = match c.feature {
+                Feature::Face(_) => true,
+                Feature::Edge(e) => self.edge_valence[e as usize] == 1,
+                Feature::Vertex(v) => self.vertex_valence[v as usize] == 1,
+            };
+            if alone {
+                out.push(self.hit(x, r, &c));
+            }
+            return;
+        }
         // Group by feature; within a group the triangles ascend.
         cands.sort_unstable_by_key(|c| (c.feature, c.tri));
         let mut i = 0;
@@ -97,20 +132,7 @@ impl TriMesh {
                 Feature::Vertex(v) => count == self.vertex_valence[v as usize],
             };
             if accept {
-                let n = if c.dist > self.snap {
-                    (c.q - x) / c.dist
-                } else {
-                    // Too close for (q - x) to carry a direction: the
-                    // triangle's normal, towards the surface from the side x is on.
-                    let nt = self.normals[c.tri as usize];
-                    if (x - c.q).dot(nt) < 0.0 { nt } else { -nt }
-                };
-                out.push(MeshHit {
-                    n,
-                    overlap: r - c.dist,
-                    p: c.q,
-                    feature: c.feature,
-                });
+                out.push(self.hit(x, r, &c));
             }
             i = j;
         }
@@ -131,5 +153,25 @@ impl TriMesh {
             }
         }
         out.truncate(kept);
+    }
+
+    /// The contact of a sphere (centre `x`, radius `r`) at an accepted
+    /// candidate.
+    #[inline]
+    fn hit(&self, x: DVec3, r: f64, c: &Candidate) -> MeshHit {
+        let n = if c.dist > self.snap {
+            (c.q - x) / c.dist
+        } else {
+            // Too close for (q - x) to carry a direction: the
+            // triangle's normal, towards the surface from the side x is on.
+            let nt = self.normals[c.tri as usize];
+            if (x - c.q).dot(nt) < 0.0 { nt } else { -nt }
+        };
+        MeshHit {
+            n,
+            overlap: r - c.dist,
+            p: c.q,
+            feature: c.feature,
+        }
     }
 }

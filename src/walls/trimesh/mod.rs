@@ -223,6 +223,14 @@ pub struct TriMesh {
     pub(crate) vertex_valence: Vec<u32>,
     /// Unit normal per triangle, from the vertex order.
     pub(crate) normals: Vec<DVec3>,
+    /// `n . a` of each triangle's plane (m), for the plane-distance reject.
+    pub(crate) offsets: Vec<f64>,
+    /// Smallest height of each triangle (m), `2 A / longest edge`.
+    pub(crate) min_height: Vec<f64>,
+    /// Per triangle, each edge's in-plane inward unit normal and offset
+    /// `[m, m . a]`: a point `s = m . a - m . x` outside an edge is at
+    /// least `sqrt(d^2 + s^2)` from the triangle (`d` its plane distance).
+    pub(crate) edge_planes: Vec<[[f64; 4]; 3]>,
     pub(crate) grid: Grid,
     /// Snap distance (m): closest points this near a vertex or edge are on it.
     pub(crate) snap: f64,
@@ -298,6 +306,9 @@ impl TriMesh {
             + cap(&self.tri_edges)
             + cap(&self.edges)
             + cap(&self.edge_valence)
+            + cap(&self.offsets)
+            + cap(&self.min_height)
+            + cap(&self.edge_planes)
             + cap(&self.vertex_valence)
             + cap(&self.normals)
             + self.grid.bytes()
