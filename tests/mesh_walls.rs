@@ -345,6 +345,13 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             d < 1e-12,
             "t = {t} s: {d} m off the programmed {angle} degrees"
         );
+        // walls.pvd draws the triangles where they are
+        let drawn = sim.walls.meshes(0.1);
+        assert_eq!((drawn.len(), drawn[0].1.polys.len()), (1, 2));
+        let off = (drawn[0].1.points.iter())
+            .map(|p| (*p - q * corner).length())
+            .fold(f64::INFINITY, f64::min);
+        assert!(off < 1e-12, "t = {t} s: the drawn corner is {off} m off");
     }
 }
 
