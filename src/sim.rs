@@ -348,6 +348,13 @@ impl Simulation {
         energy::potential(&p.mass, &p.x, self.params.gravity)
     }
 
+    /// Mesh contacts of the last force evaluation beyond a particle's
+    /// [`crate::neighbor::MESH_SLOTS`] with one mesh, evaluated without
+    /// history.
+    pub fn mesh_overflow(&self) -> usize {
+        self.pass.mesh_overflow()
+    }
+
     /// Elastic energy stored in the normal and tangential springs (J), for
     /// energy balances. Hooke: `k_n d^2/2 + k_s |s|^2/2`; Hertz: `8/15 E* sqrt(R*) d^(5/2)`.
     pub fn spring_energy(&self) -> f64 {

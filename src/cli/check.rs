@@ -66,33 +66,34 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
         ));
     }
     for m in &d.meshes {
+        let r = &m.report;
         line(format!(
             "mesh `{}` ({}): {} triangles, box [{:.4e}, {:.4e}, {:.4e}] to [{:.4e}, {:.4e}, {:.4e}] m, area {:.4e} m^2",
             m.wall,
             m.file,
             m.triangles,
-            m.min[0],
-            m.min[1],
-            m.min[2],
-            m.max[0],
-            m.max[1],
-            m.max[2],
-            m.area
+            r.min.x,
+            r.min.y,
+            r.min.z,
+            r.max.x,
+            r.max.y,
+            r.max.z,
+            r.area
         ));
         let cleaned = [
-            (m.degenerate_dropped, "zero-area triangles dropped"),
-            (m.duplicate_dropped, "duplicate triangles dropped"),
-            (m.vertices_merged, "coincident vertex copies merged"),
+            (r.degenerate_dropped, "zero-area triangles dropped"),
+            (r.duplicate_dropped, "duplicate triangles dropped"),
+            (r.vertices_merged, "coincident vertex copies merged"),
             (
-                m.open_edges,
+                r.open_edges,
                 "open edges (allowed: a surface need not be closed)",
             ),
             (
-                m.nonmanifold_edges,
+                r.nonmanifold_edges,
                 "edges shared by more than two triangles",
             ),
             (
-                m.inconsistent_edges,
+                r.inconsistent_edges,
                 "edges whose triangles' normals disagree (contact works from both sides)",
             ),
         ];

@@ -28,18 +28,9 @@ pub struct MeshInfo {
     pub file: String,
     /// Triangles after cleaning.
     pub triangles: usize,
-    /// Bounding box corners (m).
-    pub min: [f64; 3],
-    pub max: [f64; 3],
-    /// Surface area (m^2).
-    pub area: f64,
-    /// What the cleaning did and found.
-    pub degenerate_dropped: usize,
-    pub duplicate_dropped: usize,
-    pub vertices_merged: usize,
-    pub open_edges: usize,
-    pub nonmanifold_edges: usize,
-    pub inconsistent_edges: usize,
+    /// What the cleaning did and found, the area (m^2) and box (m).
+    #[serde(flatten)]
+    pub report: crate::walls::trimesh::MeshReport,
     /// Warnings on the mesh (its size against the particles).
     pub warnings: Vec<String>,
 }
@@ -176,15 +167,7 @@ fn mesh_infos(setup: &Setup, rmax: f64) -> Vec<MeshInfo> {
             wall: w.name.clone(),
             file: data.source.clone(),
             triangles: data.mesh.len(),
-            min: r.min.to_array(),
-            max: r.max.to_array(),
-            area: r.area,
-            degenerate_dropped: r.degenerate_dropped,
-            duplicate_dropped: r.duplicate_dropped,
-            vertices_merged: r.vertices_merged,
-            open_edges: r.open_edges,
-            nonmanifold_edges: r.nonmanifold_edges,
-            inconsistent_edges: r.inconsistent_edges,
+            report: r.clone(),
             warnings,
         });
     }

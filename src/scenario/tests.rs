@@ -423,6 +423,15 @@ fn scenario_bad_mesh_files_are_named_with_the_key() {
     assert_eq!(m.mesh.len(), 1);
     assert!((m.mesh.report.max.x - 0.001).abs() < 1e-15);
     assert_eq!(m.source, dir.join("tri.stl").display().to_string());
+    // a 1 mm mesh among 4-5 mm spheres is flagged (a file in m read with
+    // scale = 0.001), a 1 m one is not
+    let warned = |scale: &str| {
+        let l = Loaded::from_text(&name, &with_mesh("tri.stl", scale), &[]).unwrap();
+        l.prepare().unwrap().derived.meshes[0].warnings.clone()
+    };
+    let w = warned("scale = 0.001\n");
+    assert!(w.len() == 1 && w[0].contains("is scale right"), "{w:?}");
+    assert!(warned("").is_empty());
     // mesh keys on another kind
     let e = refused(
         &BOX.replace(

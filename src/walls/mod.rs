@@ -1,13 +1,16 @@
-//! Walls: rigid bodies with prescribed motion, made of contact surfaces.
+//! Walls: rigid bodies with programmed motion, made of contact surfaces.
 //!
-//! A [`Wall`] is one rigid body (a drum with its end caps, a ledge section)
-//! made of one or more [`Shape`]s. Its motion is a rotation about a fixed axis
-//! at a prescribed speed from a start time, with an optional linear ramp; it
-//! can be removed at a given time. The wall-contact convention of the spec:
-//! the wall is body j with `w_j = W_w` and `r_j = p - c_w`, so its surface
-//! velocity at the contact point `p` is `W_w x (p - c_w)`.
+//! A [`Wall`] is one rigid body (a drum with its end caps, a ledge section,
+//! a chute read from an STL file) made of one or more [`Shape`]s: planes,
+//! plates, cylinders and disks, or a triangle mesh ([`trimesh`],
+//! [`mesh_wall`]). Its motion is a list of spins, angle programs and
+//! translations composed in order ([`motion`]); it can be removed at a
+//! given time. The wall-contact convention of the spec: the wall is body j
+//! with `w_j = W_w` and `r_j = p - c_w`, so its surface velocity at the
+//! contact point `p` is `v_c + W_w x (p - c_w)` ([`WallMotion`]).
 
 pub mod cylinder;
+pub mod mesh_wall;
 pub mod motion;
 pub mod plane;
 pub mod plate;
@@ -15,13 +18,12 @@ pub mod tessellate;
 pub mod trimesh;
 
 pub use cylinder::{Cylinder, Disk};
+pub use mesh_wall::{MeshData, MeshShape};
 pub use motion::{Kinematics, Motion, Pose, Program, Rotation};
 pub use plane::Plane;
 pub use plate::Plate;
 
 use glam::{DQuat, DVec3};
-use std::sync::Arc;
-use trimesh::TriMesh;
 
 /// A sphere-surface contact: unit normal from the sphere centre towards the
 /// surface, overlap (m, positive in contact) and the surface point `p`.
@@ -47,83 +49,8 @@ pub enum Shape {
     Cylinder(Cylinder),
     Disk(Disk),
     /// A triangle mesh (its wall's [`Wall::mesh`]) in a pose; its contacts
-    /// come from [`TriMesh::contacts`], not from [`Shape::hit`].
+    /// come from [`trimesh::TriMesh::contacts`], not from [`Shape::hit`].
     Mesh(MeshShape),
-}
-
-/// Where a mesh wall's triangles are: `x -> q x + t` from the mesh's
-/// reference frame, and the reference ball that holds them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MeshShape {
-    pub q: DQuat,
-    pub t: DVec3,
-    /// Centre (m, reference frame) and radius (m) of a ball holding the mesh.
-    pub center: DVec3,
-    pub radius: f64,
-}
-
-impl MeshShape {
-    /// The reference-frame point at the world point `x`.
-    #[inline]
-    pub fn to_mesh(&self, x: DVec3) -> DVec3 {
-        self.q.inverse() * (x - self.t)
-    }
-
-    /// The world point at the reference-frame point `x`.
-    #[inline]
-    pub fn to_world(&self, x: DVec3) -> DVec3 {
-        self.q * x + self.t
-    }
-}
-
-/// A mesh wall's triangles, shared between copies of the wall set, with
-/// a digest of their coordinates (a checkpoint resumes only on the same
-/// mesh).
-#[derive(Clone, Debug)]
-pub struct MeshData {
-    pub mesh: Arc<TriMesh>,
-    /// CRC-32 of the vertices' and triangles' bytes.
-    pub digest: u32,
-    /// The file it was read from, for messages.
-    pub source: String,
-}
-
-impl MeshData {
-    pub fn new(mesh: TriMesh, source: String) -> Self {
-        let mut h = crc32fast::Hasher::new();
-        for v in &mesh.vertices {
-            for c in v.to_array() {
-                h.update(&c.to_le_bytes());
-            }
-        }
-        for t in &mesh.triangles {
-            for i in t {
-                h.update(&i.to_le_bytes());
-            }
-        }
-        MeshData {
-            digest: h.finalize(),
-            mesh: Arc::new(mesh),
-            source,
-        }
-    }
-
-    /// The shape of this mesh at rest.
-    pub fn shape(&self) -> Shape {
-        let (center, radius) = self.mesh.bounding_sphere();
-        Shape::Mesh(MeshShape {
-            q: DQuat::IDENTITY,
-            t: DVec3::ZERO,
-            center,
-            radius,
-        })
-    }
-}
-
-impl PartialEq for MeshData {
-    fn eq(&self, o: &Self) -> bool {
-        self.digest == o.digest && self.mesh.len() == o.mesh.len()
-    }
 }
 
 impl Shape {
@@ -541,19 +468,11 @@ impl WallSet {
                 s.shape
             };
             let mesh = match (&shape, &self.walls[s.wall as usize].mesh) {
-                (Shape::Mesh(m), Some(data)) => triangles_of(m, &data.mesh),
+                (Shape::Mesh(m), Some(data)) => m.triangles(&data.mesh),
                 _ => shape.mesh(plane_half),
             };
             out.push((s.wall, mesh));
         }
         out
-    }
-}
-
-/// The triangles of `mesh` in the pose `m`, for display.
-fn triangles_of(m: &MeshShape, mesh: &TriMesh) -> Mesh {
-    Mesh {
-        points: mesh.vertices.iter().map(|&v| m.to_world(v)).collect(),
-        polys: mesh.triangles.iter().map(|t| t.to_vec()).collect(),
     }
 }

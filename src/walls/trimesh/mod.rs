@@ -137,7 +137,7 @@ fn no_triangles(read: usize, degenerate: usize, duplicate: usize) -> String {
 }
 
 /// What cleaning found and did. Lengths in m, area in m^2.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct MeshReport {
     /// Triangles in the input.
     pub triangles_read: usize,

@@ -1,0 +1,92 @@
+//! A mesh wall's triangles, shared between copies of the wall set, and
+//! their pose: the [`Shape::Mesh`] of a `kind = "mesh"` wall.
+
+use super::trimesh::TriMesh;
+use super::{Mesh, Shape};
+use glam::{DQuat, DVec3};
+use std::sync::Arc;
+
+/// Where a mesh wall's triangles are: `x -> q x + t` from the mesh's
+/// reference frame, and the reference ball that holds them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshShape {
+    pub q: DQuat,
+    pub t: DVec3,
+    /// Centre (m, reference frame) and radius (m) of a ball holding the mesh.
+    pub center: DVec3,
+    pub radius: f64,
+}
+
+impl MeshShape {
+    /// The reference-frame point at the world point `x`.
+    #[inline]
+    pub fn to_mesh(&self, x: DVec3) -> DVec3 {
+        self.q.inverse() * (x - self.t)
+    }
+
+    /// The world point at the reference-frame point `x`.
+    #[inline]
+    pub fn to_world(&self, x: DVec3) -> DVec3 {
+        self.q * x + self.t
+    }
+}
+
+/// A mesh wall's triangles, shared between copies of the wall set, with
+/// a digest of their coordinates (a checkpoint resumes only on the same
+/// mesh).
+#[derive(Clone, Debug)]
+pub struct MeshData {
+    pub mesh: Arc<TriMesh>,
+    /// CRC-32 of the vertices' and triangles' bytes.
+    pub digest: u32,
+    /// The file it was read from, for messages.
+    pub source: String,
+}
+
+impl MeshData {
+    pub fn new(mesh: TriMesh, source: String) -> Self {
+        let mut h = crc32fast::Hasher::new();
+        for v in &mesh.vertices {
+            for c in v.to_array() {
+                h.update(&c.to_le_bytes());
+            }
+        }
+        for t in &mesh.triangles {
+            for i in t {
+                h.update(&i.to_le_bytes());
+            }
+        }
+        MeshData {
+            digest: h.finalize(),
+            mesh: Arc::new(mesh),
+            source,
+        }
+    }
+
+    /// The shape of this mesh at rest.
+    pub fn shape(&self) -> Shape {
+        let (center, radius) = self.mesh.bounding_sphere();
+        Shape::Mesh(MeshShape {
+            q: DQuat::IDENTITY,
+            t: DVec3::ZERO,
+            center,
+            radius,
+        })
+    }
+}
+
+impl PartialEq for MeshData {
+    fn eq(&self, o: &Self) -> bool {
+        self.digest == o.digest && self.mesh.len() == o.mesh.len()
+    }
+}
+
+impl MeshShape {
+    /// The triangles of `mesh` in this pose, for display.
+    pub fn triangles(&self, mesh: &TriMesh) -> Mesh {
+        Mesh {
+            points: mesh.vertices.iter().map(|&v| self.to_world(v)).collect(),
+            polys: mesh.triangles.iter().map(|t| t.to_vec()).collect(),
+        }
+    }
+}
