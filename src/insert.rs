@@ -101,7 +101,7 @@ impl RadiusDist {
         }
     }
 
-    fn sample(&self, rng: &mut ChaCha8Rng) -> f64 {
+    pub(crate) fn sample(&self, rng: &mut ChaCha8Rng) -> f64 {
         let gauss = |rng: &mut ChaCha8Rng| {
             // Box-Muller; 1 - u keeps the logarithm finite
             let u1: f64 = 1.0 - rng.random::<f64>();

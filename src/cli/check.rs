@@ -1,6 +1,7 @@
 //! `scree check`: validate a scenario and print what follows from it.
 
 use super::CheckArgs;
+use crate::driver::estimate;
 use crate::error::Error;
 use crate::scenario::{Loaded, Prepared};
 
@@ -118,12 +119,31 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
 /// `scree check`: validates and prints the report (or its JSON).
 pub fn check(a: &CheckArgs) -> Result<(), Error> {
     let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
+    // before anything is placed
+    let e = estimate::estimate(&loaded);
+    if !a.json {
+        for l in estimate::lines(&e) {
+            println!("{l}");
+        }
+    }
+    if !a.allow_large {
+        let why = estimate::refusals(&loaded, &e, None);
+        if !why.is_empty() {
+            return Err(Error::Input(format!("{} (nothing placed)", why.join("\n"))));
+        }
+    }
     let prep = loaded.prepare()?;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&prep.derived).unwrap_or_default()
-        );
+        let mut v = serde_json::to_value(&prep.derived).unwrap_or_default();
+        if let Some(m) = v.as_object_mut() {
+            let disk = serde_json::json!({ "disk": e.disk() });
+            let mut est = serde_json::to_value(&e).unwrap_or_default();
+            if let (Some(o), Some(d)) = (est.as_object_mut(), disk.as_object()) {
+                o.extend(d.clone());
+            }
+            m.insert("estimate".into(), est);
+        }
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         print!("{}", report(&loaded, &prep));
     }

@@ -91,6 +91,10 @@ pub struct RunArgs {
     /// Replace scree's own files in a non-empty output directory (other files are kept).
     #[arg(long)]
     pub force: bool,
+    /// Run even if the estimated memory exceeds what this machine has
+    /// available, or the outputs the free space where they go.
+    #[arg(long)]
+    pub allow_large: bool,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -124,6 +128,10 @@ pub struct CheckArgs {
     /// Print the derived quantities as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Place the particles even if the estimated memory exceeds what this
+    /// machine has available.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 #[derive(Args, Debug)]

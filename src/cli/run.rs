@@ -2,7 +2,7 @@
 //! report; the run itself is [`crate::driver::Run`].
 
 use super::{ResumeArgs, RunArgs};
-use crate::driver::{self, Run};
+use crate::driver::{self, Run, estimate};
 use crate::error::Error;
 use crate::scenario::Loaded;
 use crate::sim::Simulation;
@@ -12,6 +12,19 @@ use std::time::Instant;
 
 pub fn run(a: &RunArgs) -> Result<(), Error> {
     let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
+    // before anything is placed or written
+    let e = estimate::estimate(&loaded);
+    if !a.allow_large {
+        let why = estimate::refusals(&loaded, &e, Some(&a.out));
+        if !why.is_empty() {
+            return Err(Error::Input(why.join("\n")));
+        }
+    }
+    if !a.quiet {
+        for l in estimate::lines(&e) {
+            eprintln!("{l}");
+        }
+    }
     let prep = loaded.prepare()?;
     let (reports, dt_warning) = (prep.reports, prep.dt_warning);
     let mut run = Run::create(loaded, prep.sim, &a.out, a.force)?;

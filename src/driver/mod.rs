@@ -11,6 +11,7 @@
 mod checkpoints;
 mod checks;
 mod control;
+pub mod estimate;
 mod job;
 pub mod lock;
 mod run_loop;

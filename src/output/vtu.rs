@@ -122,6 +122,9 @@ struct Grid<'a> {
     types: Data<'a>,
 }
 
+/// What follows the appended data.
+const TAIL: &[u8] = b"\n  </AppendedData>\n</VTKFile>\n";
+
 impl Grid<'_> {
     /// The XML header, up to and including `<AppendedData encoding="raw">`.
     fn header(&self) -> String {
@@ -182,7 +185,7 @@ impl Grid<'_> {
             w.write_all(&d.nbytes().to_le_bytes())?;
             d.write(w)?;
         }
-        w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
+        w.write_all(TAIL)
     }
 
     fn write_file(&self, path: &Path) -> io::Result<()> {
@@ -228,6 +231,49 @@ pub fn write_particles(path: &Path, p: &Particles) -> io::Result<()> {
 /// Writes wall polygons (`(wall index, mesh)` as from
 /// [`crate::walls::WallSet::meshes`]) atomically, with cell data `wall`.
 pub fn write_walls(path: &Path, meshes: &[(u32, Mesh)]) -> io::Result<()> {
+    walls_file(meshes, |g| g.write_file(path))
+}
+
+/// Bytes of the wall frame of `meshes`.
+pub fn walls_frame_bytes(meshes: &[(u32, Mesh)]) -> u64 {
+    walls_file(meshes, |g| {
+        let mut sink = Vec::new();
+        g.write(&mut sink).map(|()| sink.len() as u64)
+    })
+    .unwrap_or(0)
+}
+
+/// Bytes of a particle frame of `n` particles, without the particles: the
+/// header of one, its blocks' bytes per particle times `n`, and the digits
+/// that the counts and offsets gain.
+pub fn particle_frame_bytes(n: u64) -> u64 {
+    let mut one = Particles::default();
+    one.push_sphere(
+        0,
+        glam::DVec3::ZERO,
+        glam::DVec3::ZERO,
+        glam::DVec3::ZERO,
+        1.0,
+        1.0,
+    );
+    let g = particle_grid(&one);
+    let digits = |x: u64| x.max(1).ilog10() as u64 + 1;
+    // every block grows linearly with the particles; the header's offsets
+    // are the blocks' running sums (with 8-byte length prefixes)
+    let (mut head, mut data) = (g.header().len() as u64 + 2 * (digits(n) - 1), 0u64);
+    let (mut at_one, mut at_n) = (0u64, 0u64);
+    for d in g.blocks() {
+        head = head + digits(at_n) - digits(at_one);
+        let per = d.nbytes();
+        at_one += 8 + per;
+        at_n += 8 + per * n;
+        data += 8 + per * n;
+    }
+    head + data + TAIL.len() as u64
+}
+
+/// A wall frame's grid, given to `f`.
+fn walls_file<T>(meshes: &[(u32, Mesh)], f: impl FnOnce(&Grid) -> io::Result<T>) -> io::Result<T> {
     let mut points = Vec::new();
     let mut connectivity = Vec::new();
     let mut offsets = Vec::new();
@@ -242,7 +288,7 @@ pub fn write_walls(path: &Path, meshes: &[(u32, Mesh)]) -> io::Result<()> {
         }
     }
     let n_cells = offsets.len();
-    Grid {
+    let grid = Grid {
         n_points: points.len(),
         n_cells,
         point_data: Vec::new(),
@@ -257,8 +303,8 @@ pub fn write_walls(path: &Path, meshes: &[(u32, Mesh)]) -> io::Result<()> {
             value: VTK_POLYGON,
             count: n_cells,
         },
-    }
-    .write_file(path)
+    };
+    f(&grid)
 }
 
 #[cfg(test)]

@@ -1,0 +1,270 @@
+//! What a run will need, from its scenario alone, before a particle is
+//! placed: the particle count, the peak memory, the disk space of its
+//! outputs; and what this machine has (available memory, free space where
+//! the outputs go), so that `scree check` and `scree run` can say so and
+//! a run that cannot fit is refused before it allocates or writes.
+
+use crate::insert::Target;
+use crate::output::vtu;
+use crate::scenario::Loaded;
+use crate::walls::WallSet;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+/// Memory a run holds before its particles (binary, thread stacks,
+/// buffers), bytes: the drum bench's peak RSS less its particles'.
+pub const BASE_MEMORY: u64 = 8 << 20;
+
+/// Peak memory per particle of a packed bed, bytes: the particle arrays
+/// and scratch (about 400), about 3.6 listed pairs (12 bytes each, and
+/// their sorting at a build) and 1.5 contacts (184-byte store slots) per
+/// particle, with the store's slack. Calibrated on the drum and the long
+/// drum (docs/checkpoints.md, "Resources").
+pub const MEMORY_PER_PARTICLE: u64 = 1100;
+
+/// Bytes of one particle in a checkpoint (five vectors, three numbers,
+/// two integers) and of one saved contact history (with its key), and
+/// contacts per particle assumed for it.
+const CHECKPOINT_PER_PARTICLE: u64 = 146;
+const CHECKPOINT_PER_CONTACT: u64 = 141;
+const CONTACTS_PER_PARTICLE: f64 = 2.0;
+
+/// Bytes of one `series.csv` number, with its comma.
+const SERIES_PER_COLUMN: u64 = 16;
+
+/// What a scenario's run needs (bytes, counts).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Estimate {
+    /// Particles per group, and in all.
+    pub per_group: Vec<u64>,
+    pub particles: u64,
+    pub steps: u64,
+    /// Peak memory (bytes).
+    pub memory: u64,
+    /// Frames written, and the bytes of the outputs: frames (particles and
+    /// walls), `series.csv`, the checkpoints kept.
+    pub frames: u64,
+    pub disk_frames: u64,
+    pub disk_series: u64,
+    pub disk_checkpoints: u64,
+}
+
+impl Estimate {
+    pub fn disk(&self) -> u64 {
+        self.disk_frames + self.disk_series + self.disk_checkpoints
+    }
+}
+
+/// The estimate of `loaded`'s run; a mass target counts particles at the
+/// mean particle mass of its radius distribution (from 4,096 draws).
+pub fn estimate(loaded: &Loaded) -> Estimate {
+    let setup = &loaded.setup;
+    let per_group: Vec<u64> = setup
+        .groups
+        .iter()
+        .map(|g| match g.target {
+            Target::Count(n) => n,
+            Target::Mass(m) => {
+                let mut rng = ChaCha8Rng::seed_from_u64(1);
+                let draws = 4096;
+                let r3: f64 = (0..draws)
+                    .map(|_| g.radius.sample(&mut rng).powi(3))
+                    .sum::<f64>()
+                    / draws as f64;
+                let mass = g.density * 4.0 / 3.0 * std::f64::consts::PI * r3;
+                (m / mass).ceil().min(u64::MAX as f64) as u64
+            }
+        })
+        .collect();
+    let n = per_group.iter().fold(0u64, |a, &b| a.saturating_add(b));
+    let s = &loaded.scenario;
+    let duration = setup.duration;
+    let steps = (duration / setup.params.dt).round() as u64;
+    // written at 0, every interval, and at the end
+    let written = |interval: f64| {
+        if interval <= 0.0 {
+            0
+        } else {
+            let k = (duration / interval + 1e-9).floor() as u64;
+            let on_grid = (duration - k as f64 * interval).abs() <= 1e-9 * interval;
+            k + 1 + u64::from(!on_grid)
+        }
+    };
+    let frames = written(s.output.frame_interval);
+    let walls = WallSet::new(setup.walls.clone());
+    let wall_frame = vtu::walls_frame_bytes(&walls.meshes(s.output.plane_display_half));
+    // two index entries of about 100 bytes per frame
+    let per_frame = vtu::particle_frame_bytes(n) + wall_frame + 200;
+    let columns = crate::output::series::header(
+        &walls
+            .walls
+            .iter()
+            .map(|w| w.name.as_str())
+            .collect::<Vec<_>>(),
+        setup.params.energy_audit,
+    )
+    .split(',')
+    .count() as u64;
+    let rows = written(s.output.series_interval);
+    let checkpoint = CHECKPOINT_PER_PARTICLE.saturating_mul(n)
+        + (CHECKPOINT_PER_CONTACT as f64 * CONTACTS_PER_PARTICLE * n as f64) as u64
+        + loaded.text.len() as u64;
+    // the newest `keep` regular ones and the final one
+    let regular = if s.checkpoint.interval > 0.0 {
+        ((duration / s.checkpoint.interval) as u64).min(s.checkpoint.keep)
+    } else {
+        0
+    };
+    Estimate {
+        per_group,
+        particles: n,
+        steps,
+        memory: BASE_MEMORY.saturating_add(MEMORY_PER_PARTICLE.saturating_mul(n)),
+        frames,
+        disk_frames: frames.saturating_mul(per_frame),
+        disk_series: rows.saturating_mul(columns * SERIES_PER_COLUMN),
+        disk_checkpoints: (regular + 1).saturating_mul(checkpoint),
+    }
+}
+
+/// Particle-steps per second of one thread per unit of the clock probe
+/// ([`crate::bench::clock_probe`], G/s): the drum and long drum benches
+/// give 8.1e6 and 9.4e6 (Zen 2); the lower is taken.
+const RATE_PER_PROBE: f64 = 8.0e6;
+
+/// The projected run time (s) on one thread of this machine, from a
+/// clock probe (a few milliseconds); two threads take 0.6-0.7 of it on
+/// the drum.
+pub fn projected_seconds(e: &Estimate) -> f64 {
+    let probe = crate::bench::clock_probe();
+    e.particles as f64 * e.steps as f64 / (RATE_PER_PROBE * probe)
+}
+
+/// Seconds as `3.2 s`, `4 min`, `2.5 h`, `3 days`.
+pub fn duration(s: f64) -> String {
+    match s {
+        _ if s < 120.0 => format!("{s:.1} s"),
+        _ if s < 7200.0 => format!("{:.0} min", s / 60.0),
+        _ if s < 3.0 * 86400.0 => format!("{:.1} h", s / 3600.0),
+        _ => format!("{:.0} days", s / 86400.0),
+    }
+}
+
+/// The estimate as lines for `scree check` and the start of `scree run`.
+pub fn lines(e: &Estimate) -> Vec<String> {
+    vec![
+        format!(
+            "estimate: {} particles ({}), peak memory about {}",
+            e.particles,
+            (e.per_group.iter().enumerate())
+                .map(|(k, n)| format!("particles[{k}]: {n}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            bytes(e.memory)
+        ),
+        format!(
+            "estimate: outputs about {} ({} frames {}, checkpoints {}, series {})",
+            bytes(e.disk()),
+            e.frames,
+            bytes(e.disk_frames),
+            bytes(e.disk_checkpoints),
+            bytes(e.disk_series)
+        ),
+        format!(
+            "estimate: {} steps, about {} on one thread of this machine",
+            e.steps,
+            duration(projected_seconds(e))
+        ),
+    ]
+}
+
+/// Memory available to a new process (bytes): `MemAvailable` of
+/// `/proc/meminfo`; `None` where it cannot be read.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Free space (bytes) of the filesystem that `dir` is on (or would be
+/// created on: its nearest existing ancestor).
+pub fn free_space(dir: &Path) -> Option<u64> {
+    let abs = std::path::absolute(dir).ok()?;
+    let existing = abs.ancestors().find(|p| p.exists())?;
+    fs4::available_space(existing).ok()
+}
+
+/// Bytes as `1.23 GB` (SI).
+pub fn bytes(b: u64) -> String {
+    let b = b as f64;
+    match b {
+        _ if b >= 1e12 => format!("{:.2} TB", b / 1e12),
+        _ if b >= 1e9 => format!("{:.2} GB", b / 1e9),
+        _ if b >= 1e6 => format!("{:.1} MB", b / 1e6),
+        _ => format!("{:.0} kB", b / 1e3),
+    }
+}
+
+/// The refusals of a run of `loaded` writing into `out` (none if it fits
+/// or `allow_large`): what is needed, what there is, the keys to change.
+pub fn refusals(loaded: &Loaded, e: &Estimate, out: Option<&Path>) -> Vec<String> {
+    let mut why = Vec::new();
+    if let Some(avail) = available_memory()
+        && e.memory > avail
+    {
+        let (k, n) = (e.per_group.iter().enumerate())
+            .max_by_key(|g| *g.1)
+            .map_or((0, 0), |(k, n)| (k, *n));
+        why.push(format!(
+            "{} particles need about {} of memory and this machine has {} available: lower particles[{k}].count (now {n} particles), or pass --allow-large",
+            e.particles,
+            bytes(e.memory),
+            bytes(avail)
+        ));
+    }
+    if let Some(dir) = out
+        && let Some(free) = free_space(dir)
+        && e.disk() > free
+    {
+        let s = &loaded.scenario;
+        why.push(format!(
+            "the outputs need about {} ({} frames {}, checkpoints {}, series {}) and {} has {} free: raise output.frame_interval (now {} s) or lower run.duration (now {} s), or pass --allow-large",
+            bytes(e.disk()),
+            e.frames,
+            bytes(e.disk_frames),
+            bytes(e.disk_checkpoints),
+            bytes(e.disk_series),
+            dir.display(),
+            bytes(free),
+            s.output.frame_interval,
+            loaded.setup.duration
+        ));
+    }
+    why
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The frame size formula is the size of a written frame.
+    #[test]
+    fn particle_frame_bytes_are_a_written_frame() {
+        let dir = std::env::temp_dir().join(format!("scree-estimate-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for n in [1u64, 7, 1606, 12_345] {
+            let mut p = crate::state::Particles::default();
+            for k in 0..n {
+                let x = glam::DVec3::new(k as f64, 0.0, 0.0);
+                p.push_sphere(k as u32, x, x, x, 0.5, 1000.0);
+            }
+            let path = dir.join("p.vtu");
+            vtu::write_particles(&path, &p).unwrap();
+            let written = std::fs::metadata(&path).unwrap().len();
+            assert_eq!(vtu::particle_frame_bytes(n), written, "{n} particles");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -1,0 +1,111 @@
+//! Resources estimated before they are spent: a count with three zeros
+//! too many is refused by `scree run` and `scree check` within 2 s, before
+//! anything is placed or written, with the numbers and the key to change;
+//! the disk estimate of a drum run is within 10 % of what it writes.
+
+mod support;
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+use support::binary::{arg, failed_with, scree, tmpdir, write};
+
+/// Two billion 5 mm spheres in a 100 m box over a floor.
+const HUGE: &str = r#"[run]
+duration = 1.0
+dt = 1e-5
+
+[contact]
+kn = 1.0e4
+ks = 3.0e3
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[[particles]]
+count = 2000000000
+density = 2500.0
+radius = { distribution = "fixed", value = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [100.0, 100.0, 100.0] }
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+
+#[test]
+fn two_billion_particles_are_refused_at_once_with_the_numbers() {
+    let d = tmpdir("estimate", "huge");
+    let sc = write(&d, "huge.toml", HUGE);
+    let out = d.join("out");
+    for args in [
+        vec!["check", arg(&sc)],
+        vec!["run", arg(&sc), "--out", arg(&out)],
+    ] {
+        let t = Instant::now();
+        let o = scree(&args);
+        assert!(
+            t.elapsed() < Duration::from_secs(2),
+            "{args:?} took {:?}",
+            t.elapsed()
+        );
+        let e = failed_with(&o, 2);
+        for needle in [
+            "2000000000 particles need about 2.20 TB of memory",
+            "available",
+            "particles[0].count",
+            "--allow-large",
+        ] {
+            assert!(e.contains(needle), "{args:?}: missing {needle:?} in {e}");
+        }
+    }
+    assert!(!out.exists(), "run wrote {out:?}");
+}
+
+#[test]
+fn disk_estimate_of_a_drum_run_is_what_it_writes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sets = [
+        "run.duration=0.2".to_string(),
+        "output.frame_interval=0.01".to_string(),
+    ];
+    let sc = root.join("scenarios/drum-60.toml");
+    let loaded = scree::scenario::Loaded::from_file(&sc, &sets).unwrap();
+    let e = scree::driver::estimate::estimate(&loaded);
+    let out = tmpdir("estimate", "drum").join("run");
+    let o = scree(&[
+        "run",
+        arg(&sc),
+        "--out",
+        arg(&out),
+        "-q",
+        "--set",
+        &sets[0],
+        "--set",
+        &sets[1],
+    ]);
+    assert!(o.status.success(), "{o:?}");
+    fn size(p: &Path) -> u64 {
+        if p.is_dir() {
+            std::fs::read_dir(p)
+                .unwrap()
+                .map(|e| size(&e.unwrap().path()))
+                .sum()
+        } else {
+            std::fs::metadata(p).unwrap().len()
+        }
+    }
+    let written = size(&out) as f64;
+    let estimated = e.disk() as f64;
+    assert_eq!(e.frames, 21);
+    assert!(
+        (estimated - written).abs() < 0.1 * written,
+        "estimated {estimated} B, written {written} B"
+    );
+}
