@@ -44,6 +44,9 @@ pub enum Error {
         checkpoint: PathBuf,
         dir: PathBuf,
     },
+    /// A set-up stopped by a signal before anything was written.
+    #[error("stopped by {} {what}; nothing was written", signal_name(*.signal))]
+    Stopped { signal: i32, what: String },
     /// One or more named jobs failed (a combination of `scree reproduce`).
     #[error("{}", jobs_lines(.0))]
     Jobs(Vec<(String, Error)>),
@@ -82,7 +85,7 @@ impl Error {
             Error::Scenario(_) | Error::Input(_) => EXIT_INPUT,
             Error::Failed(_) | Error::Jobs(_) => EXIT_FAILED,
             Error::BlowUp(_) => EXIT_BLOW_UP,
-            Error::Interrupted { signal, .. } => 128 + signal,
+            Error::Interrupted { signal, .. } | Error::Stopped { signal, .. } => 128 + signal,
         }
     }
 
@@ -93,7 +96,7 @@ impl Error {
         let text = match self {
             // the scenario's own rendering, one `error:` line per problem
             Error::Scenario(e) => return e.to_string(),
-            Error::Interrupted { .. } => return self.to_string(),
+            Error::Interrupted { .. } | Error::Stopped { .. } => return self.to_string(),
             _ => self.to_string(),
         };
         let lines: Vec<String> = text.lines().map(|l| format!("error: {l}")).collect();

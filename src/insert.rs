@@ -177,6 +177,21 @@ pub fn insert(
     walls: &WallSet,
     seed: u64,
 ) -> Result<(Particles, Vec<GroupReport>), InsertError> {
+    insert_with(groups, walls, seed, &mut |_| true)
+}
+
+/// Particles placed between two calls of a placement's progress.
+pub const PROGRESS_EVERY: u64 = 4096;
+
+/// [`insert`], calling `progress` with the particles placed so far every
+/// [`PROGRESS_EVERY`] of them; it stops (an error naming the count) when
+/// `progress` returns false.
+pub fn insert_with(
+    groups: &[Group],
+    walls: &WallSet,
+    seed: u64,
+    progress: &mut dyn FnMut(u64) -> bool,
+) -> Result<(Particles, Vec<GroupReport>), InsertError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let rmax = groups
         .iter()
@@ -257,6 +272,12 @@ pub fn insert(
             grid.entry(key(x)).or_default().push(id);
             placed += 1;
             mass += p.mass[id as usize];
+            if (p.len() as u64).is_multiple_of(PROGRESS_EVERY) && !progress(p.len() as u64) {
+                return Err(InsertError {
+                    group: gi,
+                    message: format!("placement stopped after {} particles", p.len()),
+                });
+            }
         }
         reports.push(GroupReport { placed, mass });
     }

@@ -109,3 +109,47 @@ fn disk_estimate_of_a_drum_run_is_what_it_writes() {
         "estimated {estimated} B, written {written} B"
     );
 }
+
+/// A placement of three million particles (about 10 s) stopped by SIGINT
+/// after 1.5 s: `check` and `run` exit with 130 within a second of the
+/// signal, saying so, and `run` has written nothing.
+#[test]
+fn a_long_placement_stops_cleanly_on_sigint() {
+    let d = tmpdir("estimate", "stop");
+    let sc = write(
+        &d,
+        "big.toml",
+        &HUGE.replace("count = 2000000000", "count = 3000000"),
+    );
+    let out = d.join("out");
+    for args in [
+        vec!["check", arg(&sc)],
+        vec!["run", arg(&sc), "--out", arg(&out), "--allow-large"],
+    ] {
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_scree"))
+            .args(&args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1500));
+        // SAFETY: signalling a child we spawned
+        unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+        let signalled = Instant::now();
+        let o = child.wait_with_output().unwrap();
+        assert!(
+            signalled.elapsed() < Duration::from_secs(1),
+            "{args:?}: {:?} to stop",
+            signalled.elapsed()
+        );
+        assert_eq!(o.status.code(), Some(130), "{args:?}: {o:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains(
+                "stopped by SIGINT while placing the particles (3000000 asked); nothing was written"
+            ),
+            "{e}"
+        );
+    }
+    assert!(!out.exists(), "run wrote {out:?}");
+}

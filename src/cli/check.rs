@@ -132,7 +132,7 @@ pub fn check(a: &CheckArgs) -> Result<(), Error> {
             return Err(Error::Input(format!("{} (nothing placed)", why.join("\n"))));
         }
     }
-    let prep = loaded.prepare()?;
+    let prep = super::placing::prepare(&loaded, e.particles, false)?;
     if a.json {
         let mut v = serde_json::to_value(&prep.derived).unwrap_or_default();
         if let Some(m) = v.as_object_mut() {

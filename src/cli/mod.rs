@@ -1,8 +1,10 @@
-//! The `scree` command line: one file per subcommand.
+//! The `scree` command line: one file per subcommand, and the placement
+//! with its progress bar (`placing`) that `run` and `check` share.
 
 pub mod analyze;
 pub mod bench;
 pub mod check;
+mod placing;
 pub mod reproduce;
 pub mod run;
 

@@ -25,7 +25,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             eprintln!("{l}");
         }
     }
-    let prep = loaded.prepare()?;
+    let prep = super::placing::prepare(&loaded, e.particles, a.quiet)?;
     let (reports, dt_warning) = (prep.reports, prep.dt_warning);
     let mut run = Run::create(loaded, prep.sim, &a.out, a.force)?;
     if !a.quiet {

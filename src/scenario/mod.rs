@@ -120,12 +120,23 @@ impl Loaded {
     /// `dt` above `run.max_dt_fraction` of the critical time unless
     /// `run.allow_large_dt`.
     pub fn prepare(&self) -> Result<Prepared, ScenarioErrors> {
+        self.prepare_with(&mut |_| true)
+    }
+
+    /// [`Self::prepare`], reporting the particles placed so far to
+    /// `progress` ([`insert::insert_with`]), which stops the placement by
+    /// returning false.
+    pub fn prepare_with(
+        &self,
+        progress: &mut dyn FnMut(u64) -> bool,
+    ) -> Result<Prepared, ScenarioErrors> {
         let walls = WallSet::new(self.setup.walls.clone());
-        let (particles, reports) = insert::insert(&self.setup.groups, &walls, self.setup.seed)
+        let groups = &self.setup.groups;
+        let (particles, reports) = insert::insert_with(groups, &walls, self.setup.seed, progress)
             .map_err(|e| {
-                let path = [Seg::Key("particles".into()), Seg::Index(e.group)];
-                self.error_at(&path, e.message)
-            })?;
+            let path = [Seg::Key("particles".into()), Seg::Index(e.group)];
+            self.error_at(&path, e.message)
+        })?;
         let run = &self.scenario.run;
         let derived = derived::derive(
             &self.setup,
