@@ -9,40 +9,23 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 use support::binary::{arg, failed_with, scree, tmpdir, write};
 
-/// Two billion 5 mm spheres in a 100 m box over a floor.
-const HUGE: &str = r#"[run]
-duration = 1.0
-dt = 1e-5
-
-[contact]
-kn = 1.0e4
-ks = 3.0e3
-
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[[particles]]
-count = 2000000000
-density = 2500.0
-radius = { distribution = "fixed", value = 0.005 }
-region = { kind = "box", min = [0.0, 0.0, 0.0], max = [100.0, 100.0, 100.0] }
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-"#;
+/// The box scenario with `count` 5 mm spheres in a 100 m box, run for 1 s.
+fn huge(count: u64) -> String {
+    support::scenarios::box_with(&[
+        ("duration = 0.02", "duration = 1.0"),
+        ("count = 40", &format!("count = {count}")),
+        (
+            r#"{ distribution = "uniform", min = 0.004, max = 0.005 }"#,
+            r#"{ distribution = "fixed", value = 0.005 }"#,
+        ),
+        ("max = [0.1, 0.1, 0.1]", "max = [100.0, 100.0, 100.0]"),
+    ])
+}
 
 #[test]
 fn two_billion_particles_are_refused_at_once_with_the_numbers() {
     let d = tmpdir("estimate", "huge");
-    let sc = write(&d, "huge.toml", HUGE);
+    let sc = write(&d, "huge.toml", &huge(2_000_000_000));
     let out = d.join("out");
     for args in [
         vec!["check", arg(&sc)],
@@ -116,11 +99,7 @@ fn disk_estimate_of_a_drum_run_is_what_it_writes() {
 #[test]
 fn a_long_placement_stops_cleanly_on_sigint() {
     let d = tmpdir("estimate", "stop");
-    let sc = write(
-        &d,
-        "big.toml",
-        &HUGE.replace("count = 2000000000", "count = 3000000"),
-    );
+    let sc = write(&d, "big.toml", &huge(3_000_000));
     let out = d.join("out");
     for args in [
         vec!["check", arg(&sc)],

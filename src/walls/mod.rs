@@ -410,19 +410,20 @@ impl WallSet {
             };
             let active = w.active(t);
             let angle = single.map_or(0.0, |_| w.motion[0].angle(t));
+            // one turn about one axis: the pose about its point
+            let turned = single.map(|(point, axis)| Pose {
+                q: DQuat::from_axis_angle(axis, angle),
+                pivot: point,
+                shift: DVec3::ZERO,
+            });
             for _ in &w.shapes {
                 let surf = &mut self.surfaces[idx];
                 surf.active = active;
-                if let Some((point, axis)) = single {
+                if let Some(pose) = turned {
                     if !surf.invariant && surf.angle != angle {
-                        let q = DQuat::from_axis_angle(axis, angle);
-                        surf.shape = surf.reference.rotated(q, point);
+                        surf.shape = surf.reference.rotated(pose.q, pose.pivot);
                     }
-                    surf.pose = Pose {
-                        q: DQuat::from_axis_angle(axis, angle),
-                        pivot: point,
-                        shift: DVec3::ZERO,
-                    };
+                    surf.pose = pose;
                 } else if let Some(kin) = kin {
                     if surf.pose != kin.pose {
                         surf.shape = surf.reference.moved(&kin.pose);
