@@ -83,8 +83,10 @@ pub(super) fn sweep<const AUDIT: bool>(
             }
         };
         let kept = &mut slots[ci];
-        let one = c.live.trailing_zeros() as usize;
-        if ms.hits.len() == 1 && c.live == 1 << one && kept.0[one].n.dot(ms.normals[0]) > MATCH_COS
+        // the one started slot, if exactly one is
+        let one = (c.live.count_ones() == 1).then(|| c.live.trailing_zeros() as usize);
+        if let (1, Some(one)) = (ms.hits.len(), one)
+            && kept.0[one].n.dot(ms.normals[0]) > MATCH_COS
         {
             // the common case: one contact going on (what `assign` finds)
             ms.slot_of[0] = Some(one);
