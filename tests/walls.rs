@@ -186,7 +186,7 @@ fn drum_wall_drags_resting_sphere_along_surface_velocity() {
             .shape
             .hit(x, RADIUS, 0.0)
             .expect("left the drum wall");
-        let surface_v = sim.walls.omega[0].cross(hit.p - rot.point);
+        let surface_v = sim.walls.motion[0].omega.cross(hit.p - rot.point);
         let f = -sim.wall_force[0]; // force on the sphere
         let f_t = f - f.dot(hit.n) * hit.n;
         if sim.time() <= 0.01 {

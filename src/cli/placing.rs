@@ -13,12 +13,9 @@ const BAR_FROM: u64 = 100_000;
 
 /// Places `loaded`'s particles (`total` expected) and prepares its run.
 pub(super) fn prepare(loaded: &Loaded, total: u64, quiet: bool) -> Result<Prepared, Error> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
-    let stop = Arc::new(AtomicUsize::new(0));
-    for sig in [SIGINT, SIGTERM] {
-        // without the flag a signal ends the process, as it would anyway
-        let _ = signal_hook::flag::register_usize(sig, Arc::clone(&stop), sig as usize);
-    }
+    // the run's own handling: the first signal asks to stop, a second ends
+    // the process at once; without handlers a signal ends it anyway
+    let stop = crate::driver::install_signals().unwrap_or_else(|| Arc::new(AtomicUsize::new(0)));
     let bar = (!quiet && total >= BAR_FROM).then(|| {
         let b = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
         if let Ok(style) = ProgressStyle::with_template(

@@ -17,6 +17,8 @@ pub mod lock;
 mod run_loop;
 mod signals;
 
+pub(crate) use signals::install_signals;
+
 pub use checkpoints::pick_checkpoint;
 pub use control::{control_for, scenario_text};
 pub use job::{Resumed, Run, pool};

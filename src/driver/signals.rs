@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize};
 
 /// Installs SIGINT/SIGTERM handlers that set `flag` to the signal number; a
 /// second signal ends the process at once (exit 128 + signal).
-pub(super) fn install_signals() -> Option<Arc<AtomicUsize>> {
+pub(crate) fn install_signals() -> Option<Arc<AtomicUsize>> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let flag = Arc::new(AtomicUsize::new(0));
     let armed = Arc::new(AtomicBool::new(false));

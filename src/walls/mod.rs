@@ -349,8 +349,6 @@ impl WallMotion {
 pub struct WallSet {
     pub walls: Vec<Wall>,
     pub surfaces: Vec<Surface>,
-    /// Angular velocity of each wall at the current time (rad/s).
-    pub omega: Vec<DVec3>,
     /// Each wall's motion at the current time.
     pub motion: Vec<WallMotion>,
 }
@@ -381,7 +379,6 @@ impl WallSet {
             }
         }
         let mut set = WallSet {
-            omega: vec![DVec3::ZERO; walls.len()],
             motion: vec![WallMotion::default(); walls.len()],
             walls,
             surfaces,
@@ -400,10 +397,9 @@ impl WallSet {
                 None if w.motion.is_empty() => None,
                 None => Some(motion::compose(&w.motion, t)),
             };
-            self.omega[k] = kin.map_or_else(|| w.omega(t), |k| k.omega);
             let reference = w.reference_point(t);
             self.motion[k] = WallMotion {
-                omega: self.omega[k],
+                omega: kin.map_or_else(|| w.omega(t), |k| k.omega),
                 reference,
                 v_reference: kin.map_or(DVec3::ZERO, |k| k.velocity_at(reference)),
                 axis: single,
