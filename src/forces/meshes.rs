@@ -12,7 +12,7 @@ use crate::contact::batch::{self, LANES};
 use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
-use crate::neighbor::{MATCH_COS, MeshCandidate, MeshSlots};
+use crate::neighbor::{MeshCandidate, MeshSlots};
 use crate::walls::trimesh::{MeshHit, Scratch};
 use crate::walls::{Hit, Shape};
 use glam::DVec3;
@@ -83,16 +83,9 @@ pub(super) fn sweep<const AUDIT: bool>(
             }
         };
         let kept = &mut slots[ci];
-        // the one started slot, if exactly one is
-        let one = (c.live.count_ones() == 1).then(|| c.live.trailing_zeros() as usize);
-        if let (1, Some(one)) = (ms.hits.len(), one)
-            && kept.0[one].n.dot(ms.normals[0]) > MATCH_COS
-        {
-            // the common case: one contact going on (what `assign` finds)
-            ms.slot_of[0] = Some(one);
-        } else {
-            kept.assign(&ms.normals, &mut ms.slot_of, |h| forget(h, 0.0, sums.mech));
-        }
+        kept.assign(&ms.normals, &mut ms.slot_of, c.live, |h| {
+            forget(h, 0.0, sums.mech)
+        });
         if !surf.active {
             // the surface was removed: every contact ends, its springs
             // (the normal one too) discarded

@@ -22,7 +22,7 @@ pub const MESH_SLOTS: usize = 4;
 
 /// Two normals closer than this angle's cosine (60 degrees) may be the
 /// same contact on consecutive steps; the nearest pair is matched first.
-pub const MATCH_COS: f64 = 0.5;
+const MATCH_COS: f64 = 0.5;
 
 /// One kept contact: its normal in the mesh frame and its history.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -78,15 +78,25 @@ impl MeshSlots {
     /// first, while their normals are within 60 degrees; then each
     /// remaining contact takes the first free slot. Returns per contact its
     /// slot, or `None` if no slot is left, and forgets (through `forget`,
-    /// then resets) every started slot that no contact took.
+    /// then resets) every started slot that no contact took. `live` is
+    /// [`Self::live`]: with one started slot and one contact near it (the
+    /// common case), that is the answer without the search.
     pub fn assign(
         &mut self,
         n: &[DVec3],
         out: &mut [Option<usize>],
+        live: u8,
         mut forget: impl FnMut(&History),
     ) {
         let out = &mut out[..n.len()];
         out.fill(None);
+        if let ([n0], 1) = (n, live.count_ones()) {
+            let s = live.trailing_zeros() as usize;
+            if self.0[s].n.dot(*n0) > MATCH_COS {
+                out[0] = Some(s);
+                return;
+            }
+        }
         let mut taken = [false; MESH_SLOTS];
         loop {
             let mut best: Option<(f64, usize, usize)> = None;
@@ -194,11 +204,38 @@ mod tests {
         let mut forgotten = 0;
         // the floor's normal turned a little; the side wall's is gone; a new one along y
         let n = [DVec3::Y, DVec3::new(0.05, 0.0, -1.0).normalize()];
-        c.assign(&n, &mut out, |_| forgotten += 1);
+        c.assign(&n, &mut out, c.live(), |_| forgotten += 1);
         assert_eq!(out[..2], [Some(1), Some(0)]);
         assert_eq!(forgotten, 1);
         assert!(c.0[0].hist.started && !c.0[1].hist.started);
         assert_eq!(c.0[1].n, DVec3::Y);
+    }
+
+    /// One contact going on keeps its slot; one far from the only kept
+    /// normal (90 degrees) is a new contact, the old one forgotten.
+    #[test]
+    fn one_contact_keeps_or_starts_its_history() {
+        let mut c = cand();
+        c.0[1] = MeshSlot {
+            n: -DVec3::Z,
+            hist: started(),
+        };
+        let mut out = [None; 1];
+        let mut forgotten = 0;
+        c.assign(
+            &[DVec3::new(0.01, 0.0, -1.0).normalize()],
+            &mut out,
+            c.live(),
+            |_| forgotten += 1,
+        );
+        assert_eq!((out, forgotten), ([Some(1)], 0));
+        c.assign(&[DVec3::X], &mut out, c.live(), |_| forgotten += 1);
+        assert_eq!((out, forgotten), ([Some(0)], 1));
+        assert_eq!(
+            c.live(),
+            0,
+            "the new contact's history starts at its evaluation"
+        );
     }
 
     /// More contacts than slots: the extra ones get none.
@@ -207,7 +244,7 @@ mod tests {
         let mut c = cand();
         let n = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z];
         let mut out = [None; 5];
-        c.assign(&n, &mut out, |_| {});
+        c.assign(&n, &mut out, c.live(), |_| {});
         assert_eq!(out, [Some(0), Some(1), Some(2), Some(3), None]);
     }
 

@@ -15,7 +15,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 pub use grid::CellGrid;
-pub use mesh::{MATCH_COS, MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
+pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
 pub use store::{NO_SLOT, PairStore};
 
 /// Listed pairs from which a list build sorts them in parallel.
