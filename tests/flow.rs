@@ -243,12 +243,14 @@ fn deletion_leaves_survivors_untouched() {
 }
 
 /// A resume from a checkpoint in the middle of the inflow, with the
-/// outflow taking particles, continues bit-identically.
+/// outflow taking particles, continues bit-identically, from whichever
+/// checkpoint it starts (the flow's steps do not depend on when the lists
+/// were last built).
 #[test]
 fn resume_mid_inflow_is_bit_identical() {
     let dir = tmpdir("flow", "resume");
     let scenario = write(&dir, "feed.toml", FEED);
-    let (a, b) = (dir.join("a"), dir.join("b"));
+    let a = dir.join("a");
     scree_ok(&[
         "run",
         arg(&scenario),
@@ -258,37 +260,48 @@ fn resume_mid_inflow_is_bit_identical() {
         "--threads",
         "2",
         "--set",
-        "checkpoint.interval=0.2",
+        "checkpoint.interval=0.1",
         "--set",
         "checkpoint.keep=5",
         "--set",
         "run.duration=0.4",
     ]);
-    copy_dir(&a, &b);
-    scree_ok(&[
-        "resume",
-        arg(&b),
-        "--from",
-        "checkpoint-000000013333.bin",
-        "-q",
-        "--threads",
-        "1",
-    ]);
     let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
-    let series = String::from_utf8(read(&a, "series.csv")).unwrap();
-    let last = series.lines().last().unwrap().to_string();
-    assert!(last.starts_with("0.4"), "{last}");
-    assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
-    for k in 0..3 {
-        let f = format!("frames/particles_{k:06}.vtu");
-        assert_eq!(read(&a, &f), read(&b, &f), "{f}");
+    for (from, threads) in [
+        ("checkpoint-000000006667.bin", "1"),
+        ("checkpoint-000000013334.bin", "2"),
+    ] {
+        let b = dir.join(&from[11..23]);
+        copy_dir(&a, &b);
+        scree_ok(&[
+            "resume",
+            arg(&b),
+            "--from",
+            from,
+            "-q",
+            "--threads",
+            threads,
+        ]);
+        let series = String::from_utf8(read(&a, "series.csv")).unwrap();
+        let last = series.lines().last().unwrap().to_string();
+        assert!(last.starts_with("0.4"), "{last}");
+        assert_eq!(
+            read(&a, "series.csv"),
+            read(&b, "series.csv"),
+            "from {from}"
+        );
+        for k in 0..3 {
+            let f = format!("frames/particles_{k:06}.vtu");
+            assert_eq!(read(&a, &f), read(&b, &f), "{f} from {from}");
+        }
+        let summary: serde_json::Value = serde_json::from_slice(&read(&b, "summary.json")).unwrap();
+        let flow = &summary["flow"];
+        assert_eq!(
+            flow["particles_inserted"].as_u64().unwrap(),
+            flow["particles_in_system"].as_u64().unwrap()
+                + flow["particles_deleted"].as_u64().unwrap()
+        );
     }
-    let summary: serde_json::Value = serde_json::from_slice(&read(&b, "summary.json")).unwrap();
-    let flow = &summary["flow"];
-    assert_eq!(
-        flow["particles_inserted"].as_u64().unwrap(),
-        flow["particles_in_system"].as_u64().unwrap() + flow["particles_deleted"].as_u64().unwrap()
-    );
 }
 
 fn copy_dir(from: &std::path::Path, to: &std::path::Path) {

@@ -1,13 +1,13 @@
 //! One inflow: particles added at a steady rate from a region or a face.
 //!
 //! The inflow tracks a target, `rate * (min(t, stop) - start)` of mass (kg)
-//! or of particles, capped at `total_mass`. It places particles while what
-//! it has put in is below the target: at every neighbour-list build (which
-//! comes anyway), and at any step at which the target is a whole next
-//! particle ahead (which costs a list build of its own, so it then goes
-//! ahead as far as a build allows). So what it has put in stays within one
-//! particle of the target at every step: never ahead by a particle, never
-//! behind by one, unless the source is blocked, which it counts.
+//! or of particles, capped at `total_mass`. At every step at which the
+//! target is a whole next particle ahead of what it has put in, it places
+//! that particle (and any more that are due). So what it has put in stays
+//! within one particle of the target at every step, never ahead of it and
+//! never behind by one, unless the source is blocked, which it counts.
+//! When it places depends on the time and its own state only, not on when
+//! the neighbour lists are built: the same steps after a resume.
 
 use crate::insert::{RadiusDist, Region};
 use glam::DVec3;
@@ -217,16 +217,14 @@ impl Inflow {
         self.state.mass >= self.spec.total_mass
     }
 
-    /// Whether a particle is to be placed at time `t`: at a list build
-    /// (`building`) whenever it is behind its target, otherwise once the
-    /// target is a whole next particle ahead.
-    pub fn wants(&self, t: f64, building: bool) -> bool {
+    /// Whether a particle is to be placed at time `t`: once the target is
+    /// a whole next particle ahead.
+    pub fn wants(&self, t: f64) -> bool {
         if self.exhausted() {
             return false;
         }
         let (done, next) = self.progress();
-        let lag = self.target(t) - done;
-        if building { lag > 0.0 } else { lag >= next }
+        self.target(t) - done >= next
     }
 
     /// How far behind its target it is at `t` (kg or particles; negative:

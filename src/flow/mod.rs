@@ -3,12 +3,17 @@
 //! [`Flow::exchange`] is a stage of the step, between the drift and the
 //! neighbour-list build: outflows ([`outflow`]) delete the particles whose
 //! centre has entered them, inflows ([`inflow`]) add the particles that are
-//! due, and the [`Ledger`] accounts for every one. The stage runs where a
-//! list build comes anyway, and at the steps at which an inflow is a whole
-//! particle behind or an outflow check is due; whenever it changes the
-//! particles, the lists are rebuilt before the force pass (histories follow
-//! their ids; ids are never reused, so no history is ever given to another
-//! particle).
+//! due, and the [`Ledger`] accounts for every one. The stage runs at the
+//! steps at which an inflow is a whole particle behind or an outflow check
+//! is due (every [`OUTFLOW_EVERY`] steps): steps that depend on the step
+//! count and the flow's own state, never on when the lists are built, so
+//! a resumed run adds and deletes at the same steps. Where it deleted particles,
+//! the lists are rebuilt before the force pass (histories follow their
+//! ids; ids are never reused, so no history is ever given to another
+//! particle); particles it only added are appended to the lists
+//! ([`crate::neighbor::NeighborList::append`]), and the particles a new
+//! one must not overlap are found through the lists' cell grid: between
+//! builds, what an inflow costs is in proportion to what it puts in.
 //!
 //! **Timing.** A new particle appears at the end of the step, at its
 //! placed centre with its initial velocity: it enters during the step
@@ -23,14 +28,14 @@ pub mod outflow;
 pub use inflow::{Face, FaceShape, Inflow, InflowSpec, InflowState, Rate, Source};
 pub use outflow::{Drain, Outflow};
 
+use crate::neighbor::NeighborList;
 use crate::state::Particles;
 use crate::walls::WallSet;
 use glam::DVec3;
 use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
 
-/// Steps between outflow checks when no list build comes sooner (a check
-/// scans the positions).
+/// Steps between outflow checks (a check scans the positions).
 pub const OUTFLOW_EVERY: u64 = 100;
 
 /// Every particle that entered and left the run, carried by checkpoints.
@@ -139,28 +144,34 @@ impl Flow {
         Ok(())
     }
 
-    /// Whether the stage has work at `step` (time `t`, s) if no list build
-    /// comes: an inflow a whole particle behind, or an outflow check due.
-    pub fn due(&self, step: u64, t: f64) -> bool {
-        (!self.outflows.is_empty() && step.is_multiple_of(OUTFLOW_EVERY))
-            || self.inflows.iter().any(|f| f.wants(t, false))
+    /// Whether the outflows are checked at `step`.
+    fn draining(&self, step: u64) -> bool {
+        !self.outflows.is_empty() && step.is_multiple_of(OUTFLOW_EVERY)
     }
 
-    /// The stage: deletes what the outflows take and adds what the
-    /// inflows are due (at a list build, `building`, whatever they are
-    /// behind). `p` holds positions at `t` (s) and half-step velocities;
-    /// `step` is `(dt, gravity)`. Returns true if it changed the particles.
+    /// Whether the stage has work at `step` (time `t`, s): an inflow a
+    /// whole particle behind, or an outflow check due.
+    pub fn due(&self, step: u64, t: f64) -> bool {
+        self.draining(step) || self.inflows.iter().any(|f| f.wants(t))
+    }
+
+    /// The stage at `step`: deletes what the outflows take, if they are
+    /// checked at this step, and adds what the inflows are due. `p` holds
+    /// positions at `t` (s) and half-step velocities; `dt_g` is `(dt,
+    /// gravity)`; `lists` the neighbour lists of `p` and the largest
+    /// displacement (m) since their particles were listed.
     pub fn exchange(
         &mut self,
         p: &mut Particles,
         walls: &WallSet,
-        t: f64,
-        step: (f64, DVec3),
-        building: bool,
-    ) -> bool {
-        let deleted = self.drain(p, step);
-        let added = self.feed(p, walls, t, step, building);
-        deleted || added
+        (step, t, dt_g): (u64, f64, (f64, DVec3)),
+        lists: (&NeighborList, f64),
+    ) -> Exchanged {
+        let deleted = self.draining(step) && self.drain(p, dt_g);
+        // storage is as listed unless some were deleted
+        let lists = (!deleted).then_some(lists);
+        let added = self.feed(p, walls, t, dt_g, lists);
+        Exchanged { deleted, added }
     }
 
     /// Deletes the particles that an outflow takes.
@@ -192,35 +203,30 @@ impl Flow {
         true
     }
 
-    /// Adds the particles that the inflows are due.
+    /// Adds the particles that the inflows are due; `lists` as for
+    /// [`Self::exchange`], if storage is as listed.
     fn feed(
         &mut self,
         p: &mut Particles,
         walls: &WallSet,
         t: f64,
         (dt, gravity): (f64, DVec3),
-        building: bool,
+        lists: Option<(&NeighborList, f64)>,
     ) -> bool {
         let mut added = false;
         let mut scratch = Vec::new();
         for f in &mut self.inflows {
-            if !f.wants(t, building) {
+            if !f.wants(t) {
                 continue;
             }
-            // a whole particle behind, it goes ahead by up to one, as at a
-            // list build: twice as long until the next forced build
-            let building = building || f.wants(t, false);
-            let mut near =
-                Nearby::around(p, f.spec.source.bounds(f.spec.radius.bounds().1), self.rmax);
-            while f.wants(t, building) && self.ledger.next_id < u32::MAX {
-                let due = f.wants(t, false);
+            let bounds = f.spec.source.bounds(f.spec.radius.bounds().1);
+            let mut near = Nearby::around(p, bounds, self.rmax, lists);
+            while f.wants(t) && self.ledger.next_id < u32::MAX {
                 let placed =
                     f.place(|x, r| near.clear(p, x, r) && !walls.overlaps(x, r, &mut scratch));
                 let Some((x, r, v0)) = placed else {
-                    if due {
-                        f.state.blocked_steps += 1;
-                        f.state.blocked = true;
-                    }
+                    f.state.blocked_steps += 1;
+                    f.state.blocked = true;
                     break;
                 };
                 f.state.blocked = false;
@@ -251,6 +257,15 @@ impl Flow {
     }
 }
 
+/// What the flow stage changed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Exchanged {
+    /// Particles were deleted: storage moved.
+    pub deleted: bool,
+    /// Particles were appended to storage.
+    pub added: bool,
+}
+
 /// The particles near an inflow's source, in a hash grid of cells of the
 /// largest diameter: what a new particle must not overlap.
 struct Nearby {
@@ -260,17 +275,33 @@ struct Nearby {
 
 impl Nearby {
     /// The particles whose centre is within `rmax` (m) of spheres placed
-    /// in the box `(lo, hi)`.
-    fn around(p: &Particles, (lo, hi): (DVec3, DVec3), rmax: f64) -> Self {
+    /// in the box `(lo, hi)`: those the neighbour lists' grid holds near
+    /// it if `lists` are given (the lists of `p` and how far their
+    /// particles moved since they were listed, m), else all scanned.
+    fn around(
+        p: &Particles,
+        (lo, hi): (DVec3, DVec3),
+        rmax: f64,
+        lists: Option<(&NeighborList, f64)>,
+    ) -> Self {
         let mut near = Nearby {
             cell: (2.0 * rmax).max(1e-12),
             cells: FxHashMap::default(),
         };
         let (lo, hi) = (lo - DVec3::splat(2.0 * rmax), hi + DVec3::splat(2.0 * rmax));
-        for (k, &x) in p.x.iter().enumerate() {
+        let mut take = |k: usize| {
+            let x = p.x[k];
             if x.cmpge(lo).all() && x.cmple(hi).all() {
                 near.add(k, x);
             }
+        };
+        match lists {
+            Some((nl, moved)) if nl.builds > 0 && nl.build_positions().len() <= p.len() => {
+                nl.for_each_near(lo, hi, moved, |k| take(k as usize));
+                // those another inflow has just put in
+                (nl.build_positions().len()..p.len()).for_each(take);
+            }
+            _ => (0..p.len()).for_each(take),
         }
         near
     }

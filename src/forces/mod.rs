@@ -80,6 +80,8 @@ pub struct ForcePass {
     /// `NeighborList::builds`, range count and particle count the
     /// partition was made for.
     made_for: Option<(u64, usize, usize)>,
+    /// Listed pairs the partition covers.
+    pairs_made: usize,
     /// Range `r` holds particles `bounds[r]..bounds[r + 1]`.
     bounds: Vec<usize>,
     /// Per range, its pairs in key order with `SIDE_I` / `SIDE_J` flags.
@@ -330,7 +332,7 @@ pub fn compute(
 ) -> (usize, f64, Option<StepEnergy<f64>>) {
     let threads = opt.team.map_or(1, Team::threads);
     let ranges = partition::range_count(threads, p.len(), opt.share_min);
-    pass.partition(nl, &p.coordination, ranges, ranges == threads);
+    pass.partition(nl, (&p.x, &p.coordination), ranges, ranges == threads);
     let near = pass.near_for(nl, &p.x, &opt);
     pass.mech
         .resize(if opt.audit { p.len() } else { 0 }, BodyLoads::default());

@@ -11,6 +11,7 @@
 
 use super::{ForcePass, RangeBuf};
 use crate::neighbor::{NO_SLOT, NeighborList};
+use glam::DVec3;
 
 /// Default particle count from which the pass is cut into
 /// [`RANGES_PER_THREAD`] ranges per thread, handed out dynamically
@@ -43,17 +44,27 @@ pub(super) fn range_count(threads: usize, n: usize, share_min: usize) -> usize {
 impl ForcePass {
     /// Splits the particles into `ranges` ranges (`balance`: one range per
     /// thread, re-balanced from the measured times) and lists each range's
-    /// pairs; groups the store's slots by owning range.
+    /// pairs; groups the store's slots by owning range. Particles appended
+    /// to the lists since ([`NeighborList::append`]) extend the partition
+    /// instead ([`Self::extend`]). `x` are the positions (m).
     pub(super) fn partition(
         &mut self,
         nl: &mut NeighborList,
-        coord: &[u32],
+        (x, coord): (&[DVec3], &[u32]),
         ranges: usize,
         balance: bool,
     ) {
         let n = coord.len();
         let key = (nl.builds, ranges, n);
         if self.made_for == Some(key) {
+            return;
+        }
+        if let Some((builds, r, n0)) = self.made_for
+            && builds == nl.builds
+            && r == ranges
+            && n0 < n
+        {
+            self.extend(nl, x, n0);
             return;
         }
         assert!(nl.pairs.len() < INDEX as usize, "too many listed pairs");
@@ -67,6 +78,7 @@ impl ForcePass {
             b.busy = 0.0;
         }
         self.made_for = Some(key);
+        self.pairs_made = nl.pairs.len();
         self.near_valid = false;
         self.bounds.clear();
         if ranges == 1 {
@@ -79,7 +91,7 @@ impl ForcePass {
         // (about 12 tests; `coord` is the last evaluation's count), a
         // wall candidate's distance query
         let weight = |k: usize| {
-            (nl.pair_start[k + 1] - nl.pair_start[k]) as usize
+            nl.pair_count[k] as usize
                 + 12 * coord[k] as usize
                 + 4 * (nl.wall_start[k + 1] - nl.wall_start[k]) as usize
                 + 2
@@ -150,6 +162,42 @@ impl ForcePass {
         for s in nl.slot.iter_mut().filter(|s| **s != NO_SLOT) {
             *s = new_of[*s as usize];
         }
+    }
+
+    /// Extends the partition made for `n0` particles to those that the
+    /// lists hold now, appended since (positions `x`, m): the new particles
+    /// join the last range, and each range's list, and its near list if
+    /// in use, gets the appended pairs with a body in the range at its end
+    /// (in key order, the order the force pass needs; the near lists keep
+    /// them all, as the new particles' positions join those the near lists
+    /// are measured from).
+    fn extend(&mut self, nl: &NeighborList, x: &[DVec3], n0: usize) {
+        let n = x.len();
+        let ranges = self.bounds.len() - 1;
+        self.bounds[ranges] = n;
+        let inner = &self.bounds[1..ranges];
+        let owner = |k: u32| inner.partition_point(|&b| b <= k as usize);
+        for (k, &[a, b]) in nl.pairs.iter().enumerate().skip(self.pairs_made) {
+            let (ta, tb, k) = (owner(a), owner(b), k as u32);
+            let entries = if ta == tb {
+                [(ta, k | SIDE_I | SIDE_J), (usize::MAX, 0)]
+            } else {
+                [(ta, k | SIDE_I), (tb, k | SIDE_J)]
+            };
+            for (t, e) in entries.into_iter().filter(|e| e.0 != usize::MAX) {
+                if let Some(l) = self.lists.get_mut(t) {
+                    l.push(e);
+                }
+                if self.near_valid {
+                    self.bufs[t].near.push(e);
+                }
+            }
+        }
+        if self.near_valid {
+            self.near_from.extend_from_slice(&x[n0..]);
+        }
+        self.pairs_made = nl.pairs.len();
+        self.made_for = Some((nl.builds, ranges, n));
     }
 
     /// Moves the shares toward equal finishing times: thread `t` did weight

@@ -3,6 +3,7 @@
 use glam::DVec3;
 
 /// Particles binned into cubic cells, stored as a counting sort.
+#[derive(Clone, Debug, Default)]
 pub struct CellGrid {
     pub origin: DVec3,
     pub cell: f64,
@@ -104,6 +105,24 @@ impl CellGrid {
                 for &k in &self.items[self.start[x0] as usize..self.start[x1 + 1] as usize] {
                     f(k);
                 }
+            }
+        }
+    }
+
+    /// Calls `f` with every storage index binned in a cell that meets the
+    /// box `lo..hi` (m); points beyond the grid fall in its edge cells.
+    pub fn for_each_in_box(&self, lo: DVec3, hi: DVec3, mut f: impl FnMut(u32)) {
+        if self.items.is_empty() {
+            return;
+        }
+        let (a, b) = (self.coords(lo), self.coords(hi));
+        for z in a[2]..=b[2] {
+            for y in a[1]..=b[1] {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                let (s, e) = (self.start[row + a[0]], self.start[row + b[0] + 1]);
+                self.items[s as usize..e as usize]
+                    .iter()
+                    .for_each(|&k| f(k));
             }
         }
     }

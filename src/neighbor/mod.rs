@@ -3,6 +3,7 @@
 //! histories they carry, keyed by global ids so that they survive rebuilds
 //! and particle re-ordering.
 
+mod append;
 pub mod grid;
 pub mod mesh;
 pub mod store;
@@ -13,6 +14,7 @@ use crate::state::Particles;
 use crate::walls::{Pose, Shape, WallSet};
 use glam::DVec3;
 use rayon::prelude::*;
+use rustc_hash::FxHashMap;
 
 pub use grid::CellGrid;
 pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
@@ -45,9 +47,8 @@ pub struct NeighborList {
     pub slot: Vec<u32>,
     /// Histories and constants of the pairs in contact.
     pub store: PairStore,
-    /// Particle `k` is in `pair_start[k + 1] - pair_start[k]` listed pairs
-    /// (prefix sums).
-    pub pair_start: Vec<u32>,
+    /// Listed pairs of each particle (the force pass's cost model).
+    pub pair_count: Vec<u32>,
     /// Wall candidates sorted by (particle storage index, surface).
     pub walls: Vec<WallCandidate>,
     /// For each particle, its slice of `walls`.
@@ -60,8 +61,17 @@ pub struct NeighborList {
     pub mesh_start: Vec<u32>,
     /// The mesh candidates' triangles (indices into their meshes).
     pub mesh_tris: Vec<u32>,
-    /// Positions at the last build.
+    /// Positions at the last build, and of the particles appended since
+    /// ([`Self::append`]) where they were placed.
     pub(crate) x_build: Vec<DVec3>,
+    /// The particles of the last build in their cells, by their positions
+    /// then: what [`Self::append`] and [`Self::for_each_near`] search.
+    grid: CellGrid,
+    /// The particles appended since, by the same cells.
+    fresh: FxHashMap<[i64; 3], Vec<u32>>,
+    /// Largest radius (m) and largest id of the particles listed.
+    rmax: f64,
+    max_id: Option<u32>,
     /// Wall angles and poses at the last build.
     angle_build: Vec<(f64, Pose)>,
     /// Number of builds so far.
@@ -139,6 +149,8 @@ impl NeighborList {
         // particle pairs
         let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
         let grid = CellGrid::build(&p.x, 2.0 * rmax + self.skin);
+        self.rmax = rmax;
+        self.max_id = p.id.iter().copied().max();
         let skin = self.skin;
         let mut found: Vec<(u64, [u32; 2])> = (0..n.div_ceil(chunk))
             .into_par_iter()
@@ -158,7 +170,9 @@ impl NeighborList {
                 out
             })
             .collect();
-        drop(grid);
+        // kept for appends and searches until the next build
+        self.grid = grid;
+        self.fresh.clear();
         // a small list is sorted on this thread: rayon's splitting cost more
         // than it saved on the drum's 5,651 pairs (230-330 us against
         // 135-185 us serially, one thread); the threshold is not tuned
@@ -201,15 +215,12 @@ impl NeighborList {
         drop(found);
 
         // listed pairs per particle (the force pass's cost model)
-        let mut count = vec![0u32; n + 1];
+        self.pair_count.clear();
+        self.pair_count.resize(n, 0);
         for pr in &self.pairs {
-            count[pr[0] as usize + 1] += 1;
-            count[pr[1] as usize + 1] += 1;
+            self.pair_count[pr[0] as usize] += 1;
+            self.pair_count[pr[1] as usize] += 1;
         }
-        for k in 0..n {
-            count[k + 1] += count[k];
-        }
-        self.pair_start = count;
 
         // wall candidates
         let cands: Vec<(u32, u32)> = (0..n.div_ceil(chunk))
@@ -217,11 +228,7 @@ impl NeighborList {
             .flat_map_iter(|c| {
                 let mut out = Vec::new();
                 for k in c * chunk..((c + 1) * chunk).min(n) {
-                    for (s, surf) in walls.surfaces.iter().enumerate() {
-                        if surf.active && surf.shape.hit(p.x[k], p.radius[k], skin).is_some() {
-                            out.push((k as u32, s as u32));
-                        }
-                    }
+                    out.extend(wall_hits(walls, p.x[k], p.radius[k], skin).map(|s| (k as u32, s)));
                 }
                 out
             })
@@ -234,13 +241,7 @@ impl NeighborList {
             let hist = old_walls
                 .binary_search_by_key(&wall_key(id, s), |e| e.0)
                 .map_or_else(|_| History::default(), |i| old_walls[i].1);
-            self.walls.push(WallCandidate {
-                particle: k,
-                id,
-                surface: s,
-                hist,
-            });
-            self.wall_start[k as usize + 1] += 1;
+            self.push_wall(k, id, s, hist);
         }
         for k in 0..n {
             self.wall_start[k + 1] += self.wall_start[k];
@@ -311,15 +312,7 @@ impl NeighborList {
         self.mesh_tris.clear();
         self.mesh_start.clear();
         self.mesh_start.resize(n + 1, 0);
-        let surfaces: Vec<(u32, MeshShapeRef)> = (walls.surfaces.iter().enumerate())
-            .filter(|(_, s)| s.active)
-            .filter_map(
-                |(k, s)| match (&s.shape, &walls.walls[s.wall as usize].mesh) {
-                    (Shape::Mesh(m), Some(d)) => Some((k as u32, (*m, &*d.mesh))),
-                    _ => None,
-                },
-            )
-            .collect();
+        let surfaces = mesh_surfaces(walls);
         if !surfaces.is_empty() {
             let chunk = n.div_ceil(8 * rayon::current_num_threads()).max(256);
             let skin = self.skin;
@@ -330,45 +323,52 @@ impl NeighborList {
                     let (mut out, mut tris) = (Vec::new(), Vec::new());
                     for k in c * chunk..((c + 1) * chunk).min(n) {
                         let reach = p.radius[k] + skin;
-                        for &(s, (m, mesh)) in &surfaces {
-                            let xb = m.to_mesh(p.x[k]);
-                            if (xb - m.center).length() >= m.radius + reach {
-                                continue;
-                            }
-                            let before = tris.len();
-                            mesh.near(xb, reach, &mut tris);
-                            if tris.len() > before {
-                                out.push((k as u32, s, (tris.len() - before) as u32));
-                            }
-                        }
+                        mesh_hits(&surfaces, k as u32, p.x[k], reach, (&mut out, &mut tris));
                     }
                     (out, tris)
                 })
                 .collect();
-            for (cands, tris) in found {
-                let mut at = 0usize;
-                for (k, s, len) in cands {
-                    let id = p.id[k as usize];
-                    let key = crate::contact::history::wall_key(id, s);
-                    let slots = mesh::slots_of(old, key);
-                    self.meshes.push(MeshCandidate {
-                        particle: k,
-                        id,
-                        surface: s,
-                        tri_start: (self.mesh_tris.len() + at) as u32,
-                        tri_len: len,
-                        live: slots.live(),
-                    });
-                    self.mesh_slots.push(slots);
-                    at += len as usize;
-                    self.mesh_start[k as usize + 1] += 1;
-                }
-                self.mesh_tris.extend_from_slice(&tris);
+            for chunk in found {
+                self.push_meshes(p, old, chunk);
             }
         }
         for k in 0..n {
             self.mesh_start[k + 1] += self.mesh_start[k];
         }
+    }
+
+    /// Appends a wall candidate of particle `k` (storage index, id `id`)
+    /// and counts it in `wall_start[k + 1]`.
+    fn push_wall(&mut self, k: u32, id: u32, surface: u32, hist: History) {
+        self.walls.push(WallCandidate {
+            particle: k,
+            id,
+            surface,
+            hist,
+        });
+        self.wall_start[k as usize + 1] += 1;
+    }
+
+    /// Appends mesh candidates with the histories of `old` (sorted by key
+    /// and slot), each counted in `mesh_start[particle + 1]`.
+    fn push_meshes(&mut self, p: &Particles, old: &[MeshHistory], (cands, tris): ChunkMeshes) {
+        let mut at = 0usize;
+        for (k, s, len) in cands {
+            let id = p.id[k as usize];
+            let slots = mesh::slots_of(old, wall_key(id, s));
+            self.meshes.push(MeshCandidate {
+                particle: k,
+                id,
+                surface: s,
+                tri_start: (self.mesh_tris.len() + at) as u32,
+                tri_len: len,
+                live: slots.live(),
+            });
+            self.mesh_slots.push(slots);
+            at += len as usize;
+            self.mesh_start[k as usize + 1] += 1;
+        }
+        self.mesh_tris.extend_from_slice(&tris);
     }
 
     /// The started wall-contact histories by key, sorted.
@@ -391,7 +391,10 @@ impl NeighborList {
         b(&self.pairs)
             + b(&self.slot)
             + self.store.bytes()
-            + b(&self.pair_start)
+            + b(&self.pair_count)
+            + b(&self.grid.start)
+            + b(&self.grid.items)
+            + self.fresh.capacity() * size_of::<([i64; 3], Vec<u32>)>()
             + b(&self.walls)
             + b(&self.wall_start)
             + b(&self.meshes)
@@ -406,6 +409,51 @@ impl NeighborList {
 /// One chunk's mesh candidates, `(particle, surface, triangle count)`,
 /// and their triangles in that order.
 type ChunkMeshes = (Vec<(u32, u32, u32)>, Vec<u32>);
+
+/// The active surfaces (indices into `WallSet::surfaces`) within `margin`
+/// (m) of a sphere of radius `r` at `x`, in surface order (mesh surfaces
+/// are searched by [`mesh_hits`]).
+fn wall_hits(walls: &WallSet, x: DVec3, r: f64, margin: f64) -> impl Iterator<Item = u32> + '_ {
+    (walls.surfaces.iter().enumerate())
+        .filter(move |(_, s)| s.active && s.shape.hit(x, r, margin).is_some())
+        .map(|(s, _)| s as u32)
+}
+
+/// The active mesh surfaces with their meshes.
+fn mesh_surfaces(walls: &WallSet) -> Vec<(u32, MeshShapeRef<'_>)> {
+    (walls.surfaces.iter().enumerate())
+        .filter(|(_, s)| s.active)
+        .filter_map(
+            |(k, s)| match (&s.shape, &walls.walls[s.wall as usize].mesh) {
+                (Shape::Mesh(m), Some(d)) => Some((k as u32, (*m, &*d.mesh))),
+                _ => None,
+            },
+        )
+        .collect()
+}
+
+/// Particle `k`'s mesh candidates at `x`: per surface of `surfaces`
+/// with triangles within `reach` (m), `(k, surface, triangle count)`
+/// pushed to `out` and the triangles to `tris`.
+fn mesh_hits(
+    surfaces: &[(u32, MeshShapeRef)],
+    k: u32,
+    x: DVec3,
+    reach: f64,
+    (out, tris): (&mut Vec<(u32, u32, u32)>, &mut Vec<u32>),
+) {
+    for &(s, (m, mesh)) in surfaces {
+        let xb = m.to_mesh(x);
+        if (xb - m.center).length() >= m.radius + reach {
+            continue;
+        }
+        let before = tris.len();
+        mesh.near(xb, reach, tris);
+        if tris.len() > before {
+            out.push((k, s, (tris.len() - before) as u32));
+        }
+    }
+}
 
 /// A mesh surface's pose and triangles.
 type MeshShapeRef<'a> = (crate::walls::MeshShape, &'a crate::walls::trimesh::TriMesh);

@@ -1,20 +1,20 @@
 //! The step's flow stage ([`crate::flow`]) and the mass it accounts for.
 
 use super::Simulation;
+use crate::flow::Exchanged;
 
 impl Simulation {
-    /// The flow stage ([`crate::flow::Flow::exchange`]) if it has work now: at a list
-    /// build (`build`) or when an inflow or outflow is due. True if it
-    /// changed the particles.
-    pub(super) fn exchange(&mut self, build: bool) -> bool {
+    /// The flow stage ([`crate::flow::Flow::exchange`]) if an inflow or
+    /// outflow is due; `moved2` is the largest squared displacement (m^2)
+    /// since the lists' particles were listed.
+    pub(super) fn exchange(&mut self, moved2: f64) -> Exchanged {
         let t = self.time();
-        if self.flow.is_empty() || !(build || self.flow.due(self.step, t)) {
-            return false;
+        if self.flow.is_empty() || !self.flow.due(self.step, t) {
+            return Exchanged::default();
         }
-        let step = (self.params.dt, self.params.gravity);
-        let changed = self
-            .flow
-            .exchange(&mut self.particles, &self.walls, t, step, build);
+        let at = (self.step, t, (self.params.dt, self.params.gravity));
+        let lists = (&self.nl, moved2.sqrt());
+        let changed = (self.flow).exchange(&mut self.particles, &self.walls, at, lists);
         if let Some(a) = &mut self.energy {
             a.flow = self.flow.ledger.energy;
         }

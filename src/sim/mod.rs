@@ -123,6 +123,10 @@ pub struct Simulation {
     /// Tune the near skin from `near_fraction` at every near-list build
     /// ([`forces::NearTune`]; the same bits either way); false keeps it.
     pub near_tuned: bool,
+    /// Append the particles an inflow adds between list builds to the
+    /// lists ([`NeighborList::append`]; the same bits as building them
+    /// anew, at a cost in proportion to what is added); false builds them.
+    pub append_lists: bool,
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
     /// Worker threads of the step's parallel regions, made when a region
@@ -229,6 +233,7 @@ impl Simulation {
             share_min: forces::SHARE_MIN,
             near_fraction: forces::NEAR_FRACTION,
             near_tuned: true,
+            append_lists: true,
             pass: ForcePass::default(),
             team: TeamSlot::default(),
         }
@@ -282,15 +287,22 @@ impl Simulation {
                 || self
                     .nl
                     .needs_rebuild(moved2, self.particles.len(), &self.walls);
-            let changed = self.exchange(build);
-            if changed {
-                near_moved2 = None;
-            }
+            let changed = self.exchange(moved2);
             if reorder {
                 // re-ordering builds the lists
                 self.reorder();
-            } else if build || changed {
-                self.nl.build(&self.particles, &self.walls);
+            } else {
+                // particles only added are appended to the lists if they can be
+                let append = changed.added && !build && !changed.deleted && self.append_lists;
+                let appended =
+                    append && (self.nl).append(&self.particles, &self.walls, moved2.sqrt());
+                if !appended && (build || changed.added || changed.deleted) {
+                    self.nl.build(&self.particles, &self.walls);
+                }
+            }
+            if changed.deleted {
+                // measured for storage as it was
+                near_moved2 = None;
             }
             done += 1;
             self.particle_steps += self.particles.len() as u64;
