@@ -29,7 +29,7 @@ pub struct PairContact {
 
 impl Simulation {
     /// The listed particle pairs that overlap at the current positions,
-    /// in the lists' order (by pair key).
+    /// by their ids (the lower first, then the higher).
     pub fn pair_contacts(&self) -> Vec<PairContact> {
         let p = &self.particles;
         let mut out = Vec::new();
@@ -64,6 +64,8 @@ impl Simulation {
                 force: -f_n * n - k_tan * s,
             });
         }
+        // appended pairs follow the build's (`NeighborList::pairs`)
+        out.sort_unstable_by_key(|c| c.ids);
         out
     }
 }

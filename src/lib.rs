@@ -2,8 +2,9 @@
 //!
 //! A time step ([`sim::Simulation::steps_while`]) is the opening kick and
 //! drift, the walls' motion, the neighbour lists' rebuild test, the
-//! inflows and outflows where a build is due or they are (and the build),
-//! then the force pass, which ends with the closing kick. The
+//! inflows and outflows where they are due, the lists' build (or the new
+//! particles appended to them), then the force pass, which ends with the
+//! closing kick. The
 //! modules by what they hold:
 //!
 //! - [`state`]: particles as a structure of arrays, addressed by global id;

@@ -29,6 +29,7 @@ pub struct Case {
 }
 
 const DRUM: &str = include_str!("../../bench/drum.toml");
+const DRUM_FEED: &str = include_str!("../../bench/drum-feed.toml");
 
 pub const CASES: &[Case] = &[
     Case {
@@ -53,6 +54,24 @@ pub const CASES: &[Case] = &[
         name: "long-drum",
         file: "bench/drum.toml",
         text: DRUM,
+        prepare_until: 0.6,
+        copies: 30,
+        default_steps: 500,
+        mesh: None,
+    },
+    Case {
+        name: "drum-feed",
+        file: "bench/drum-feed.toml",
+        text: DRUM_FEED,
+        prepare_until: 0.6,
+        copies: 1,
+        default_steps: 5000,
+        mesh: None,
+    },
+    Case {
+        name: "long-drum-feed",
+        file: "bench/drum-feed.toml",
+        text: DRUM_FEED,
         prepare_until: 0.6,
         copies: 30,
         default_steps: 500,

@@ -11,8 +11,10 @@ use std::path::{Path, PathBuf};
 /// Copies the bed of a prepared drum `copies` times along its axis into a
 /// drum `copies` times as long (ids renumbered; histories start afresh),
 /// stored in cell order, as a run keeps it (`neighbor.reorder_interval`),
-/// not copy by copy.
-fn replicate(sim: Simulation, copies: usize) -> Simulation {
+/// not copy by copy. The scenario's inflows and outflows (`loaded`) start
+/// afresh on the copies: an inflow of such a case starts at or after the
+/// preparation's end.
+fn replicate(sim: Simulation, copies: usize, loaded: &Loaded) -> Simulation {
     if copies <= 1 {
         return sim;
     }
@@ -61,6 +63,7 @@ fn replicate(sim: Simulation, copies: usize) -> Simulation {
     out.step = sim.step;
     out.walls.update(out.time());
     out.reorder();
+    out.flow = loaded.flow_of(&out.particles);
     out
 }
 
@@ -124,22 +127,12 @@ pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulatio
         case.file.replace(['/', '.'], "_"),
         checkpoint::scenario_hash(&key)
     ));
-    if let Ok(mut ck) = Checkpoint::read(&cache) {
-        let s = &loaded.setup;
-        let sim = Simulation::restore(
-            s.params,
-            s.law,
-            s.tables.clone(),
-            std::mem::take(&mut ck.body.particles),
-            crate::walls::WallSet::new(s.walls.clone()),
-            ck.meta.step,
-            &ck.body.pair_hist,
-            &ck.body.wall_hist,
-            &ck.body.mesh_hist,
-            ck.body.last.clone(),
-        );
-        drop(ck);
-        return Ok(replicate(sim, case.copies));
+    // a cached state that does not restore is prepared anew
+    let cached = Checkpoint::read(&cache)
+        .ok()
+        .and_then(|mut ck| crate::driver::restore(&loaded, &cache, &mut ck).ok());
+    if let Some(sim) = cached {
+        return Ok(replicate(sim, case.copies, &loaded));
     }
     let mut prep = loaded.prepare()?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
@@ -155,5 +148,5 @@ pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulatio
         let _ = std::fs::create_dir_all(dir).and_then(|_| snap.save(&cache));
     }
     drop(snap);
-    Ok(replicate(prep.sim, case.copies))
+    Ok(replicate(prep.sim, case.copies, &loaded))
 }

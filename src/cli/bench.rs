@@ -141,6 +141,7 @@ fn as_failure(e: Error) -> Error {
 /// The prepared state with the comparison switches of the command line.
 fn tuned(mut s: Simulation, a: &super::BenchArgs) -> Simulation {
     s.batch_pairs = !a.scalar_kernel;
+    s.append_lists = !a.rebuild_on_insert;
     if a.serial_forces {
         s.parallel_min_pairs = usize::MAX;
     }

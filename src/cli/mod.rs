@@ -38,7 +38,7 @@ pub enum Command {
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Case to run (repeatable): drum, drum-mesh, long-drum, ledge, box-2m. Default: drum, drum-mesh, long-drum, ledge.
+    /// Case to run (repeatable): drum, drum-mesh, long-drum, drum-feed, long-drum-feed, ledge, box-2m. Default: drum, drum-mesh, long-drum, ledge.
     #[arg(long)]
     pub case: Vec<String>,
     /// Thread counts to time, comma-separated.
@@ -65,6 +65,11 @@ pub struct BenchArgs {
     /// listed pair every step; same results either way), for comparison.
     #[arg(long, value_name = "F")]
     pub near_fraction: Option<f64>,
+    /// Build the neighbour lists anew whenever an inflow adds particles
+    /// between builds, instead of appending them (same results), for
+    /// comparison.
+    #[arg(long)]
+    pub rebuild_on_insert: bool,
     /// Write each case's prepared starting state as a LAMMPS data file
     /// `DIR/CASE.data` (atom_style sphere, SI) instead of timing, for a
     /// side-by-side run with bench/lammps/drum.in. Existing files are kept.

@@ -21,7 +21,8 @@
 //!    ([`crate::integrate`]).
 //!
 //! **Summation order.** Each particle adds its pair contributions in the
-//! order of the pair list, which is sorted by pair key, so a particle sees
+//! order of the pair list, which holds each particle's pairs in the order
+//! of their keys ([`NeighborList::pairs`]), so a particle sees
 //! its partners in ascending global id; then its walls; then gravity. That
 //! order does not depend on the thread count, hence the same bits on any.
 //!

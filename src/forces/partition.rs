@@ -171,6 +171,7 @@ impl ForcePass {
     /// (in key order, the order the force pass needs; the near lists keep
     /// them all, as the new particles' positions join those the near lists
     /// are measured from).
+    #[inline(never)]
     fn extend(&mut self, nl: &NeighborList, x: &[DVec3], n0: usize) {
         let n = x.len();
         let ranges = self.bounds.len() - 1;

@@ -40,6 +40,8 @@ impl NeighborList {
     /// [`Self::build_positions`]). Returns false, changing nothing, where
     /// the lists cannot be extended (build them instead): none built, or
     /// an appended id not above every listed one.
+    // not inlined: it comes rarely, and its cost shows in profiles by name
+    #[inline(never)]
     pub fn append(&mut self, p: &Particles, walls: &WallSet, moved: f64) -> bool {
         let (from, n) = (self.x_build.len(), p.len());
         let above = |id: u32| self.max_id.is_none_or(|m| id > m);

@@ -40,8 +40,10 @@ pub struct WallCandidate {
 pub struct NeighborList {
     /// Skin (m): pairs closer than `R_i + R_j + skin` are listed.
     pub skin: f64,
-    /// Pairs as storage indices, sorted by pair key; `[0]` is the lower
-    /// global id (body i).
+    /// Pairs as storage indices, `[0]` the lower global id (body i):
+    /// sorted by pair key, then those appended since the build
+    /// ([`Self::append`]) in key order, so that each particle's pairs are
+    /// in the order of their keys.
     pub pairs: Vec<[u32; 2]>,
     /// Slot in `store` of each pair in contact, [`NO_SLOT`] otherwise.
     pub slot: Vec<u32>,
