@@ -11,52 +11,8 @@ use scree::scenario::Loaded;
 use scree::sim::Simulation;
 use std::collections::{HashMap, HashSet};
 use support::binary::*;
-use support::scenarios::{box_with, edit};
+use support::scenarios::{FEED, box_with, edit};
 use support::*;
-
-/// A chute: a disk face at z = 0.1 m feeding 0.5 kg/s downwards onto a
-/// floor from 0 to 0.3 s, an outflow taking what rolls past x = 0.05 m.
-const FEED: &str = r#"[run]
-duration = 0.5
-dt = 1.5e-5
-seed = 3
-
-[contact]
-kn = 2000.0
-ks = 1000.0
-
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[output]
-series_interval = 0.05
-frame_interval = 0.25
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
-[[inflows]]
-name = "feed"
-density = 2500.0
-mass_rate = 0.5
-start = 0.0
-stop = 0.3
-velocity = [0.0, 0.0, -1.0]
-radius = { distribution = "uniform", min = 0.002, max = 0.0025 }
-face = { kind = "disk", center = [0.0, 0.0, 0.1], normal = [0.0, 0.0, -1.0], radius = 0.03 }
-
-[[outflows]]
-name = "edge"
-region = { kind = "box", min = [0.05, -1.0, -1.0], max = [1.0, 1.0, 1.0] }
-"#;
 
 fn prepared(text: &str, sets: &[&str]) -> Simulation {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

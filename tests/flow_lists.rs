@@ -7,94 +7,56 @@ mod support;
 
 use scree::scenario::Loaded;
 use scree::sim::Simulation;
+use support::scenarios::{FEED, edit};
 
-/// A stream of 3,000 particles/s from a disk face onto a floor, with an
-/// outflow taking what rolls past x = 0.05 m.
-const CHUTE: &str = r#"[run]
-duration = 0.3
-dt = 1.5e-5
-seed = 5
+const DRUM_MESH: &str = include_str!("../scenarios/drum-60-mesh.toml");
 
-[contact]
-kn = 2000.0
-ks = 1000.0
+/// [`FEED`]'s chute fed 3,000 particles/s from 6 cm up, with rolling
+/// friction between particles.
+fn chute() -> String {
+    [
+        ("seed = 3", "seed = 5"),
+        ("duration = 0.5", "duration = 0.3"),
+        ("mu_s = 0.5\n", "mu_s = 0.5\nmu_r = 0.1\n"),
+        (
+            "mass_rate = 0.5\nstart = 0.0\nstop = 0.3",
+            "particle_rate = 3000.0\nvelocity_spread = 0.2",
+        ),
+        ("center = [0.0, 0.0, 0.1]", "center = [0.0, 0.0, 0.06]"),
+    ]
+    .iter()
+    .fold(FEED.to_string(), |t, (from, to)| edit(&t, from, to))
+}
 
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-mu_r = 0.1
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-
-[[inflows]]
-name = "feed"
-density = 2500.0
-particle_rate = 3000.0
-velocity = [0.0, 0.0, -1.0]
-velocity_spread = 0.2
-radius = { distribution = "uniform", min = 0.002, max = 0.0025 }
-face = { kind = "disk", center = [0.0, 0.0, 0.06], normal = [0.0, 0.0, -1.0], radius = 0.03 }
-
-[[outflows]]
-name = "edge"
-region = { kind = "box", min = [0.05, -1.0, -1.0], max = [1.0, 1.0, 1.0] }
-"#;
-
-/// The meshed drum of `scenarios/drum-60-mesh.toml` turning at 60 rpm
-/// from the start, fed 3,000 particles/s at its centre on top of 300.
+/// `scenarios/drum-60-mesh.toml` for 0.15 s with 300 particles, turning
+/// from the start, fed 3,000 particles/s at its centre.
 fn drum() -> String {
     let mesh = format!(
         "{}/scenarios/meshes/drum-60.stl",
         env!("CARGO_MANIFEST_DIR")
     );
-    format!(
-        r#"[run]
-duration = 0.15
-dt = 1.0e-5
-seed = 2
-
-[contact]
-kn = 16000.0
-ks = 6154.0
-
-[contact.pp]
-restitution = 0.02
-mu_s = 0.8
-mu_r = 0.2
-
-[contact.wp]
-restitution = 0.02
-mu_s = 0.8
-
-[[particles]]
-count = 300
-density = 4500.0
-radius = {{ distribution = "uniform", min = 0.006, max = 0.008 }}
-region = {{ kind = "cylinder", center = [0.0, 0.0, -0.08], axis = [0.0, 1.0, 0.0], radius = 0.06, length = 0.19 }}
-
-[[walls]]
-name = "drum"
-kind = "mesh"
-file = {mesh:?}
-rotation = {{ rpm = 60.0, axis = [0.0, -1.0, 0.0], point = [0.0, 0.0, 0.0], start = 0.0, ramp = 0.0 }}
-
+    let text = [
+        ("duration = 6.0", "duration = 0.15"),
+        ("seed = 1", "seed = 2"),
+        ("count = 1606", "count = 300"),
+        (
+            "center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], radius = 0.14",
+            "center = [0.0, 0.0, -0.08], axis = [0.0, 1.0, 0.0], radius = 0.06",
+        ),
+        ("\"meshes/drum-60.stl\"", &format!("{mesh:?}")),
+        ("start = 2.0", "start = 0.0"),
+    ]
+    .iter()
+    .fold(DRUM_MESH.to_string(), |t, (from, to)| edit(&t, from, to));
+    text + r#"
 [[inflows]]
 name = "feed"
 density = 4500.0
 particle_rate = 3000.0
 velocity = [0.0, 0.0, -1.0]
-radius = {{ distribution = "uniform", min = 0.006, max = 0.008 }}
-face = {{ kind = "rectangle", center = [0.0, 0.0, 0.05], normal = [0.0, 0.0, -1.0], size = [0.1, 0.15], u = [1.0, 0.0, 0.0] }}
+radius = { distribution = "uniform", min = 0.006, max = 0.008 }
+face = { kind = "rectangle", center = [0.0, 0.0, 0.05], normal = [0.0, 0.0, -1.0], size = [0.1, 0.15], u = [1.0, 0.0, 0.0] }
 "#
-    )
 }
 
 /// Runs `text` to its end on `threads` threads, appending the inflow's
@@ -139,7 +101,7 @@ fn appended_lists_keep_the_bits(text: &str, threads: usize, contacts: usize, few
 fn appending_to_the_lists_keeps_the_bits_on_a_chute() {
     // the falling stream's own motion builds the lists every few steps
     for threads in [1, 2] {
-        appended_lists_keep_the_bits(CHUTE, threads, 10, 1);
+        appended_lists_keep_the_bits(&chute(), threads, 10, 1);
     }
 }
 

@@ -5,6 +5,50 @@
 /// The paper's 60 rpm drum, as shipped.
 pub const DRUM: &str = include_str!("../../scenarios/drum-60.toml");
 
+/// A chute: a disk face at z = 0.1 m feeding 0.5 kg/s downwards onto a
+/// floor from 0 to 0.3 s, an outflow taking what rolls past x = 0.05 m.
+pub const FEED: &str = r#"[run]
+duration = 0.5
+dt = 1.5e-5
+seed = 3
+
+[contact]
+kn = 2000.0
+ks = 1000.0
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[output]
+series_interval = 0.05
+frame_interval = 0.25
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+
+[[inflows]]
+name = "feed"
+density = 2500.0
+mass_rate = 0.5
+start = 0.0
+stop = 0.3
+velocity = [0.0, 0.0, -1.0]
+radius = { distribution = "uniform", min = 0.002, max = 0.0025 }
+face = { kind = "disk", center = [0.0, 0.0, 0.1], normal = [0.0, 0.0, -1.0], radius = 0.03 }
+
+[[outflows]]
+name = "edge"
+region = { kind = "box", min = [0.05, -1.0, -1.0], max = [1.0, 1.0, 1.0] }
+"#;
+
 /// A small box of 40 spheres falling onto a floor for 0.02 s, with sliding,
 /// rolling and twisting friction between particles and sliding on the floor.
 pub const BOX: &str = r#"[run]
