@@ -20,6 +20,7 @@
 //!   pairs and walls, adds gravity, and ends with the closing kick and, in
 //!   a span of steps, the next step's opening kick and drift (from
 //!   [`integrate`]), so that a step is one parallel region;
+//! - [`isa`]: the instruction set the force pass runs in, chosen at run time;
 //! - [`integrate`]: velocity Verlet: the kick and drift passes, and the
 //!   fused kicks the force pass runs per range;
 //! - [`team`]: the persistent worker threads of a step's parallel regions;
@@ -48,6 +49,7 @@ pub mod flow;
 pub mod forces;
 pub mod insert;
 pub mod integrate;
+pub mod isa;
 pub mod neighbor;
 pub mod output;
 pub mod render;

@@ -81,6 +81,12 @@ pub fn bench(a: &super::BenchArgs) -> Result<(), Error> {
             "--near-fraction {f}: must be a number >= 0 (0: near lists off)"
         )));
     }
+    if let Some(isa) = a.isa {
+        crate::isa::choose(isa).map_err(|e| input(format!("--isa {isa}: {e}")))?;
+    }
+    if !a.json && a.lammps_data.is_none() {
+        eprintln!("instruction set: {}", crate::isa::chosen());
+    }
     let mut rows = Vec::new();
     let max_threads = a.threads.iter().copied().max().unwrap_or(1);
     for name in names {

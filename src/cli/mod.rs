@@ -65,6 +65,11 @@ pub struct BenchArgs {
     /// listed pair every step; same results either way), for comparison.
     #[arg(long, value_name = "F")]
     pub near_fraction: Option<f64>,
+    /// Instruction set of the force pass's sweeps and kicks: baseline,
+    /// avx2, or native (the best this CPU runs: the default, unless the
+    /// SCREE_ISA variable names one); same results on each, for comparison.
+    #[arg(long, value_name = "SET")]
+    pub isa: Option<crate::isa::Isa>,
     /// Write each case's prepared starting state as a LAMMPS data file
     /// `DIR/CASE.data` (atom_style sphere, SI) instead of timing, for a
     /// side-by-side run with bench/lammps/drum.in. Existing files are kept.

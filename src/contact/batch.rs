@@ -4,9 +4,11 @@
 //!
 //! One contact of the full model is a single long dependency chain (three
 //! square roots, divisions, the limit tests), so a scalar loop leaves most
-//! of the core idle. Here every quantity is a lane of [`L`], one contact
-//! per lane, so that the compiler emits packed AVX instructions and the
-//! chains of [`LANES`] contacts run side by side.
+//! of the core idle. Here every quantity is a lane of the instruction
+//! set's lane type ([`Simd::L`]: one AVX register with AVX2, two SSE2
+//! ones in the baseline), one contact per lane, so that the chains of
+//! [`LANES`] contacts run side by side. Each entry point runs inside
+//! [`Simd::run`], so it is compiled for the set of its token `s`.
 //!
 //! The arithmetic is [`law::contact`], the composition that
 //! [`super::evaluate_with`] runs on one contact: this file only gathers
@@ -19,10 +21,11 @@
 
 use super::Rolling;
 use super::audit::{Mechanisms, StepEnergy};
-use super::lanes::{L, M};
+use super::lanes::{L, Lane};
 use super::law::{self, Audited, Kin, Load};
-use super::real::{Real, V3};
+use super::real::V3;
 use super::{Coeffs, ContactLaw, ContactOut, Geometry, History, NormalModel, PairConst};
+use crate::isa::Simd;
 use glam::DVec3;
 
 pub use super::lanes::LANES;
@@ -40,28 +43,28 @@ pub fn supports(law: ContactLaw) -> bool {
 
 /// The lanes of `f`.
 #[inline(always)]
-fn lanes(f: impl Fn(usize) -> f64) -> L {
-    L::from_array(std::array::from_fn(f))
+fn lanes<X: Lane>(f: impl Fn(usize) -> f64) -> X {
+    X::from_array(std::array::from_fn(f))
 }
 
 /// The lanes of the vectors `f`.
 #[inline(always)]
-fn gather(f: impl Fn(usize) -> DVec3) -> V3<L> {
+fn gather<X: Lane>(f: impl Fn(usize) -> DVec3) -> V3<X> {
     let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
     for k in 0..LANES {
         let d = f(k);
         (x[k], y[k], z[k]) = (d.x, d.y, d.z);
     }
     V3 {
-        x: L::from_array(x),
-        y: L::from_array(y),
-        z: L::from_array(z),
+        x: X::from_array(x),
+        y: X::from_array(y),
+        z: X::from_array(z),
     }
 }
 
 /// The vectors of the lanes.
 #[inline(always)]
-fn scatter(v: V3<L>) -> [DVec3; LANES] {
+fn scatter<X: Lane>(v: V3<X>) -> [DVec3; LANES] {
     let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
     std::array::from_fn(|k| DVec3::new(x[k], y[k], z[k]))
 }
@@ -75,7 +78,8 @@ fn scatter(v: V3<L>) -> [DVec3; LANES] {
 /// With `AUDIT`, also each lane's energy of the step into `energy`
 /// (untouched without).
 #[inline(always)]
-pub fn evaluate<const PAIR: bool, const AUDIT: bool>(
+pub fn evaluate<S: Simd, const PAIR: bool, const AUDIT: bool>(
+    simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
     g: &[Geometry; LANES],
@@ -83,14 +87,27 @@ pub fn evaluate<const PAIR: bool, const AUDIT: bool>(
     dt: f64,
     energy: &mut [Audited<f64>; LANES],
 ) -> [ContactOut; LANES] {
-    run::<PAIR, false, AUDIT>(law, k, &kin_of::<PAIR>(g, false), h, dt, energy)
+    simd.run(
+        #[inline(always)]
+        || {
+            S::L::with_coeffs(
+                k,
+                #[inline(always)]
+                |k| {
+                    let kin = kin_of::<S::L, PAIR>(g, false);
+                    run::<S::L, PAIR, false, AUDIT>(law, k, &kin, h, dt, energy)
+                },
+            )
+        },
+    )
 }
 
 /// [`evaluate`] for every law, the Hertz law and the rolling models that
 /// the force pass runs one contact at a time included: the randomised tests
 /// compare it with [`super::evaluate_with`], lane width 4 against width 1.
 #[cfg(test)]
-pub(crate) fn evaluate_all<const PAIR: bool>(
+pub(crate) fn evaluate_all<S: Simd, const PAIR: bool>(
+    simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
     g: &[Geometry; LANES],
@@ -98,13 +115,25 @@ pub(crate) fn evaluate_all<const PAIR: bool>(
     dt: f64,
 ) -> [ContactOut; LANES] {
     let mut energy = [Audited::default(); LANES];
-    run::<PAIR, true, false>(law, k, &kin_of::<PAIR>(g, true), h, dt, &mut energy)
+    simd.run(
+        #[inline(always)]
+        || {
+            S::L::with_coeffs(
+                k,
+                #[inline(always)]
+                |k| {
+                    let kin = kin_of::<S::L, PAIR>(g, true);
+                    run::<S::L, PAIR, true, false>(law, k, &kin, h, dt, &mut energy)
+                },
+            )
+        },
+    )
 }
 
 /// The lanes of `g`: the branch vectors only for the general form, the
 /// inertia of the Hertz law only if `hertz`.
 #[inline(always)]
-fn kin_of<const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<L> {
+fn kin_of<X: Lane, const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<X> {
     let zero = V3::zero();
     let (r_i, r_j) = if PAIR {
         (zero, zero)
@@ -147,7 +176,8 @@ fn kin_of<const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<L> {
 /// radius per lane. `AUDIT` and `energy` as for [`evaluate`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn evaluate_touching<const AUDIT: bool>(
+pub fn evaluate_touching<S: Simd, const AUDIT: bool>(
+    simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
     (v, w, r): (&[DVec3], &[DVec3], &[f64]),
@@ -155,6 +185,43 @@ pub fn evaluate_touching<const AUDIT: bool>(
     d: &[DVec3; LANES],
     dist2: [f64; LANES],
     pc: &[&PairConst; LANES],
+    (h, energy): (&mut [&mut History; LANES], &mut [Audited<f64>; LANES]),
+    dt: f64,
+) -> ([ContactOut; LANES], [f64; LANES]) {
+    simd.run(
+        #[inline(always)]
+        || {
+            S::L::with_coeffs(
+                k,
+                #[inline(always)]
+                |k| {
+                    touching::<S::L, AUDIT>(
+                        law,
+                        k,
+                        (v, w, r),
+                        (pairs, d, dist2, pc),
+                        (h, energy),
+                        dt,
+                    )
+                },
+            )
+        },
+    )
+}
+
+/// [`evaluate_touching`] in the lane type `X`.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn touching<X: Lane, const AUDIT: bool>(
+    law: ContactLaw,
+    k: &Coeffs<X>,
+    (v, w, r): (&[DVec3], &[DVec3], &[f64]),
+    (pairs, d, dist2, pc): (
+        &[(usize, usize); LANES],
+        &[DVec3; LANES],
+        [f64; LANES],
+        &[&PairConst; LANES],
+    ),
     (h, energy): (&mut [&mut History; LANES], &mut [Audited<f64>; LANES]),
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
@@ -171,11 +238,11 @@ pub fn evaluate_touching<const AUDIT: bool>(
     // below the arrays' common length `n` (asserted above)
     let at = |s: &[DVec3], k: usize| unsafe { *s.get_unchecked(k) };
     let radius = |k: usize| unsafe { *r.get_unchecked(k) };
-    let dist = L::from_array(dist2).sqrt();
-    let radius_i = lanes(|k| radius(pairs[k].0));
+    let dist = X::from_array(dist2).sqrt();
+    let radius_i: X = lanes(|k| radius(pairs[k].0));
     let radius_j = lanes(|k| radius(pairs[k].1));
     let overlap = radius_i + radius_j - dist;
-    let inv = L::splat(1.0) / dist;
+    let inv = X::splat(1.0) / dist;
     let r_roll = lanes(|k| pc[k].r_roll);
     let zero = V3::zero();
     let kin = Kin {
@@ -199,7 +266,7 @@ pub fn evaluate_touching<const AUDIT: bool>(
     };
     let ratio = (overlap / radius_i.min(radius_j)).to_array();
     (
-        run::<true, false, AUDIT>(law, k, &kin, h, dt, energy),
+        run::<X, true, false, AUDIT>(law, k, &kin, h, dt, energy),
         ratio,
     )
 }
@@ -208,18 +275,18 @@ pub fn evaluate_touching<const AUDIT: bool>(
 /// written back (only the parts the law advances); `ALL` as in
 /// [`law::contact`].
 #[inline(always)]
-fn run<const PAIR: bool, const ALL: bool, const AUDIT: bool>(
+fn run<X: Lane, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
     law: ContactLaw,
-    k: &Coeffs<L>,
-    kin: &Kin<L>,
+    k: &Coeffs<X>,
+    kin: &Kin<X>,
     h: &mut [&mut History; LANES],
     dt: f64,
     energy: &mut [Audited<f64>; LANES],
 ) -> [ContactOut; LANES] {
-    let (o, st, e) = law::contact::<L, PAIR, ALL, AUDIT>(law, k, kin, &Lanes(h), dt);
+    let (o, st, e) = law::contact::<X, PAIR, ALL, AUDIT>(law, k, kin, &Lanes(h), dt);
     if let Some(e) = e {
-        let terms = e.energy.terms().map(L::to_array);
-        let vs = e.mechanisms.vectors().map(scatter);
+        let terms = e.energy.terms().map(X::to_array);
+        let vs = e.mechanisms.vectors().map(scatter::<X>);
         for k in 0..LANES {
             energy[k] = Audited {
                 energy: StepEnergy::from_terms(terms.map(|t| t[k])),
@@ -278,17 +345,17 @@ fn run<const PAIR: bool, const ALL: bool, const AUDIT: bool>(
 /// The histories of a batch, loaded lane by lane where the law reads them.
 struct Lanes<'a, 'b>(&'a [&'b mut History; LANES]);
 
-impl Load<L> for Lanes<'_, '_> {
+impl<X: Lane> Load<X> for Lanes<'_, '_> {
     #[inline(always)]
-    fn started(&self) -> M {
-        M::from_bools(std::array::from_fn(|k| self.0[k].started))
+    fn started(&self) -> X::Mask {
+        X::mask(std::array::from_fn(|k| self.0[k].started))
     }
     #[inline(always)]
-    fn s(&self) -> V3<L> {
+    fn s(&self) -> V3<X> {
         gather(|k| self.0[k].s)
     }
     #[inline(always)]
-    fn bending(&self) -> [V3<L>; 3] {
+    fn bending(&self) -> [V3<X>; 3] {
         let h = self.0;
         [
             gather(|k| h[k].b),
@@ -297,7 +364,7 @@ impl Load<L> for Lanes<'_, '_> {
         ]
     }
     #[inline(always)]
-    fn twisting(&self) -> [L; 3] {
+    fn twisting(&self) -> [X; 3] {
         let h = self.0;
         [
             lanes(|k| h[k].twist),
@@ -306,7 +373,7 @@ impl Load<L> for Lanes<'_, '_> {
         ]
     }
     #[inline(always)]
-    fn k_tan_prev(&self) -> L {
+    fn k_tan_prev(&self) -> X {
         lanes(|k| self.0[k].k_tan_prev)
     }
 }

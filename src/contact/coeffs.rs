@@ -11,7 +11,7 @@
 //! tables.
 
 use super::PairCoeffs;
-use super::lanes::{L, LANES};
+use super::lanes::{L, LANES, Lane};
 use super::real::Real;
 
 /// One contact's coefficients per lane.
@@ -108,6 +108,34 @@ impl<R: Real> Coeffs<R> {
             mu_t: v(|k| k.mu_t),
             mu_v: v(|k| k.mu_v),
             cdt_threshold: v(|k| k.cdt_threshold),
+        }
+    }
+}
+
+impl<R: Copy> Coeffs<R> {
+    /// `f` of every field.
+    #[inline(always)]
+    pub fn map<S>(&self, f: impl Fn(R) -> S) -> Coeffs<S> {
+        Coeffs {
+            kn: f(self.kn),
+            ks: f(self.ks),
+            kr_or_ks: f(self.kr_or_ks),
+            kr: self.kr.map(&f),
+            kt: self.kt.map(&f),
+            a_n: f(self.a_n),
+            a_s: f(self.a_s),
+            a_r: f(self.a_r),
+            a_t: f(self.a_t),
+            two_e_star: f(self.two_e_star),
+            eight_g_star: f(self.eight_g_star),
+            four_thirds_e_star: f(self.four_thirds_e_star),
+            two_beta: f(self.two_beta),
+            two_eta_r: f(self.two_eta_r),
+            mu_s: f(self.mu_s),
+            mu_r: f(self.mu_r),
+            mu_t: f(self.mu_t),
+            mu_v: f(self.mu_v),
+            cdt_threshold: f(self.cdt_threshold),
         }
     }
 }

@@ -59,11 +59,18 @@ pub fn rotate_into_plane<R: Real>(v: V3<R>, n: V3<R>) -> V3<R> {
     let len2 = v.length_squared();
     select_with(
         len2.eq0(),
+        #[inline(always)]
         || v,
+        #[inline(always)]
         || {
             let p = project(v, n);
             let p2 = p.length_squared();
-            select_with(p2.eq0(), V3::zero, || p.scale((len2 / p2).sqrt()))
+            select_with(
+                p2.eq0(),
+                V3::zero,
+                #[inline(always)]
+                || p.scale((len2 / p2).sqrt()),
+            )
         },
     )
 }

@@ -1,97 +1,141 @@
-//! The packed lane type: one f64 per contact, [`LANES`] contacts side by
-//! side (a packed AVX register where the target has AVX).
+//! The packed lane types: one f64 per contact, [`LANES`] contacts side by
+//! side.
+//!
+//! - [`L`]: the lanes of the coefficient tables ([`super::Coeffs<L>`]) and
+//!   of the AVX2 code ([`crate::isa::Avx2`]). On x86-64 it is one AVX
+//!   register (`lanes/avx.rs`), whose arithmetic runs only in code compiled
+//!   for AVX2; elsewhere it is [`W`].
+//! - [`W`]: `wide::f64x4`, whose implementation `wide` picks from the
+//!   build's target features: two SSE2 registers in the baseline x86-64
+//!   build ([`crate::isa::Baseline`]), NEON on aarch64.
+//!
+//! Both have the same semantics lane by lane, so the kernel gives the same
+//! bits in either: IEEE `+ - * / sqrt`; `min` as `minpd` with a NaN in
+//! `b` giving `self`; [`Real::max0`] as `maxpd(x, 0)` (NaN and `-0` give
+//! `+0`); comparisons ordered, giving all-ones lanes; `select` by the mask.
 
+use super::Coeffs;
 use super::real::Real;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use wide::f64x4;
 
+#[cfg(target_arch = "x86_64")]
+mod avx;
+#[cfg(target_arch = "x86_64")]
+pub use avx::{L, M};
+
+/// The lanes of the coefficient tables (no AVX on this architecture).
+#[cfg(not(target_arch = "x86_64"))]
+pub type L = W;
+/// The mask of [`L`].
+#[cfg(not(target_arch = "x86_64"))]
+pub type M = WM;
+
 /// Contacts per batch.
 pub const LANES: usize = 4;
 
-/// One f64 per lane.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct L(f64x4);
-
-/// A lane mask: all bits set where true.
-#[derive(Clone, Copy, Debug)]
-pub struct M(f64x4);
-
-impl L {
-    #[inline(always)]
-    pub fn from_array(a: [f64; LANES]) -> Self {
-        L(f64x4::from(a))
-    }
-    #[inline(always)]
-    pub fn to_array(self) -> [f64; LANES] {
-        self.0.to_array()
-    }
+/// A packed lane type the kernel runs on.
+pub trait Lane: Real {
+    fn from_array(a: [f64; LANES]) -> Self;
+    fn to_array(self) -> [f64; LANES];
     /// `f64::min` per lane, for finite values.
-    #[inline(always)]
-    pub fn min(self, b: L) -> L {
-        L(self.0.min(b.0))
-    }
+    fn min(self, b: Self) -> Self;
+    /// All bits set in the lanes where `b`.
+    fn mask(b: [bool; LANES]) -> Self::Mask;
+    /// `f(k)` with the table `k` in this lane type.
+    fn with_coeffs<T>(k: &Coeffs<L>, f: impl FnOnce(&Coeffs<Self>) -> T) -> T;
 }
 
-impl M {
+/// One f64 per lane, in `wide`'s registers for the build's target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct W(f64x4);
+
+/// A mask of [`W`]: all bits set where true.
+#[derive(Clone, Copy, Debug)]
+pub struct WM(f64x4);
+
+impl Lane for W {
     #[inline(always)]
-    pub fn from_bools(b: [bool; LANES]) -> Self {
-        M(f64x4::from(
+    fn from_array(a: [f64; LANES]) -> Self {
+        W(f64x4::from(a))
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; LANES] {
+        self.0.to_array()
+    }
+    #[inline(always)]
+    fn min(self, b: W) -> W {
+        W(self.0.min(b.0))
+    }
+    #[inline(always)]
+    fn mask(b: [bool; LANES]) -> WM {
+        WM(f64x4::from(
             b.map(|t| if t { f64::from_bits(u64::MAX) } else { 0.0 }),
         ))
     }
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn with_coeffs<T>(k: &Coeffs<L>, f: impl FnOnce(&Coeffs<W>) -> T) -> T {
+        f(&k.map(|l| W::from_array(l.to_array())))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn with_coeffs<T>(k: &Coeffs<L>, f: impl FnOnce(&Coeffs<W>) -> T) -> T {
+        f(k)
+    }
 }
 
-impl Real for L {
-    type Mask = M;
+impl Real for W {
+    type Mask = WM;
     #[inline(always)]
     fn splat(v: f64) -> Self {
-        L(f64x4::splat(v))
+        W(f64x4::splat(v))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        L(self.0.sqrt())
+        W(self.0.sqrt())
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        L(self.0.abs())
+        W(self.0.abs())
     }
     #[inline(always)]
     fn max0(self) -> Self {
-        L(self.0.max(f64x4::ZERO))
+        W(self.0.max(f64x4::ZERO))
     }
     #[inline(always)]
-    fn copysign_of(self, sign: L) -> Self {
-        L(self.0.abs() | (sign.0 & f64x4::splat(-0.0)))
+    fn copysign_of(self, sign: W) -> Self {
+        W(self.0.abs() | (sign.0 & f64x4::splat(-0.0)))
     }
     #[inline(always)]
-    fn gt(self, b: L) -> M {
-        M(self.0.simd_gt(b.0))
+    fn gt(self, b: W) -> WM {
+        WM(self.0.simd_gt(b.0))
     }
     #[inline(always)]
-    fn lt(self, b: L) -> M {
-        M(self.0.simd_lt(b.0))
+    fn lt(self, b: W) -> WM {
+        WM(self.0.simd_lt(b.0))
     }
     #[inline(always)]
-    fn eq0(self) -> M {
-        M(self.0.simd_eq(f64x4::ZERO))
+    fn eq0(self) -> WM {
+        WM(self.0.simd_eq(f64x4::ZERO))
     }
     #[inline(always)]
-    fn and(a: M, b: M) -> M {
-        M(a.0 & b.0)
+    fn and(a: WM, b: WM) -> WM {
+        WM(a.0 & b.0)
     }
     #[inline(always)]
-    fn select(m: M, a: L, b: L) -> L {
-        L(m.0.select(a.0, b.0))
+    fn select(m: WM, a: W, b: W) -> W {
+        W(m.0.select(a.0, b.0))
     }
 }
 
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for L {
-            type Output = L;
+        impl $tr for W {
+            type Output = W;
             #[inline(always)]
-            fn $f(self, b: L) -> L {
-                L(self.0 $op b.0)
+            fn $f(self, b: W) -> W {
+                W(self.0 $op b.0)
             }
         }
     };
@@ -101,10 +145,10 @@ lane_op!(Sub, sub, -);
 lane_op!(Mul, mul, *);
 lane_op!(Div, div, /);
 
-impl Neg for L {
-    type Output = L;
+impl Neg for W {
+    type Output = W;
     #[inline(always)]
-    fn neg(self) -> L {
-        L(-self.0)
+    fn neg(self) -> W {
+        W(-self.0)
     }
 }

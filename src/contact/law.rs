@@ -271,33 +271,36 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
         fn_el: sp.fn_el,
     };
     // `None` without the audit: nothing of it is built or returned
-    let audited = AUDIT.then(|| {
-        let parts = audit::Parts {
-            f_norm,
-            fn_el: sp.fn_el,
-            v_n,
-            normal_energy: if hertz { 0.4 } else { 0.5 },
-            f_t,
-            v_t,
-            s: (s_before, h.s),
-            k_s: (k_s_before, sp.k_tan),
-            t_roll,
-            b: (b_before, h.b),
-            k_r: if rolling == Rolling::Epsd { sp.k_r } else { z },
-            t_twist,
-            theta: (theta_before, h.twist),
-            k_t: if law.twisting { sp.k_t } else { z },
-        };
-        Audited {
-            energy: audit::step::<R, PAIR>(g, &parts, dt),
-            mechanisms: Mechanisms {
-                damping: n.scale(-(f_norm - sp.fn_el)),
-                sliding: [f_t, t_slide[0], t_slide[1]],
-                rolling: [t_roll.0, t_roll.1],
-                twisting: t_twist,
-            },
-        }
-    });
+    let audited = AUDIT.then(
+        #[inline(always)]
+        || {
+            let parts = audit::Parts {
+                f_norm,
+                fn_el: sp.fn_el,
+                v_n,
+                normal_energy: if hertz { 0.4 } else { 0.5 },
+                f_t,
+                v_t,
+                s: (s_before, h.s),
+                k_s: (k_s_before, sp.k_tan),
+                t_roll,
+                b: (b_before, h.b),
+                k_r: if rolling == Rolling::Epsd { sp.k_r } else { z },
+                t_twist,
+                theta: (theta_before, h.twist),
+                k_t: if law.twisting { sp.k_t } else { z },
+            };
+            Audited {
+                energy: audit::step::<R, PAIR>(g, &parts, dt),
+                mechanisms: Mechanisms {
+                    damping: n.scale(-(f_norm - sp.fn_el)),
+                    sliding: [f_t, t_slide[0], t_slide[1]],
+                    rolling: [t_roll.0, t_roll.1],
+                    twisting: t_twist,
+                },
+            }
+        },
+    );
     (out, *h, audited)
 }
 

@@ -54,7 +54,9 @@ pub fn cdt<R: Real>(g: &Kin<R>, p: &RollingParams<R>, limit: R) -> (V3<R>, V3<R>
     let off = mag.lt(p.cdt_threshold);
     select_with(
         off,
+        #[inline(always)]
         || (V3::zero(), V3::zero()),
+        #[inline(always)]
         || {
             let t = w_rel.scale(-limit / mag);
             (t, -t)
@@ -110,10 +112,12 @@ pub fn epsd<R: Real, const PAIR: bool>(
     let f;
     (f, h.b) = select_with(
         roll,
+        #[inline(always)]
         || {
             let f_lim = f_b.scale(limit / (arm * mag2.sqrt()));
             (f_lim, (-f_lim) / p.k_r)
         },
+        #[inline(always)]
         || (f_b, b),
     );
     bending_torques::<R, PAIR>(bend, f, g)

@@ -29,7 +29,13 @@ pub fn mindlin<R: Real>(s: &mut V3<R>, k_tan_prev: &mut R, k_tan: R, started: R:
         R::and(k_tan.gt(*k_tan_prev), k_tan.gt(R::splat(0.0))),
     );
     let kept = *s;
-    *s = select_with(stiffens, || kept.scale(*k_tan_prev / k_tan), || kept);
+    *s = select_with(
+        stiffens,
+        #[inline(always)]
+        || kept.scale(*k_tan_prev / k_tan),
+        #[inline(always)]
+        || kept,
+    );
     *k_tan_prev = k_tan;
 }
 
@@ -60,10 +66,12 @@ pub fn tangential<R: Real>(
     let f_t;
     (f_t, *s) = select_with(
         slip,
+        #[inline(always)]
         || {
             let f_lim = f.scale(limit / mag2.sqrt());
             (f_lim, (-f_lim) / k)
         },
+        #[inline(always)]
         || trial,
     );
     f_t

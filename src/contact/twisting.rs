@@ -45,10 +45,12 @@ pub fn torque<R: Real>(
     let tq;
     (tq, h.twist) = select_with(
         over,
+        #[inline(always)]
         || {
             let t_lim = limit.copysign_of(t);
             (t_lim, -t_lim / p.k_t)
         },
+        #[inline(always)]
         || (t, twist),
     );
     g.n.scale(tq)

@@ -12,6 +12,7 @@ use crate::contact::batch::{self, LANES};
 use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
+use crate::isa::Simd;
 use crate::neighbor::{MeshCandidate, MeshSlots};
 use crate::walls::trimesh::{MeshHit, Scratch};
 use crate::walls::{Hit, Shape};
@@ -34,8 +35,37 @@ pub(super) struct MeshScratch {
 /// surface, then the surface's contact order), evaluated [`LANES`] at a
 /// time through the packed kernel (one at a time where the law has no
 /// packed form), each added to its particle `lo..lo + f.len()` in that
-/// order. Counts them into `(contacts, ratio)` and returns those.
-pub(super) fn sweep<const AUDIT: bool>(
+/// order. Counts them into `(contacts, ratio)` and returns those. Compiled
+/// for `s`'s instruction set.
+pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+    simd: S,
+    sh: &Shared,
+    (cands, slots): (&mut [MeshCandidate], &mut [MeshSlots]),
+    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    mech: &mut [BodyLoads],
+    buf: &mut RangeBuf,
+    counts: (usize, f64),
+) -> (usize, f64) {
+    simd.run(
+        #[inline(always)]
+        || {
+            sweep_in::<S, AUDIT>(
+                simd,
+                sh,
+                (cands, slots),
+                (lo, f, t, coord),
+                mech,
+                buf,
+                counts,
+            )
+        },
+    )
+}
+
+/// [`sweep`]'s body.
+#[inline(always)]
+fn sweep_in<S: Simd, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     (cands, slots): (&mut [MeshCandidate], &mut [MeshSlots]),
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
@@ -128,12 +158,12 @@ pub(super) fn sweep<const AUDIT: bool>(
             };
             q.n += 1;
             if q.n == LANES || !sh.batched {
-                q.flush::<AUDIT>(sh, slots, &mut sums);
+                q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
             }
         }
         c.live = live;
     }
-    q.flush::<AUDIT>(sh, slots, &mut sums);
+    q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
     sums.buf.mesh = ms;
     (contacts, ratio)
 }
@@ -158,8 +188,24 @@ impl MeshBatch {
     /// Evaluates the waiting contacts (a full batch through the packed
     /// kernel, fewer one at a time), adds them up in order and puts the
     /// histories back.
-    fn flush<const AUDIT: bool>(
+    fn flush<S: Simd, const AUDIT: bool>(
         &mut self,
+        simd: S,
+        sh: &Shared,
+        slots: &mut [MeshSlots],
+        sums: &mut WallSums,
+    ) {
+        simd.run(
+            #[inline(always)]
+            || self.flush_in::<S, AUDIT>(simd, sh, slots, sums),
+        )
+    }
+
+    /// [`MeshBatch::flush`]'s body.
+    #[inline(always)]
+    fn flush_in<S: Simd, const AUDIT: bool>(
+        &mut self,
+        simd: S,
         sh: &Shared,
         slots: &mut [MeshSlots],
         sums: &mut WallSums,
@@ -168,7 +214,8 @@ impl MeshBatch {
         if self.n == LANES && sh.batched {
             let mut h = self.hist.each_mut();
             let mut spare = std::mem::MaybeUninit::uninit();
-            out = batch::evaluate::<false, AUDIT>(
+            out = batch::evaluate::<S, false, AUDIT>(
+                simd,
                 sh.law,
                 sh.wall_lanes(|l| (self.k[l], self.load[l].wall), &mut spare),
                 &self.g,

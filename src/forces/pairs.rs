@@ -21,6 +21,7 @@ use crate::contact::history::pair_key;
 use crate::contact::{self, Audited, ContactOut, Geometry, History, PairConst};
 use crate::energy::BodyLoads;
 use crate::integrate;
+use crate::isa::Simd;
 use crate::neighbor::{NO_SLOT, NeighborList, pair_const};
 use crate::state::Particles;
 use glam::DVec3;
@@ -48,12 +49,31 @@ struct Batch {
 /// The range's pairs in key order (`list`, or all pairs when `None`; its
 /// near list when `near` says so), their forces and torques added to the
 /// range's particles `lo..lo + f.len()`; returns the contacts counted and
-/// the largest overlap ratio (on the side of body i).
+/// the largest overlap ratio (on the side of body i). Compiled for `s`'s
+/// instruction set.
 // inline: compiled in the codegen unit of its caller (`sweep.rs`), with
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep<const AUDIT: bool>(
+pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+    simd: S,
+    sh: &Shared,
+    list: Option<&[u32]>,
+    near: Near,
+    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    mech: &mut [BodyLoads],
+    buf: &mut RangeBuf,
+) -> (usize, f64) {
+    simd.run(
+        #[inline(always)]
+        || sweep_in::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf),
+    )
+}
+
+/// [`sweep`]'s body.
+#[inline(always)]
+fn sweep_in<S: Simd, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     list: Option<&[u32]>,
     near: Near,
@@ -74,13 +94,19 @@ pub(super) fn sweep<const AUDIT: bool>(
     };
     let mut kept = std::mem::take(&mut acc.buf.near);
     match (near, list) {
-        (Near::Use, _) => {
-            pairs_of::<false, AUDIT>(sh, kept.iter().copied(), (0.0, &mut Vec::new()), &mut acc)
+        (Near::Use, _) => pairs_of::<S, false, AUDIT>(
+            simd,
+            sh,
+            kept.iter().copied(),
+            (0.0, &mut Vec::new()),
+            &mut acc,
+        ),
+        (_, Some(list)) => {
+            walk::<S, AUDIT>(simd, sh, list.iter().copied(), near, &mut kept, &mut acc)
         }
-        (_, Some(list)) => walk::<AUDIT>(sh, list.iter().copied(), near, &mut kept, &mut acc),
         (_, None) => {
             let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
-            walk::<AUDIT>(sh, all, near, &mut kept, &mut acc)
+            walk::<S, AUDIT>(simd, sh, all, near, &mut kept, &mut acc)
         }
     }
     acc.buf.near = kept;
@@ -90,7 +116,8 @@ pub(super) fn sweep<const AUDIT: bool>(
 /// The whole list `entries`, building the near list `kept` anew if `near`
 /// says so.
 #[inline(always)]
-fn walk<const AUDIT: bool>(
+fn walk<S: Simd, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
     near: Near,
@@ -99,9 +126,9 @@ fn walk<const AUDIT: bool>(
 ) {
     if let Near::Build(gap) = near {
         kept.clear();
-        pairs_of::<true, AUDIT>(sh, entries, (gap, kept), acc)
+        pairs_of::<S, true, AUDIT>(simd, sh, entries, (gap, kept), acc)
     } else {
-        pairs_of::<false, AUDIT>(sh, entries, (0.0, kept), acc)
+        pairs_of::<S, false, AUDIT>(simd, sh, entries, (0.0, kept), acc)
     }
 }
 
@@ -110,7 +137,8 @@ fn walk<const AUDIT: bool>(
 /// `BUILD`, the entries closer than `gap` (m) or holding a history are
 /// pushed to `near`.
 #[inline(always)]
-fn pairs_of<const BUILD: bool, const AUDIT: bool>(
+fn pairs_of<S: Simd, const BUILD: bool, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
     (gap, near): (f64, &mut Vec<u32>),
@@ -160,7 +188,7 @@ fn pairs_of<const BUILD: bool, const AUDIT: bool>(
         (q.entry[np], q.ab[np], q.slot[np], q.d[np], q.dist2[np]) = (e, (a, b), s, d, dist2);
         np += touching as usize;
         if np == LANES {
-            eval_batch::<AUDIT>(sh, &q, acc);
+            eval_batch::<S, AUDIT>(simd, sh, &q, acc);
             np = 0;
         } else if !sh.batched && np == 1 {
             eval_one::<AUDIT>(sh, &q, 0, acc);
@@ -297,8 +325,17 @@ fn eval_one<const AUDIT: bool>(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) 
 
 // not inlined: the distance tests' loop keeps its values in registers
 // (fewer instructions per step, docs/performance.md)
-#[inline(never)]
-fn eval_batch<const AUDIT: bool>(sh: &Shared, q: &Batch, acc: &mut Acc) {
+#[inline(always)]
+fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
+    simd.run_apart(
+        #[inline(always)]
+        || batch_of::<S, AUDIT>(simd, sh, q, acc),
+    )
+}
+
+/// [`eval_batch`]'s body.
+#[inline(always)]
+fn batch_of<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
     // the kernel reads and writes each in-place lane's history in the
     // store itself; the others (new pairs, cross-range pairs) work on a
     // copy that `finish` keeps for after the pass. One plain loop over the
@@ -352,7 +389,8 @@ fn eval_batch<const AUDIT: bool>(sh: &Shared, q: &Batch, acc: &mut Acc) {
         let table = |(a, b): (usize, usize)| t.pp_at(t.pp_index(sh.mat[a], sh.mat[b]));
         super::lanes_of(q.ab.map(table), &mut spare)
     };
-    let (out, ratio) = batch::evaluate_touching::<AUDIT>(
+    let (out, ratio) = batch::evaluate_touching::<S, AUDIT>(
+        simd,
         sh.law,
         k,
         (sh.v, sh.w, sh.r),

@@ -2,13 +2,15 @@
 //! particles' walls (`walls`), their meshes (`meshes`) and gravity, then
 //! their kicks
 //! (`integrate::close_range`); and the buffer of what it leaves for after
-//! the pass.
+//! the pass. A sweep is compiled for each instruction set and runs in the
+//! one the process chose ([`crate::isa`]).
 
 use super::near::Near;
 use super::{Shared, meshes, pairs, walls};
 use crate::contact::History;
 use crate::energy::BodyLoads;
 use crate::integrate::{self, ClosingOut};
+use crate::isa::{self, Baseline, Simd};
 use crate::neighbor::{MeshCandidate, MeshSlots, WallCandidate};
 use crate::team::Team;
 use glam::DVec3;
@@ -82,11 +84,7 @@ pub(super) fn sweep_all(
             let one = |w: &mut Option<_>| {
                 let ((rg, list), buf): ((Range, &Vec<u32>), &mut RangeBuf) =
                     w.take().expect("one sweep per range");
-                if sh.audit {
-                    sweep::<true>(sh, Some(list), near, rg, buf);
-                } else {
-                    sweep::<false>(sh, Some(list), near, rg, buf);
-                }
+                sweep_chosen(sh, Some(list), near, rg, buf);
                 if timed {
                     // from the dispatch: a late start counts against the thread
                     buf.busy += start.elapsed().as_secs_f64();
@@ -100,20 +98,45 @@ pub(super) fn sweep_all(
         }
         _ => {
             let rg = ranges.pop().expect("one range");
-            if sh.audit {
-                sweep::<true>(sh, None, near, rg, &mut bufs[0]);
-            } else {
-                sweep::<false>(sh, None, near, rg, &mut bufs[0]);
-            }
+            sweep_chosen(sh, None, near, rg, &mut bufs[0]);
         }
+    }
+}
+
+/// [`sweep`] in the instruction set the process chose, auditing if the
+/// pass does.
+fn sweep_chosen(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &mut RangeBuf) {
+    match (isa::chosen_avx2(), sh.audit) {
+        (Some(avx2), true) => sweep::<_, true>(avx2, sh, list, near, rg, buf),
+        (Some(avx2), false) => sweep::<_, false>(avx2, sh, list, near, rg, buf),
+        (None, true) => sweep::<_, true>(Baseline, sh, list, near, rg, buf),
+        (None, false) => sweep::<_, false>(Baseline, sh, list, near, rg, buf),
     }
 }
 
 /// One range's part: its pairs in key order (`list`, or all pairs when
 /// `None`; its near list when `near` says so), then its particles' walls
 /// and gravity, then (if the pass kicks) their kicks. With `AUDIT`, each
-/// particle's energy of the pass into its [`BodyLoads::energy`].
-fn sweep<const AUDIT: bool>(
+/// particle's energy of the pass into its [`BodyLoads::energy`]. Compiled
+/// for `s`'s instruction set.
+fn sweep<S: Simd, const AUDIT: bool>(
+    simd: S,
+    sh: &Shared,
+    list: Option<&[u32]>,
+    near: Near,
+    rg: Range,
+    buf: &mut RangeBuf,
+) {
+    simd.run_apart(
+        #[inline(always)]
+        || sweep_in::<S, AUDIT>(simd, sh, list, near, rg, buf),
+    )
+}
+
+/// [`sweep`]'s body.
+#[inline(always)]
+fn sweep_in<S: Simd, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     list: Option<&[u32]>,
     near: Near,
@@ -141,12 +164,13 @@ fn sweep<const AUDIT: bool>(
     if AUDIT {
         mech.fill(BodyLoads::default());
     }
-    let counts = pairs::sweep::<AUDIT>(sh, list, near, (lo, f, t, coord), mech, buf);
-    let counts = walls::sweep::<AUDIT>(sh, cands, (lo, f, t, coord), mech, buf, counts);
+    let counts = pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
+    let counts = walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
     let (contacts, ratio) = if mcands.is_empty() {
         counts
     } else {
-        meshes::sweep::<AUDIT>(sh, (mcands, mslots), (lo, f, t, coord), mech, buf, counts)
+        let mesh = (mcands, mslots);
+        meshes::sweep::<S, AUDIT>(simd, sh, mesh, (lo, f, t, coord), mech, buf, counts)
     };
     let n = f.len();
     for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
@@ -164,7 +188,8 @@ fn sweep<const AUDIT: bool>(
         // the particles' forces are complete: the closing kick, and the
         // next step's kick and drift if asked for
         let state = (sh.x, sh.v, sh.w);
-        buf.moved2 = integrate::close_range(c, closing, lo, state, (f, t), (sh.m, sh.inertia));
+        let body = (sh.m, sh.inertia);
+        buf.moved2 = integrate::close_range(simd, c, closing, lo, state, (f, t), body);
     }
     buf.contacts = contacts;
     buf.ratio = ratio;

@@ -10,6 +10,7 @@ use crate::contact::batch::{self, LANES};
 use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
+use crate::isa::Simd;
 use crate::neighbor::WallCandidate;
 use crate::walls::{Hit, Shape, WallSet};
 use glam::DVec3;
@@ -17,12 +18,31 @@ use glam::DVec3;
 /// The range's wall contacts in candidate order (by particle, then
 /// surface): the touching ones in batches, each added to its particle
 /// `lo..lo + f.len()` in that order. Counts them into `(contacts, ratio)`
-/// (contacts and largest overlap ratio so far) and returns those.
+/// (contacts and largest overlap ratio so far) and returns those. Compiled
+/// for `s`'s instruction set.
 // inline: compiled in the codegen unit of its caller (`sweep.rs`), with
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep<const AUDIT: bool>(
+pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+    simd: S,
+    sh: &Shared,
+    cands: &mut [WallCandidate],
+    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
+    mech: &mut [BodyLoads],
+    buf: &mut RangeBuf,
+    counts: (usize, f64),
+) -> (usize, f64) {
+    simd.run(
+        #[inline(always)]
+        || sweep_in::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts),
+    )
+}
+
+/// [`sweep`]'s body.
+#[inline(always)]
+fn sweep_in<S: Simd, const AUDIT: bool>(
+    simd: S,
     sh: &Shared,
     cands: &mut [WallCandidate],
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
@@ -79,7 +99,8 @@ pub(super) fn sweep<const AUDIT: bool>(
                 unsafe { &mut (*base.add(ci)).hist }
             });
             let mut spare = std::mem::MaybeUninit::uninit();
-            let out = batch::evaluate::<false, AUDIT>(
+            let out = batch::evaluate::<S, false, AUDIT>(
+                simd,
                 sh.law,
                 sh.wall_lanes(|l| (wq.at[l].0, wq.load[l].wall), &mut spare),
                 &wq.g,

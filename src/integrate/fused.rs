@@ -11,6 +11,7 @@
 //! without a pass and a dispatch of their own.
 
 use super::{kicked, kicked_by, measured_from, raised};
+use crate::isa::Simd;
 use crate::state::Particles;
 use glam::DVec3;
 
@@ -174,7 +175,25 @@ impl FusedKicks {
 /// displacements (m^2) of the range's particles after the drift ahead,
 /// from the list build's and the near lists' positions (0 where not
 /// measured).
-pub(crate) fn close_range(
+pub(crate) fn close_range<S: Simd>(
+    simd: S,
+    c: &Closing,
+    out: ClosingOut,
+    lo: usize,
+    (x, v, w): (&[DVec3], &[DVec3], &[DVec3]),
+    (f, t): (&[DVec3], &[DVec3]),
+    (m, inertia): (&[f64], &[f64]),
+) -> [f64; 2] {
+    simd.run(
+        #[inline(always)]
+        || close_range_in(simd, c, out, lo, (x, v, w), (f, t), (m, inertia)),
+    )
+}
+
+/// [`close_range`]'s body.
+#[inline(always)]
+fn close_range_in<S: Simd>(
+    simd: S,
     c: &Closing,
     out: ClosingOut,
     lo: usize,
@@ -194,6 +213,7 @@ pub(crate) fn close_range(
         let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
         let state = (&x[lo..hi], v, w);
         kick_then_kick_drift(
+            simd,
             (kv, kw),
             ahead,
             state,
@@ -238,7 +258,8 @@ fn cut<'a, T>(s: &mut &'a mut [T], k: usize) -> &'a mut [T] {
 /// [`measured_from`] gives them; returns the two largest squared
 /// displacements (m^2; 0 where not measured).
 #[allow(clippy::too_many_arguments)]
-fn kick_then_kick_drift(
+fn kick_then_kick_drift<S: Simd>(
+    simd: S,
     (kv, kw): (&mut [DVec3], &mut [DVec3]),
     (xa, va, wa): (&mut [DVec3], &mut [DVec3], &mut [DVec3]),
     (x, v, w): (&[DVec3], &[DVec3], &[DVec3]),
@@ -247,15 +268,18 @@ fn kick_then_kick_drift(
     (h, dt): (f64, f64),
     (since, near): (&[DVec3], &[DVec3]),
 ) -> [f64; 2] {
-    let (s, m) = (!since.is_empty(), !near.is_empty());
+    let (sm, m) = (!since.is_empty(), !near.is_empty());
     let out = ((kv, kw), (xa, va, wa));
     let inp = ((x, v, w), (f, t), (mass, inertia));
     let zero = || std::iter::repeat(&DVec3::ZERO);
-    match (s, m) {
-        (true, true) => twice::<true, true>(out, inp, (h, dt), since.iter(), near.iter()),
-        (true, false) => twice::<true, false>(out, inp, (h, dt), since.iter(), zero()),
-        _ => twice::<false, false>(out, inp, (h, dt), zero(), zero()),
-    }
+    simd.run(
+        #[inline(always)]
+        || match (sm, m) {
+            (true, true) => twice::<true, true>(out, inp, (h, dt), since.iter(), near.iter()),
+            (true, false) => twice::<true, false>(out, inp, (h, dt), since.iter(), zero()),
+            _ => twice::<false, false>(out, inp, (h, dt), zero(), zero()),
+        },
+    )
 }
 
 /// Particles whose kick factors [`twice`] divides out in one loop.
@@ -314,9 +338,18 @@ mod tests {
     use super::super::tests::bed;
     use super::super::{kick, kick_drift};
     use super::*;
+    use crate::isa::{Avx2, Baseline};
 
     #[test]
     fn the_fused_kicks_give_the_bits_of_a_kick_then_a_kick_and_drift() {
+        fused_bits(Baseline);
+        if let Some(avx2) = Avx2::new() {
+            fused_bits(avx2);
+        }
+    }
+
+    /// The test's body, compiled for `simd`'s instruction set.
+    fn fused_bits<S: Simd>(simd: S) {
         let n = 300;
         let (h, dt) = (5e-6, 1e-5);
         let since = bed(n).x;
@@ -336,6 +369,7 @@ mod tests {
             let zero = || vec![DVec3::splat(f64::NAN); n];
             let (mut kv, mut kw, mut xa, mut va, mut wa) = (zero(), zero(), zero(), zero(), zero());
             let got = kick_then_kick_drift(
+                simd,
                 (&mut kv, &mut kw),
                 (&mut xa, &mut va, &mut wa),
                 (&p.x, &p.v, &p.w),

@@ -3,8 +3,28 @@
 use super::super::{Bending, Damping, PairCoeffs, evaluate_audited, evaluate_with};
 use super::*;
 use crate::contact::{Coeffs, PairTable};
+use crate::isa::{Avx2, Baseline};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// Runs `$body` with `$S` each instruction set this CPU runs.
+macro_rules! every_isa {
+    ($S:ident => $body:block) => {{
+        {
+            type $S = Baseline;
+            $body
+        }
+        if Avx2::new().is_some() {
+            type $S = Avx2;
+            $body
+        }
+    }};
+}
+
+/// The token of `S`, whose tests run only where the CPU has it.
+fn token<S: Simd>() -> S {
+    S::new().expect("a set this CPU runs")
+}
 
 fn vec3(rng: &mut ChaCha8Rng, s: f64) -> DVec3 {
     DVec3::new(
@@ -195,17 +215,21 @@ fn same_bits_in_every_branch<const PAIR: bool>(
 
 #[test]
 fn same_bits_as_the_scalar_kernel_in_every_branch() {
-    same_bits_in_every_branch::<true>(7, contact, |law, t, g, h, dt| {
-        let mut e = [Audited::default(); LANES];
-        evaluate::<true, false>(law, &Coeffs::splat(&t.k), g, &mut h.each_mut(), dt, &mut e)
+    every_isa!(S => {
+        same_bits_in_every_branch::<true>(7, contact, |law, t, g, h, dt| {
+            let (k, mut e) = (Coeffs::splat(&t.k), [Audited::default(); LANES]);
+            evaluate::<S, true, false>(token(), law, &k, g, &mut h.each_mut(), dt, &mut e)
+        });
     });
 }
 
 #[test]
 fn walls_same_bits_as_the_scalar_kernel_in_every_branch() {
-    same_bits_in_every_branch::<false>(11, wall_contact, |law, t, g, h, dt| {
-        let mut e = [Audited::default(); LANES];
-        evaluate::<false, false>(law, &Coeffs::splat(&t.k), g, &mut h.each_mut(), dt, &mut e)
+    every_isa!(S => {
+        same_bits_in_every_branch::<false>(11, wall_contact, |law, t, g, h, dt| {
+            let (k, mut e) = (Coeffs::splat(&t.k), [Audited::default(); LANES]);
+            evaluate::<S, false, false>(token(), law, &k, g, &mut h.each_mut(), dt, &mut e)
+        });
     });
 }
 
@@ -285,15 +309,21 @@ fn other_laws_same_bits<const PAIR: bool>(
 
 #[test]
 fn other_laws_same_bits_as_the_scalar_kernel() {
-    other_laws_same_bits::<true>(17, contact, |law, t, g, h, dt| {
-        evaluate_all::<true>(law, &Coeffs::splat(&t.k), g, &mut h.each_mut(), dt)
+    every_isa!(S => {
+        other_laws_same_bits::<true>(17, contact, |law, t, g, h, dt| {
+            let k = Coeffs::splat(&t.k);
+            evaluate_all::<S, true>(token(), law, &k, g, &mut h.each_mut(), dt)
+        });
     });
 }
 
 #[test]
 fn walls_other_laws_same_bits_as_the_scalar_kernel() {
-    other_laws_same_bits::<false>(19, wall_contact, |law, t, g, h, dt| {
-        evaluate_all::<false>(law, &Coeffs::splat(&t.k), g, &mut h.each_mut(), dt)
+    every_isa!(S => {
+        other_laws_same_bits::<false>(19, wall_contact, |law, t, g, h, dt| {
+            let k = Coeffs::splat(&t.k);
+            evaluate_all::<S, false>(token(), law, &k, g, &mut h.each_mut(), dt)
+        });
     });
 }
 
@@ -312,7 +342,8 @@ fn touching_pairs_with_an_index_past_the_arrays_are_refused() {
     let mut h = [History::default(); LANES];
     let law = ContactLaw::default();
     assert!(supports(law));
-    evaluate_touching::<false>(
+    evaluate_touching::<_, false>(
+        Baseline,
         law,
         &Coeffs::splat(&t.k),
         (&v, &w, &r),
@@ -345,7 +376,10 @@ fn with_mindlin(
 /// The audit at lane width 4 against width 1 over the packed kernel's
 /// laws: the same bits of every energy and mechanism, and forces and
 /// histories with the bits of the law without the audit.
-fn audit_same_bits<const PAIR: bool>(seed: u64, make: fn(&mut ChaCha8Rng) -> (Geometry, History)) {
+fn audit_same_bits<S: Simd, const PAIR: bool>(
+    seed: u64,
+    make: fn(&mut ChaCha8Rng) -> (Geometry, History),
+) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut dissipating = 0;
     for round in 0..2000 {
@@ -362,7 +396,8 @@ fn audit_same_bits<const PAIR: bool>(seed: u64, make: fn(&mut ChaCha8Rng) -> (Ge
         let g: [Geometry; LANES] = std::array::from_fn(|k| cs[k].0);
         let mut hb: [History; LANES] = std::array::from_fn(|k| cs[k].1);
         let mut e = [Audited::default(); LANES];
-        let out = evaluate::<PAIR, true>(
+        let out = evaluate::<S, PAIR, true>(
+            token(),
             law,
             &Coeffs::splat(&t.k),
             &g,
@@ -397,12 +432,12 @@ fn audit_same_bits<const PAIR: bool>(seed: u64, make: fn(&mut ChaCha8Rng) -> (Ge
 
 #[test]
 fn audit_same_bits_as_the_scalar_kernel() {
-    audit_same_bits::<true>(23, contact);
+    every_isa!(S => { audit_same_bits::<S, true>(23, contact) });
 }
 
 #[test]
 fn walls_audit_same_bits_as_the_scalar_kernel() {
-    audit_same_bits::<false>(29, wall_contact);
+    every_isa!(S => { audit_same_bits::<S, false>(29, wall_contact) });
 }
 
 /// Random coefficients of `hertz` form whose rolling and twisting
@@ -428,7 +463,7 @@ fn coeffs_like(rng: &mut ChaCha8Rng, hertz: bool, like: Option<&PairCoeffs>) -> 
 /// its own table, the audit's energies included where the packed kernel
 /// runs the law; the Coulomb limit is taken in some lanes and not in others
 /// of the same batch.
-fn gathered_tables_same_bits<const PAIR: bool>(
+fn gathered_tables_same_bits<S: Simd, const PAIR: bool>(
     seed: u64,
     make: fn(&mut ChaCha8Rng) -> (Geometry, History),
 ) {
@@ -462,9 +497,9 @@ fn gathered_tables_same_bits<const PAIR: bool>(
         let mut hb: [History; LANES] = std::array::from_fn(|l| cs[l].1);
         let mut e = [Audited::default(); LANES];
         let out = if supports(law) {
-            evaluate::<PAIR, true>(law, &k, &g, &mut hb.each_mut(), dt, &mut e)
+            evaluate::<S, PAIR, true>(token(), law, &k, &g, &mut hb.each_mut(), dt, &mut e)
         } else {
-            evaluate_all::<PAIR>(law, &k, &g, &mut hb.each_mut(), dt)
+            evaluate_all::<S, PAIR>(token(), law, &k, &g, &mut hb.each_mut(), dt)
         };
         let mut limited = [false; LANES];
         for l in 0..LANES {
@@ -494,12 +529,12 @@ fn gathered_tables_same_bits<const PAIR: bool>(
 
 #[test]
 fn gathered_tables_same_bits_as_each_lane_alone() {
-    gathered_tables_same_bits::<true>(31, contact);
+    every_isa!(S => { gathered_tables_same_bits::<S, true>(31, contact) });
 }
 
 #[test]
 fn walls_gathered_tables_same_bits_as_each_lane_alone() {
-    gathered_tables_same_bits::<false>(37, wall_contact);
+    every_isa!(S => { gathered_tables_same_bits::<S, false>(37, wall_contact) });
 }
 
 /// A table splatted over the lanes and the same table gathered into every
