@@ -4,7 +4,7 @@
 //! -> rolling (eqs. 4-16) -> twisting (eqs. 17-22)`.
 //!
 //! Each sub-model's arithmetic is written once, generic over the number
-//! type ([`real::Real`]: `f64` for one contact, [`lanes::L`] for a packed
+//! type ([`real::Real`]: `f64` for one contact, a [`lanes::Lane`] for a packed
 //! batch), and [`law::contact`] composes them; [`evaluate_with`] runs it on
 //! one contact, [`batch`] on [`batch::LANES`] at once, with the same bits.
 //!

@@ -2,7 +2,7 @@
 //!
 //! Every sub-model of the law is one generic function over [`Real`]: plain
 //! `f64` (one contact, `Mask = bool`) or a packed lane type
-//! ([`super::lanes::L`], [`super::batch::LANES`] contacts side by side). A
+//! ([`super::lanes::Lane`], [`super::batch::LANES`] contacts side by side). A
 //! branch of the scalar law is written as a [`Real::select`] between the
 //! values computed both ways, so that the packed lanes can take it per lane;
 //! IEEE arithmetic is exact per lane and every function keeps one fixed
@@ -78,6 +78,11 @@ impl<R: Real, A: Select<R>, B: Select<R>> Select<R> for (A, B) {
 /// side it takes (a square root or a division it skips), packed lanes
 /// compute both and select per lane. Either way each lane gets the bits of
 /// the side it takes, so the law stays one source for every width.
+///
+/// The closures are `#[inline(always)]` at every call: the AVX2 lanes'
+/// arithmetic is intrinsics that inline only into code compiled for AVX2
+/// ([`crate::isa`]), so a closure left to the inliner's choice would stay a
+/// function of its own, calling each intrinsic.
 #[inline(always)]
 pub fn select_with<R: Real, T: Select<R>>(
     m: R::Mask,
