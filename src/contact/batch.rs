@@ -8,7 +8,7 @@
 //! set's lane type ([`Simd::L`]: one AVX register with AVX2, two SSE2
 //! ones in the baseline), one contact per lane, so that the chains of
 //! [`LANES`] contacts run side by side. Each entry point runs inside
-//! [`Simd::run`], so it is compiled for the set of its token `s`.
+//! [`Simd::run`], so it is compiled for the set of its token `simd`.
 //!
 //! The arithmetic is [`law::contact`], the composition that
 //! [`super::evaluate_with`] runs on one contact: this file only gathers

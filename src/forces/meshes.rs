@@ -36,7 +36,7 @@ pub(super) struct MeshScratch {
 /// time through the packed kernel (one at a time where the law has no
 /// packed form), each added to its particle `lo..lo + f.len()` in that
 /// order. Counts them into `(contacts, ratio)` and returns those. Compiled
-/// for `s`'s instruction set.
+/// for `simd`'s instruction set.
 pub(super) fn sweep<S: Simd, const AUDIT: bool>(
     simd: S,
     sh: &Shared,

@@ -323,8 +323,9 @@ fn eval_one<const AUDIT: bool>(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) 
     }
 }
 
-// not inlined: the distance tests' loop keeps its values in registers
-// (fewer instructions per step, docs/performance.md)
+// a function of its own (`run_apart`, never inlined): the distance tests'
+// loop keeps its values in registers (fewer instructions per step,
+// docs/performance.md)
 #[inline(always)]
 fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
     simd.run_apart(

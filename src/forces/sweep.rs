@@ -118,7 +118,7 @@ fn sweep_chosen(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &
 /// `None`; its near list when `near` says so), then its particles' walls
 /// and gravity, then (if the pass kicks) their kicks. With `AUDIT`, each
 /// particle's energy of the pass into its [`BodyLoads::energy`]. Compiled
-/// for `s`'s instruction set.
+/// for `simd`'s instruction set.
 fn sweep<S: Simd, const AUDIT: bool>(
     simd: S,
     sh: &Shared,

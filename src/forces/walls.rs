@@ -19,7 +19,7 @@ use glam::DVec3;
 /// surface): the touching ones in batches, each added to its particle
 /// `lo..lo + f.len()` in that order. Counts them into `(contacts, ratio)`
 /// (contacts and largest overlap ratio so far) and returns those. Compiled
-/// for `s`'s instruction set.
+/// for `simd`'s instruction set.
 // inline: compiled in the codegen unit of its caller (`sweep.rs`), with
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
