@@ -49,123 +49,102 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
     simd.run(
         #[inline(always)]
         || {
-            sweep_in::<S, AUDIT>(
-                simd,
-                sh,
-                (cands, slots),
-                (lo, f, t, coord),
+            let (mut contacts, mut ratio) = counts;
+            let mut ms = std::mem::take(&mut buf.mesh);
+            ms.overflow = 0;
+            let mut sums = WallSums {
+                f,
+                t,
+                coord,
                 mech,
+                lo,
                 buf,
-                counts,
-            )
+            };
+            let mut q = MeshBatch::default();
+            for (ci, c) in cands.iter_mut().enumerate() {
+                let k = c.particle as usize;
+                let (x, r) = (sh.x[k], sh.r[k]);
+                let surf = &sh.walls.surfaces[c.surface as usize];
+                let Shape::Mesh(m) = surf.shape else {
+                    unreachable!("mesh candidates are of mesh surfaces")
+                };
+                let mesh = &sh.walls.walls[surf.wall as usize]
+                    .mesh
+                    .as_ref()
+                    .expect("a mesh surface's wall holds its mesh")
+                    .mesh;
+                let tris = &sh.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
+                mesh.contacts(tris, m.to_mesh(x), r, &mut ms.tri, &mut ms.hits);
+                if ms.hits.is_empty() && c.live == 0 {
+                    // clear of the surface, nothing to forget: most candidates
+                    continue;
+                }
+                ms.normals.clear();
+                ms.normals.extend(ms.hits.iter().map(|h| h.n));
+                ms.slot_of.clear();
+                ms.slot_of.resize(ms.hits.len(), None);
+                let forget = |h: &History, overlap: f64, mech: &mut [BodyLoads]| {
+                    if AUDIT {
+                        let t = sh.wall_table(k, surf.wall);
+                        let e = contact::audit::discarded(sh.law, t, h, r, overlap);
+                        mech[k - lo].own(&e);
+                    }
+                };
+                let kept = &mut slots[ci];
+                kept.assign(&ms.normals, &mut ms.slot_of, c.live, |h| {
+                    forget(h, 0.0, sums.mech)
+                });
+                if !surf.active {
+                    // the surface was removed: every contact ends, its springs
+                    // (the normal one too) discarded
+                    for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
+                        if let Some(s) = *s
+                            && kept.0[s].hist.started
+                        {
+                            forget(&kept.0[s].hist, h.overlap, sums.mech);
+                        }
+                    }
+                    kept.forget_all(|_| {});
+                    c.live = 0;
+                    continue;
+                }
+                // the slots that hold a history once the batch is evaluated
+                let mut live = kept.live();
+                for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
+                    let hit = Hit {
+                        n: m.q * h.n,
+                        overlap: h.overlap,
+                        p: m.to_world(h.p),
+                    };
+                    let rest = (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
+                    let (g, load) = contact_at(sh.walls, surf.wall, hit, (x, r), rest);
+                    contacts += 1;
+                    ratio = integrate::raised(ratio, g.overlap / g.radius_i);
+                    let l = q.n;
+                    (q.g[l], q.load[l], q.k[l]) = (g, load, k);
+                    (q.at[l], q.hist[l]) = match *s {
+                        Some(s) => {
+                            slots[ci].0[s].n = h.n;
+                            live |= 1 << s;
+                            (Some((ci, s)), slots[ci].0[s].hist)
+                        }
+                        None => {
+                            ms.overflow += 1;
+                            (None, History::default())
+                        }
+                    };
+                    q.n += 1;
+                    if q.n == LANES || !sh.batched {
+                        q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
+                    }
+                }
+                c.live = live;
+            }
+            q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
+            sums.buf.mesh = ms;
+            (contacts, ratio)
         },
     )
-}
-
-/// [`sweep`]'s body.
-#[inline(always)]
-fn sweep_in<S: Simd, const AUDIT: bool>(
-    simd: S,
-    sh: &Shared,
-    (cands, slots): (&mut [MeshCandidate], &mut [MeshSlots]),
-    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
-    mech: &mut [BodyLoads],
-    buf: &mut RangeBuf,
-    (mut contacts, mut ratio): (usize, f64),
-) -> (usize, f64) {
-    let mut ms = std::mem::take(&mut buf.mesh);
-    ms.overflow = 0;
-    let mut sums = WallSums {
-        f,
-        t,
-        coord,
-        mech,
-        lo,
-        buf,
-    };
-    let mut q = MeshBatch::default();
-    for (ci, c) in cands.iter_mut().enumerate() {
-        let k = c.particle as usize;
-        let (x, r) = (sh.x[k], sh.r[k]);
-        let surf = &sh.walls.surfaces[c.surface as usize];
-        let Shape::Mesh(m) = surf.shape else {
-            unreachable!("mesh candidates are of mesh surfaces")
-        };
-        let mesh = &sh.walls.walls[surf.wall as usize]
-            .mesh
-            .as_ref()
-            .expect("a mesh surface's wall holds its mesh")
-            .mesh;
-        let tris = &sh.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
-        mesh.contacts(tris, m.to_mesh(x), r, &mut ms.tri, &mut ms.hits);
-        if ms.hits.is_empty() && c.live == 0 {
-            // clear of the surface, nothing to forget: most candidates
-            continue;
-        }
-        ms.normals.clear();
-        ms.normals.extend(ms.hits.iter().map(|h| h.n));
-        ms.slot_of.clear();
-        ms.slot_of.resize(ms.hits.len(), None);
-        let forget = |h: &History, overlap: f64, mech: &mut [BodyLoads]| {
-            if AUDIT {
-                let t = sh.wall_table(k, surf.wall);
-                let e = contact::audit::discarded(sh.law, t, h, r, overlap);
-                mech[k - lo].own(&e);
-            }
-        };
-        let kept = &mut slots[ci];
-        kept.assign(&ms.normals, &mut ms.slot_of, c.live, |h| {
-            forget(h, 0.0, sums.mech)
-        });
-        if !surf.active {
-            // the surface was removed: every contact ends, its springs
-            // (the normal one too) discarded
-            for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
-                if let Some(s) = *s
-                    && kept.0[s].hist.started
-                {
-                    forget(&kept.0[s].hist, h.overlap, sums.mech);
-                }
-            }
-            kept.forget_all(|_| {});
-            c.live = 0;
-            continue;
-        }
-        // the slots that hold a history once the batch is evaluated
-        let mut live = kept.live();
-        for (h, s) in ms.hits.iter().zip(&ms.slot_of) {
-            let hit = Hit {
-                n: m.q * h.n,
-                overlap: h.overlap,
-                p: m.to_world(h.p),
-            };
-            let rest = (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
-            let (g, load) = contact_at(sh.walls, surf.wall, hit, (x, r), rest);
-            contacts += 1;
-            ratio = integrate::raised(ratio, g.overlap / g.radius_i);
-            let l = q.n;
-            (q.g[l], q.load[l], q.k[l]) = (g, load, k);
-            (q.at[l], q.hist[l]) = match *s {
-                Some(s) => {
-                    slots[ci].0[s].n = h.n;
-                    live |= 1 << s;
-                    (Some((ci, s)), slots[ci].0[s].hist)
-                }
-                None => {
-                    ms.overflow += 1;
-                    (None, History::default())
-                }
-            };
-            q.n += 1;
-            if q.n == LANES || !sh.batched {
-                q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
-            }
-        }
-        c.live = live;
-    }
-    q.flush::<S, AUDIT>(simd, sh, slots, &mut sums);
-    sums.buf.mesh = ms;
-    (contacts, ratio)
 }
 
 /// Mesh contacts waiting for their batch, in candidate order, each with a
@@ -197,53 +176,44 @@ impl MeshBatch {
     ) {
         simd.run(
             #[inline(always)]
-            || self.flush_in::<S, AUDIT>(simd, sh, slots, sums),
-        )
-    }
-
-    /// [`MeshBatch::flush`]'s body.
-    #[inline(always)]
-    fn flush_in<S: Simd, const AUDIT: bool>(
-        &mut self,
-        simd: S,
-        sh: &Shared,
-        slots: &mut [MeshSlots],
-        sums: &mut WallSums,
-    ) {
-        let mut out = [ContactOut::default(); LANES];
-        if self.n == LANES && sh.batched {
-            let mut h = self.hist.each_mut();
-            let mut spare = std::mem::MaybeUninit::uninit();
-            out = batch::evaluate::<S, false, AUDIT>(
-                simd,
-                sh.law,
-                sh.wall_lanes(|l| (self.k[l], self.load[l].wall), &mut spare),
-                &self.g,
-                &mut h,
-                sh.dt,
-                &mut self.energy,
-            );
-        } else {
-            let lanes = out.iter_mut().zip(&self.g).zip(&mut self.hist);
-            for (l, ((o, g), h)) in lanes.enumerate().take(self.n) {
-                let t = sh.wall_table(self.k[l], self.load[l].wall);
-                let (one, e) = contact::evaluate_audited::<false, AUDIT>(sh.law, t, g, h, sh.dt);
-                *o = one;
-                if let Some(e) = e {
-                    self.energy[l] = e;
+            || {
+                let mut out = [ContactOut::default(); LANES];
+                if self.n == LANES && sh.batched {
+                    let mut h = self.hist.each_mut();
+                    let mut spare = std::mem::MaybeUninit::uninit();
+                    out = batch::evaluate::<S, false, AUDIT>(
+                        simd,
+                        sh.law,
+                        sh.wall_lanes(|l| (self.k[l], self.load[l].wall), &mut spare),
+                        &self.g,
+                        &mut h,
+                        sh.dt,
+                        &mut self.energy,
+                    );
+                } else {
+                    let lanes = out.iter_mut().zip(&self.g).zip(&mut self.hist);
+                    for (l, ((o, g), h)) in lanes.enumerate().take(self.n) {
+                        let t = sh.wall_table(self.k[l], self.load[l].wall);
+                        let (one, e) =
+                            contact::evaluate_audited::<false, AUDIT>(sh.law, t, g, h, sh.dt);
+                        *o = one;
+                        if let Some(e) = e {
+                            self.energy[l] = e;
+                        }
+                    }
                 }
-            }
-        }
-        for (l, o) in out.iter().enumerate().take(self.n) {
-            let (k, g, load) = (self.k[l], &self.g[l], &self.load[l]);
-            sums.add_one(k, g, load, o);
-            if AUDIT {
-                sums.audit_one(k, g, load, o, &self.energy[l], sh.dt);
-            }
-            if let Some((ci, s)) = self.at[l] {
-                slots[ci].0[s].hist = self.hist[l];
-            }
-        }
-        self.n = 0;
+                for (l, o) in out.iter().enumerate().take(self.n) {
+                    let (k, g, load) = (self.k[l], &self.g[l], &self.load[l]);
+                    sums.add_one(k, g, load, o);
+                    if AUDIT {
+                        sums.audit_one(k, g, load, o, &self.energy[l], sh.dt);
+                    }
+                    if let Some((ci, s)) = self.at[l] {
+                        slots[ci].0[s].hist = self.hist[l];
+                    }
+                }
+                self.n = 0;
+            },
+        )
     }
 }

@@ -66,51 +66,39 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
 ) -> (usize, f64) {
     simd.run(
         #[inline(always)]
-        || sweep_in::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf),
+        || {
+            let mut acc = Acc {
+                lo,
+                f,
+                t,
+                coord,
+                mech,
+                energy: [Audited::default(); LANES],
+                buf,
+                contacts: 0,
+                ratio: 0.0,
+            };
+            let mut kept = std::mem::take(&mut acc.buf.near);
+            match (near, list) {
+                (Near::Use, _) => pairs_of::<S, false, AUDIT>(
+                    simd,
+                    sh,
+                    kept.iter().copied(),
+                    (0.0, &mut Vec::new()),
+                    &mut acc,
+                ),
+                (_, Some(list)) => {
+                    walk::<S, AUDIT>(simd, sh, list.iter().copied(), near, &mut kept, &mut acc)
+                }
+                (_, None) => {
+                    let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
+                    walk::<S, AUDIT>(simd, sh, all, near, &mut kept, &mut acc)
+                }
+            }
+            acc.buf.near = kept;
+            (acc.contacts, acc.ratio)
+        },
     )
-}
-
-/// [`sweep`]'s body.
-#[inline(always)]
-fn sweep_in<S: Simd, const AUDIT: bool>(
-    simd: S,
-    sh: &Shared,
-    list: Option<&[u32]>,
-    near: Near,
-    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
-    mech: &mut [BodyLoads],
-    buf: &mut RangeBuf,
-) -> (usize, f64) {
-    let mut acc = Acc {
-        lo,
-        f,
-        t,
-        coord,
-        mech,
-        energy: [Audited::default(); LANES],
-        buf,
-        contacts: 0,
-        ratio: 0.0,
-    };
-    let mut kept = std::mem::take(&mut acc.buf.near);
-    match (near, list) {
-        (Near::Use, _) => pairs_of::<S, false, AUDIT>(
-            simd,
-            sh,
-            kept.iter().copied(),
-            (0.0, &mut Vec::new()),
-            &mut acc,
-        ),
-        (_, Some(list)) => {
-            walk::<S, AUDIT>(simd, sh, list.iter().copied(), near, &mut kept, &mut acc)
-        }
-        (_, None) => {
-            let all = (0..sh.pairs.len() as u32).map(|k| k | SIDE_I | SIDE_J);
-            walk::<S, AUDIT>(simd, sh, all, near, &mut kept, &mut acc)
-        }
-    }
-    acc.buf.near = kept;
-    (acc.contacts, acc.ratio)
 }
 
 /// The whole list `entries`, building the near list `kept` anew if `near`
@@ -330,85 +318,81 @@ fn eval_one<const AUDIT: bool>(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) 
 fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
     simd.run_apart(
         #[inline(always)]
-        || batch_of::<S, AUDIT>(simd, sh, q, acc),
+        || {
+            // the kernel reads and writes each in-place lane's history in the
+            // store itself; the others (new pairs, cross-range pairs) work on a
+            // copy that `finish` keeps for after the pass. One plain loop over the
+            // lanes with unchecked slots: building the lanes' references through
+            // iterators and `from_fn` costs a tenth of the batch's instructions
+            // (docs/performance.md).
+            let mut spare = [const { MaybeUninit::<History>::uninit() }; LANES];
+            let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
+            let mut pc = [std::ptr::null::<PairConst>(); LANES];
+            let mut hp = [std::ptr::null_mut::<History>(); LANES];
+            debug_assert!(sh.pconst.len() == sh.nslots);
+            for l in 0..LANES {
+                let (e, s) = (q.entry[l], q.slot[l]);
+                if s == NO_SLOT {
+                    let (a, b) = q.ab[l];
+                    let (h, c) = fresh(sh, a, b);
+                    pc[l] = new_pc[l].write(c);
+                    hp[l] = spare[l].write(h);
+                    continue;
+                }
+                debug_assert!((s as usize) < sh.nslots);
+                // SAFETY: a listed pair's slot indexes the store (`NeighborList`),
+                // whose constants and histories have `nslots` entries
+                let (c, stored) = unsafe {
+                    (
+                        sh.pconst.as_ptr().add(s as usize),
+                        sh.hist.0.add(s as usize),
+                    )
+                };
+                pc[l] = c;
+                hp[l] = if in_place(e, s) {
+                    // an in-range pair's slot is touched by this range's sweep
+                    // only, and the lanes of a batch are distinct pairs
+                    stored
+                } else {
+                    // a cross-range pair's slot is read by both ranges and
+                    // written by neither during the pass
+                    spare[l].write(unsafe { *stored })
+                };
+            }
+            // SAFETY: every lane's pointers were set above, to a live slot or to
+            // this frame's copies, distinct across lanes
+            let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
+            let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
+            let energy = &mut acc.energy;
+            let mut spare = MaybeUninit::uninit();
+            let k = if sh.single_pp {
+                sh.cp
+            } else {
+                let t = sh.tables;
+                let table = |(a, b): (usize, usize)| t.pp_at(t.pp_index(sh.mat[a], sh.mat[b]));
+                super::lanes_of(q.ab.map(table), &mut spare)
+            };
+            let (out, ratio) = batch::evaluate_touching::<S, AUDIT>(
+                simd,
+                sh.law,
+                k,
+                (sh.v, sh.w, sh.r),
+                &q.ab,
+                &q.d,
+                q.dist2,
+                &pc,
+                (&mut h, energy),
+                sh.dt,
+            );
+            for l in 0..LANES {
+                acc.finish(sh, q, l, (&*h[l], true), &out[l], ratio[l]);
+                if AUDIT {
+                    let e = acc.energy[l];
+                    acc.audit(q, l, &e);
+                }
+            }
+        },
     )
-}
-
-/// [`eval_batch`]'s body.
-#[inline(always)]
-fn batch_of<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
-    // the kernel reads and writes each in-place lane's history in the
-    // store itself; the others (new pairs, cross-range pairs) work on a
-    // copy that `finish` keeps for after the pass. One plain loop over the
-    // lanes with unchecked slots: building the lanes' references through
-    // iterators and `from_fn` costs a tenth of the batch's instructions
-    // (docs/performance.md).
-    let mut spare = [const { MaybeUninit::<History>::uninit() }; LANES];
-    let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
-    let mut pc = [std::ptr::null::<PairConst>(); LANES];
-    let mut hp = [std::ptr::null_mut::<History>(); LANES];
-    debug_assert!(sh.pconst.len() == sh.nslots);
-    for l in 0..LANES {
-        let (e, s) = (q.entry[l], q.slot[l]);
-        if s == NO_SLOT {
-            let (a, b) = q.ab[l];
-            let (h, c) = fresh(sh, a, b);
-            pc[l] = new_pc[l].write(c);
-            hp[l] = spare[l].write(h);
-            continue;
-        }
-        debug_assert!((s as usize) < sh.nslots);
-        // SAFETY: a listed pair's slot indexes the store (`NeighborList`),
-        // whose constants and histories have `nslots` entries
-        let (c, stored) = unsafe {
-            (
-                sh.pconst.as_ptr().add(s as usize),
-                sh.hist.0.add(s as usize),
-            )
-        };
-        pc[l] = c;
-        hp[l] = if in_place(e, s) {
-            // an in-range pair's slot is touched by this range's sweep
-            // only, and the lanes of a batch are distinct pairs
-            stored
-        } else {
-            // a cross-range pair's slot is read by both ranges and
-            // written by neither during the pass
-            spare[l].write(unsafe { *stored })
-        };
-    }
-    // SAFETY: every lane's pointers were set above, to a live slot or to
-    // this frame's copies, distinct across lanes
-    let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
-    let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
-    let energy = &mut acc.energy;
-    let mut spare = MaybeUninit::uninit();
-    let k = if sh.single_pp {
-        sh.cp
-    } else {
-        let t = sh.tables;
-        let table = |(a, b): (usize, usize)| t.pp_at(t.pp_index(sh.mat[a], sh.mat[b]));
-        super::lanes_of(q.ab.map(table), &mut spare)
-    };
-    let (out, ratio) = batch::evaluate_touching::<S, AUDIT>(
-        simd,
-        sh.law,
-        k,
-        (sh.v, sh.w, sh.r),
-        &q.ab,
-        &q.d,
-        q.dist2,
-        &pc,
-        (&mut h, energy),
-        sh.dt,
-    );
-    for l in 0..LANES {
-        acc.finish(sh, q, l, (&*h[l], true), &out[l], ratio[l]);
-        if AUDIT {
-            let e = acc.energy[l];
-            acc.audit(q, l, &e);
-        }
-    }
 }
 
 /// Geometry of the touching pair (`a`, `b`) with centre offset `d` and its

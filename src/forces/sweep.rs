@@ -129,68 +129,59 @@ fn sweep<S: Simd, const AUDIT: bool>(
 ) {
     simd.run_apart(
         #[inline(always)]
-        || sweep_in::<S, AUDIT>(simd, sh, list, near, rg, buf),
+        || {
+            buf.births.clear();
+            buf.deaths.clear();
+            buf.deferred.clear();
+            buf.loads.clear();
+            rg.f.fill(DVec3::ZERO);
+            rg.t.fill(DVec3::ZERO);
+            rg.coord.fill(0);
+            let Range {
+                lo,
+                f,
+                t,
+                coord,
+                cands,
+                mcands,
+                mslots,
+                closing,
+                mech,
+            } = rg;
+            if AUDIT {
+                mech.fill(BodyLoads::default());
+            }
+            let counts =
+                pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
+            let counts =
+                walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
+            let (contacts, ratio) = if mcands.is_empty() {
+                counts
+            } else {
+                let mesh = (mcands, mslots);
+                meshes::sweep::<S, AUDIT>(simd, sh, mesh, (lo, f, t, coord), mech, buf, counts)
+            };
+            let n = f.len();
+            for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
+                *fk += sh.gravity * *m;
+            }
+            if AUDIT {
+                // the forces are complete: each particle's energy of the pass,
+                // with the leapfrog's term
+                for (k, b) in mech.iter_mut().enumerate() {
+                    let (m, inertia) = (sh.m[lo + k], sh.inertia[lo + k]);
+                    b.energy = b.pass_energy(f[k] / m, t[k] / inertia, sh.dt);
+                }
+            }
+            if let Some(c) = &sh.closing {
+                // the particles' forces are complete: the closing kick, and the
+                // next step's kick and drift if asked for
+                let state = (sh.x, sh.v, sh.w);
+                let body = (sh.m, sh.inertia);
+                buf.moved2 = integrate::close_range(simd, c, closing, lo, state, (f, t), body);
+            }
+            buf.contacts = contacts;
+            buf.ratio = ratio;
+        },
     )
-}
-
-/// [`sweep`]'s body.
-#[inline(always)]
-fn sweep_in<S: Simd, const AUDIT: bool>(
-    simd: S,
-    sh: &Shared,
-    list: Option<&[u32]>,
-    near: Near,
-    rg: Range,
-    buf: &mut RangeBuf,
-) {
-    buf.births.clear();
-    buf.deaths.clear();
-    buf.deferred.clear();
-    buf.loads.clear();
-    rg.f.fill(DVec3::ZERO);
-    rg.t.fill(DVec3::ZERO);
-    rg.coord.fill(0);
-    let Range {
-        lo,
-        f,
-        t,
-        coord,
-        cands,
-        mcands,
-        mslots,
-        closing,
-        mech,
-    } = rg;
-    if AUDIT {
-        mech.fill(BodyLoads::default());
-    }
-    let counts = pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
-    let counts = walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
-    let (contacts, ratio) = if mcands.is_empty() {
-        counts
-    } else {
-        let mesh = (mcands, mslots);
-        meshes::sweep::<S, AUDIT>(simd, sh, mesh, (lo, f, t, coord), mech, buf, counts)
-    };
-    let n = f.len();
-    for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
-        *fk += sh.gravity * *m;
-    }
-    if AUDIT {
-        // the forces are complete: each particle's energy of the pass,
-        // with the leapfrog's term
-        for (k, b) in mech.iter_mut().enumerate() {
-            let (m, inertia) = (sh.m[lo + k], sh.inertia[lo + k]);
-            b.energy = b.pass_energy(f[k] / m, t[k] / inertia, sh.dt);
-        }
-    }
-    if let Some(c) = &sh.closing {
-        // the particles' forces are complete: the closing kick, and the
-        // next step's kick and drift if asked for
-        let state = (sh.x, sh.v, sh.w);
-        let body = (sh.m, sh.inertia);
-        buf.moved2 = integrate::close_range(simd, c, closing, lo, state, (f, t), body);
-    }
-    buf.contacts = contacts;
-    buf.ratio = ratio;
 }

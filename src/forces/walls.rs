@@ -35,95 +35,85 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
 ) -> (usize, f64) {
     simd.run(
         #[inline(always)]
-        || sweep_in::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts),
-    )
-}
-
-/// [`sweep`]'s body.
-#[inline(always)]
-fn sweep_in<S: Simd, const AUDIT: bool>(
-    simd: S,
-    sh: &Shared,
-    cands: &mut [WallCandidate],
-    (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
-    mech: &mut [BodyLoads],
-    buf: &mut RangeBuf,
-    (mut contacts, mut ratio): (usize, f64),
-) -> (usize, f64) {
-    // then gravity
-    let mut wq = WallBatch {
-        g: [Geometry::default(); LANES],
-        at: [(0, 0); LANES],
-        load: [WallLoad::default(); LANES],
-        energy: [Audited::default(); LANES],
-    };
-    let mut nq = 0;
-    let mut sums = WallSums {
-        f: &mut *f,
-        t: &mut *t,
-        coord: &mut *coord,
-        mech,
-        lo,
-        buf: &mut *buf,
-    };
-    for ci in 0..cands.len() {
-        let c = &mut cands[ci];
-        let k = c.particle as usize;
-        // the rest of the body only for a candidate that touches
-        let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
-        let forget = |h: &History, wall: u32, removed: Option<&Shape>| {
-            if AUDIT {
-                // a removed surface still overlapping takes its normal spring too
-                let hit = removed.and_then(|s| s.hit(sh.x[k], sh.r[k], 0.0));
-                let overlap = hit.map_or(0.0, |h| h.overlap);
-                let t = sh.wall_table(k, wall);
-                let e = contact::audit::discarded(sh.law, t, h, sh.r[k], overlap);
-                sums.mech[k - sums.lo].own(&e);
-            }
-        };
-        let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c, forget) else {
-            continue;
-        };
-        contacts += 1;
-        ratio = integrate::raised(ratio, g.overlap / g.radius_i);
-        (wq.g[nq], wq.at[nq], wq.load[nq]) = (g, (k, ci), load);
-        nq += 1;
-        if nq == LANES {
-            // the histories in place, in their candidates
-            let base = cands.as_mut_ptr();
-            let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
-                let ci = wq.at[l].1;
-                debug_assert!(ci < cands.len() && (l == 0 || wq.at[l - 1].1 < ci));
-                // SAFETY: the batch's candidates are distinct (taken in
-                // increasing order) and in the range's slice
-                unsafe { &mut (*base.add(ci)).hist }
-            });
-            let mut spare = std::mem::MaybeUninit::uninit();
-            let out = batch::evaluate::<S, false, AUDIT>(
-                simd,
-                sh.law,
-                sh.wall_lanes(|l| (wq.at[l].0, wq.load[l].wall), &mut spare),
-                &wq.g,
-                &mut h,
-                sh.dt,
-                &mut wq.energy,
-            );
-            for (l, o) in out.iter().enumerate() {
-                sums.add(&wq, l, o);
-                if AUDIT {
-                    sums.audit(&wq, l, o, &wq.energy[l], sh.dt);
+        || {
+            let (mut contacts, mut ratio) = counts;
+            // then gravity
+            let mut wq = WallBatch {
+                g: [Geometry::default(); LANES],
+                at: [(0, 0); LANES],
+                load: [WallLoad::default(); LANES],
+                energy: [Audited::default(); LANES],
+            };
+            let mut nq = 0;
+            let mut sums = WallSums {
+                f: &mut *f,
+                t: &mut *t,
+                coord: &mut *coord,
+                mech,
+                lo,
+                buf: &mut *buf,
+            };
+            for ci in 0..cands.len() {
+                let c = &mut cands[ci];
+                let k = c.particle as usize;
+                // the rest of the body only for a candidate that touches
+                let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
+                let forget = |h: &History, wall: u32, removed: Option<&Shape>| {
+                    if AUDIT {
+                        // a removed surface still overlapping takes its normal spring too
+                        let hit = removed.and_then(|s| s.hit(sh.x[k], sh.r[k], 0.0));
+                        let overlap = hit.map_or(0.0, |h| h.overlap);
+                        let t = sh.wall_table(k, wall);
+                        let e = contact::audit::discarded(sh.law, t, h, sh.r[k], overlap);
+                        sums.mech[k - sums.lo].own(&e);
+                    }
+                };
+                let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c, forget)
+                else {
+                    continue;
+                };
+                contacts += 1;
+                ratio = integrate::raised(ratio, g.overlap / g.radius_i);
+                (wq.g[nq], wq.at[nq], wq.load[nq]) = (g, (k, ci), load);
+                nq += 1;
+                if nq == LANES {
+                    // the histories in place, in their candidates
+                    let base = cands.as_mut_ptr();
+                    let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
+                        let ci = wq.at[l].1;
+                        debug_assert!(ci < cands.len() && (l == 0 || wq.at[l - 1].1 < ci));
+                        // SAFETY: the batch's candidates are distinct (taken in
+                        // increasing order) and in the range's slice
+                        unsafe { &mut (*base.add(ci)).hist }
+                    });
+                    let mut spare = std::mem::MaybeUninit::uninit();
+                    let out = batch::evaluate::<S, false, AUDIT>(
+                        simd,
+                        sh.law,
+                        sh.wall_lanes(|l| (wq.at[l].0, wq.load[l].wall), &mut spare),
+                        &wq.g,
+                        &mut h,
+                        sh.dt,
+                        &mut wq.energy,
+                    );
+                    for (l, o) in out.iter().enumerate() {
+                        sums.add(&wq, l, o);
+                        if AUDIT {
+                            sums.audit(&wq, l, o, &wq.energy[l], sh.dt);
+                        }
+                    }
+                    nq = 0;
+                } else if !sh.batched {
+                    wall_one::<AUDIT>(sh, &wq, 0, &mut sums, cands);
+                    nq = 0;
                 }
             }
-            nq = 0;
-        } else if !sh.batched {
-            wall_one::<AUDIT>(sh, &wq, 0, &mut sums, cands);
-            nq = 0;
-        }
-    }
-    for l in 0..nq {
-        wall_one::<AUDIT>(sh, &wq, l, &mut sums, cands);
-    }
-    (contacts, ratio)
+            for l in 0..nq {
+                wall_one::<AUDIT>(sh, &wq, l, &mut sums, cands);
+            }
+            (contacts, ratio)
+        },
+    )
 }
 
 /// Sums the ranges' wall loads into each wall's [`WallLoads`] (indexed

@@ -186,50 +186,38 @@ pub(crate) fn close_range<S: Simd>(
 ) -> [f64; 2] {
     simd.run(
         #[inline(always)]
-        || close_range_in(simd, c, out, lo, (x, v, w), (f, t), (m, inertia)),
+        || {
+            let hi = lo + f.len();
+            let (m, inertia) = (&m[lo..hi], &inertia[lo..hi]);
+            let (v, w) = (&v[lo..hi], &w[lo..hi]);
+            let ClosingOut {
+                kicked: (kv, kw),
+                ahead,
+            } = out;
+            if let Some(dt) = c.dt {
+                let measure = (c.since.get(lo..hi), c.near.get(lo..hi));
+                let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
+                let state = (&x[lo..hi], v, w);
+                kick_then_kick_drift(
+                    simd,
+                    (kv, kw),
+                    ahead,
+                    state,
+                    (f, t),
+                    (m, inertia),
+                    (c.h, dt),
+                    measure,
+                )
+            } else {
+                let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
+                let body = (v.iter().zip(w)).zip(m.iter().zip(inertia));
+                for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
+                    (*kv, *kw) = kicked((*v, *w), (*f, *t), (*m, *i), c.h);
+                }
+                [0.0; 2]
+            }
+        },
     )
-}
-
-/// [`close_range`]'s body.
-#[inline(always)]
-fn close_range_in<S: Simd>(
-    simd: S,
-    c: &Closing,
-    out: ClosingOut,
-    lo: usize,
-    (x, v, w): (&[DVec3], &[DVec3], &[DVec3]),
-    (f, t): (&[DVec3], &[DVec3]),
-    (m, inertia): (&[f64], &[f64]),
-) -> [f64; 2] {
-    let hi = lo + f.len();
-    let (m, inertia) = (&m[lo..hi], &inertia[lo..hi]);
-    let (v, w) = (&v[lo..hi], &w[lo..hi]);
-    let ClosingOut {
-        kicked: (kv, kw),
-        ahead,
-    } = out;
-    if let Some(dt) = c.dt {
-        let measure = (c.since.get(lo..hi), c.near.get(lo..hi));
-        let measure = (measure.0.unwrap_or_default(), measure.1.unwrap_or_default());
-        let state = (&x[lo..hi], v, w);
-        kick_then_kick_drift(
-            simd,
-            (kv, kw),
-            ahead,
-            state,
-            (f, t),
-            (m, inertia),
-            (c.h, dt),
-            measure,
-        )
-    } else {
-        let it = kv.iter_mut().zip(kw.iter_mut()).zip(f.iter().zip(t.iter()));
-        let body = (v.iter().zip(w)).zip(m.iter().zip(inertia));
-        for (((kv, kw), (f, t)), ((v, w), (m, i))) in it.zip(body) {
-            (*kv, *kw) = kicked((*v, *w), (*f, *t), (*m, *i), c.h);
-        }
-        [0.0; 2]
-    }
 }
 
 /// `a` with one entry per particle (`n`) if `on`, else none of it.
