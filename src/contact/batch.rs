@@ -87,18 +87,24 @@ pub fn evaluate<S: Simd, const PAIR: bool, const AUDIT: bool>(
     dt: f64,
     energy: &mut [Audited<f64>; LANES],
 ) -> [ContactOut; LANES] {
+    in_lanes(
+        simd,
+        k,
+        #[inline(always)]
+        |k| {
+            let kin = kin_of::<S::L, PAIR>(g, false);
+            run::<S::L, PAIR, false, AUDIT>(law, k, &kin, h, dt, energy)
+        },
+    )
+}
+
+/// `f` of the table `k` in `simd`'s lane type, compiled for its
+/// instruction set (`f` must be `#[inline(always)]` for that).
+#[inline(always)]
+fn in_lanes<S: Simd, T>(simd: S, k: &Coeffs<L>, f: impl FnOnce(&Coeffs<S::L>) -> T) -> T {
     simd.run(
         #[inline(always)]
-        || {
-            S::L::with_coeffs(
-                k,
-                #[inline(always)]
-                |k| {
-                    let kin = kin_of::<S::L, PAIR>(g, false);
-                    run::<S::L, PAIR, false, AUDIT>(law, k, &kin, h, dt, energy)
-                },
-            )
-        },
+        || S::L::with_coeffs(k, f),
     )
 }
 
@@ -115,17 +121,13 @@ pub(crate) fn evaluate_all<S: Simd, const PAIR: bool>(
     dt: f64,
 ) -> [ContactOut; LANES] {
     let mut energy = [Audited::default(); LANES];
-    simd.run(
+    in_lanes(
+        simd,
+        k,
         #[inline(always)]
-        || {
-            S::L::with_coeffs(
-                k,
-                #[inline(always)]
-                |k| {
-                    let kin = kin_of::<S::L, PAIR>(g, true);
-                    run::<S::L, PAIR, true, false>(law, k, &kin, h, dt, &mut energy)
-                },
-            )
+        |k| {
+            let kin = kin_of::<S::L, PAIR>(g, true);
+            run::<S::L, PAIR, true, false>(law, k, &kin, h, dt, &mut energy)
         },
     )
 }
@@ -188,24 +190,11 @@ pub fn evaluate_touching<S: Simd, const AUDIT: bool>(
     (h, energy): (&mut [&mut History; LANES], &mut [Audited<f64>; LANES]),
     dt: f64,
 ) -> ([ContactOut; LANES], [f64; LANES]) {
-    simd.run(
+    in_lanes(
+        simd,
+        k,
         #[inline(always)]
-        || {
-            S::L::with_coeffs(
-                k,
-                #[inline(always)]
-                |k| {
-                    touching::<S::L, AUDIT>(
-                        law,
-                        k,
-                        (v, w, r),
-                        (pairs, d, dist2, pc),
-                        (h, energy),
-                        dt,
-                    )
-                },
-            )
-        },
+        |k| touching::<S::L, AUDIT>(law, k, (v, w, r), (pairs, d, dist2, pc), (h, energy), dt),
     )
 }
 
