@@ -212,14 +212,18 @@ def resume(
     until: Optional[float] = None,
     from_: Optional[PathLike] = None,
     threads: Optional[int] = None,
+    meshes: Optional[dict] = None,
 ) -> RunDir:
     """Continues the run in ``dir`` from its newest checkpoint (or
     ``from_``) to ``until`` seconds (default: its scenario's duration), as
-    ``scree resume`` does; returns it opened."""
+    ``scree resume`` does; returns it opened. ``meshes``: ``{wall name:
+    path}`` for mesh files that have moved since the run started (each
+    must hold the same mesh), as ``--mesh WALL=PATH``."""
     _scree.resume(
         os.fspath(dir),
         until,
         None if from_ is None else os.fspath(from_),
         threads,
+        None if meshes is None else {k: os.fspath(v) for k, v in meshes.items()},
     )
     return RunDir(dir)

@@ -77,18 +77,21 @@ pub fn run(
 
 /// Continues the run in `dir` from its newest checkpoint (or `from_`, a
 /// file name in `dir/checkpoints` or a path) to `until` seconds (default:
-/// the scenario's duration), as `scree resume` does.
+/// the scenario's duration), as `scree resume` does; `meshes` maps a mesh
+/// wall's name to the file its mesh has moved to (`--mesh WALL=PATH`).
 #[pyfunction]
-#[pyo3(signature = (dir, until=None, from_=None, threads=None))]
+#[pyo3(signature = (dir, until=None, from_=None, threads=None, meshes=None))]
 pub fn resume(
     py: Python<'_>,
     dir: PathBuf,
     until: Option<f64>,
     from_: Option<PathBuf>,
     threads: Option<usize>,
+    meshes: Option<std::collections::BTreeMap<String, PathBuf>>,
 ) -> PyResult<()> {
+    let moved: Vec<(String, PathBuf)> = meshes.unwrap_or_default().into_iter().collect();
     let (mut run, _) = py
-        .allow_threads(|| Run::resume(&dir, from_.as_deref(), until))
+        .allow_threads(|| Run::resume_with(&dir, from_.as_deref(), until, &moved))
         .map_err(to_py)?;
     advance(py, &mut run, threads)
 }

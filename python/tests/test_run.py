@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import scree
 
-from conftest import LEDGE, SHORT_LEDGE
+from conftest import LEDGE, ROOT, SHORT_LEDGE
 
 
 def sets_args(sets):
@@ -112,3 +112,23 @@ def test_run_refuses_a_used_directory_and_resumes(both, tmp_path):
     run = scree.resume(out, until=0.0025, threads=2)
     assert run.summary["simulated_time"] == 0.0025
     assert run.frames.times[-1] == 0.0025
+
+
+def test_bare_name_mesh_run_resumes_elsewhere_and_after_its_mesh_moved(tmp_path, monkeypatch):
+    case = tmp_path / "case"
+    (case / "meshes").mkdir(parents=True)
+    src = ROOT / "scenarios"
+    (case / "drum.toml").write_text((src / "drum-60-mesh.toml").read_text())
+    (case / "meshes" / "drum-60.stl").write_bytes((src / "meshes" / "drum-60.stl").read_bytes())
+    monkeypatch.chdir(case)
+    scenario = scree.Scenario.load("drum.toml", set={"run.duration": 0.001})
+    scree.run(scenario, "out", threads=1)
+    monkeypatch.chdir(tmp_path)
+    out = case / "out"
+    assert scree.resume(out, until=0.0015, threads=1).summary["steps"] == 150
+    moved = tmp_path / "moved.stl"
+    (case / "meshes" / "drum-60.stl").rename(moved)
+    with pytest.raises(ValueError, match="--mesh drum="):
+        scree.resume(out, until=0.002, threads=1)
+    run = scree.resume(out, until=0.002, threads=1, meshes={"drum": moved})
+    assert run.summary["steps"] == 200

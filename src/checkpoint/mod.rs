@@ -475,22 +475,36 @@ impl Checkpoint {
         Self::decode(&bytes)
     }
 
-    /// Refuses a checkpoint taken for another scenario text, naming the keys that differ.
+    /// Refuses a checkpoint taken for another scenario, naming the keys that differ.
+    ///
+    /// The two are compared as TOML values, so formatting and comments do
+    /// not count, and without the mesh walls' `file` paths: a mesh file
+    /// may have moved, and the checkpoint's CRC32 of each mesh
+    /// ([`mesh_digests`]) tells whether the file found holds the same
+    /// triangles.
     pub fn check_scenario(&self, scenario: &str) -> Result<(), CheckpointError> {
         if self.meta.scenario_hash == scenario_hash(scenario) && self.body.scenario == scenario {
             return Ok(());
         }
-        let a: toml::Table = toml::from_str(&self.body.scenario).unwrap_or_default();
-        let b: toml::Table = toml::from_str(scenario).unwrap_or_default();
+        let parse = |text: &str| {
+            let mut t: toml::Table = toml::from_str(text).unwrap_or_default();
+            let walls = t.get_mut("walls").and_then(|w| w.as_array_mut());
+            for w in walls.into_iter().flatten() {
+                if let Some(w) = w.as_table_mut() {
+                    w.remove("file");
+                }
+            }
+            toml::Value::Table(t)
+        };
         let mut differences = Vec::new();
         diff(
             "",
-            &toml::Value::Table(a),
-            &toml::Value::Table(b),
+            &parse(&self.body.scenario),
+            &parse(scenario),
             &mut differences,
         );
         if differences.is_empty() {
-            differences.push("(formatting only)".into());
+            return Ok(());
         }
         Err(CheckpointError::Scenario { differences })
     }

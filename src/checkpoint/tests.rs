@@ -100,6 +100,22 @@ fn refuses_damage_version_and_scenario() {
 }
 
 #[test]
+fn scenario_check_ignores_formatting_and_mesh_paths_only() {
+    let text = "[[walls]]\nname = \"silo\"\nfile = \"/old/silo.stl\"\nscale = 1.0\n";
+    let ck = Checkpoint::capture(&small_sim(), OutputState::default(), text);
+    // moved mesh file, reformatted text: the same scenario (the mesh's
+    // CRC32 is checked when the state is restored)
+    ck.check_scenario("# moved\n[[walls]]\nname = 'silo'\nfile = '/new/silo.stl'\nscale = 1.0\n")
+        .unwrap();
+    let e = ck
+        .check_scenario("[[walls]]\nname = \"silo\"\nfile = \"/new/silo.stl\"\nscale = 2.0\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("walls[0].scale: checkpoint 1.0, now 2.0"), "{e}");
+    assert!(!e.contains("file"), "{e}");
+}
+
+#[test]
 fn implausible_counts_are_refused_before_decoding() {
     let mut ck = Checkpoint::capture(&small_sim(), OutputState::default(), "");
     ck.meta.particles = u64::MAX / 3;

@@ -125,6 +125,10 @@ pub struct ResumeArgs {
     /// Resume from this checkpoint (a file name in DIR/checkpoints or a path) instead of the newest.
     #[arg(long, value_name = "CHECKPOINT")]
     pub from: Option<PathBuf>,
+    /// A mesh file that has moved since the run started (repeatable): the
+    /// wall's name and the file's new path, which must hold the same mesh.
+    #[arg(long = "mesh", value_name = "WALL=PATH")]
+    pub mesh: Vec<String>,
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

@@ -43,7 +43,12 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
 }
 
 pub fn resume(a: &ResumeArgs) -> Result<(), Error> {
-    let (mut run, at) = Run::resume(&a.dir, a.from.as_deref(), a.until)?;
+    let moved = a
+        .mesh
+        .iter()
+        .map(|m| driver::parse_moved(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (mut run, at) = Run::resume_with(&a.dir, a.from.as_deref(), a.until, &moved)?;
     if !a.quiet {
         eprintln!(
             "resuming from {} (step {}, t = {} s)",

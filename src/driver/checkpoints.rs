@@ -21,21 +21,54 @@ pub fn pick_checkpoint(dir: &Path, from: Option<&Path>) -> Result<(PathBuf, Chec
             }
         },
     };
+    if let Some(f) = from
+        && !path.exists()
+    {
+        let there: Vec<_> = checkpoint::list(&cdir)
+            .iter()
+            .map(|(step, p)| {
+                format!(
+                    "{} (step {step})",
+                    p.file_name().unwrap_or_default().to_string_lossy()
+                )
+            })
+            .collect();
+        return Err(input(format!(
+            "--from {}: no such checkpoint, in {} or as a path; {}",
+            f.display(),
+            cdir.display(),
+            if there.is_empty() {
+                "that folder holds none".to_string()
+            } else {
+                format!(
+                    "it holds {}; `scree resume {}` takes the newest",
+                    there.join(", "),
+                    dir.display()
+                )
+            }
+        )));
+    }
     match Checkpoint::read(&path) {
         Ok(ck) => Ok((path, ck)),
         Err(e @ CheckpointError::Damaged(_)) | Err(e @ CheckpointError::Io(_)) => {
-            let older = checkpoint::list(&cdir)
+            let other = checkpoint::list(&cdir)
                 .into_iter()
                 .filter(|(_, p)| *p != path)
                 .find(|(_, p)| Checkpoint::read(p).is_ok());
-            let offer = match older {
+            // newest first: with no --from, every other one is older
+            let which = if from.is_none() {
+                "older"
+            } else {
+                "newest valid"
+            };
+            let offer = match other {
                 Some((step, p)) => format!(
-                    "; the older checkpoint {} (step {step}) is valid: resume from it with `scree resume {} --from {}`",
+                    "; the {which} checkpoint {} (step {step}) is valid: resume from it with `scree resume {} --from {}`",
                     p.display(),
                     dir.display(),
                     p.file_name().unwrap_or_default().to_string_lossy()
                 ),
-                None => "; no older valid checkpoint".to_string(),
+                None => format!("; no {which} checkpoint"),
             };
             Err(input(format!(
                 "checkpoint {} cannot be used: {e}{offer}",

@@ -27,9 +27,13 @@ pub struct Run {
     _lock: RunLock,
 }
 
-/// This process's command line, for the lock's record.
+/// This process's command line, for the lock's record (arguments that are
+/// not UTF-8 shown with replacement characters).
 fn command_line() -> String {
-    std::env::args().collect::<Vec<_>>().join(" ")
+    let args: Vec<_> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    args.join(" ")
 }
 
 /// Where a resumed run starts.
@@ -56,7 +60,9 @@ impl Run {
     pub fn create(loaded: Loaded, sim: Simulation, dir: &Path, force: bool) -> Result<Run, Error> {
         // refused before anything is written: a directory in the way, then
         // another writer holding it
-        OutputDir::check_target(dir, force).map_err(input)?;
+        if OutputDir::check_target(dir, force).map_err(input)? {
+            OutputDir::check_inputs(dir, &loaded.inputs()).map_err(input)?;
+        }
         let lock = RunLock::acquire(dir, &command_line())?;
         let out = OutputDir::create(dir, force, loaded.scenario.output.plane_display_half)
             .map_err(input)?;
@@ -81,6 +87,19 @@ impl Run {
         from: Option<&Path>,
         until: Option<f64>,
     ) -> Result<(Run, Resumed), Error> {
+        Self::resume_with(dir, from, until, &[])
+    }
+
+    /// [`Self::resume`] with mesh files that have moved since the run
+    /// started: `(wall name, new path)`. Each must hold the mesh the
+    /// checkpoint was taken with (its CRC32); `DIR/scenario.toml` is then
+    /// rewritten with the new paths.
+    pub fn resume_with(
+        dir: &Path,
+        from: Option<&Path>,
+        until: Option<f64>,
+        moved: &[(String, PathBuf)],
+    ) -> Result<(Run, Resumed), Error> {
         let spath = dir.join("scenario.toml");
         let text = std::fs::read_to_string(&spath).map_err(|e| {
             input(format!(
@@ -89,6 +108,7 @@ impl Run {
                 dir.display()
             ))
         })?;
+        let text = super::meshes::relocate(&spath, &text, moved)?;
         // before the checkpoint is read and the outputs cut back to it
         let lock = RunLock::acquire(dir, &command_line())?;
         let loaded = Loaded::from_text(&spath.display().to_string(), &text, &[])?;
@@ -114,6 +134,11 @@ impl Run {
             step: ck.meta.step,
             time: ck.meta.time,
         };
+        if !moved.is_empty() {
+            // the checkpoint and the meshes are verified: later resumes
+            // find the meshes where they are now
+            out.write_scenario(&text).map_err(input)?;
+        }
         let run = Run {
             loaded,
             sim,
@@ -166,7 +191,7 @@ impl Run {
             serde_json::to_value(&self.loaded.resolved).unwrap_or(serde_json::Value::Null);
         let mut summary = Summary::new(
             self.sim.particles.len(),
-            self.sim.step - start_step,
+            self.sim.step,
             self.sim.time(),
             wall,
             pool.current_num_threads(),
@@ -177,6 +202,7 @@ impl Run {
             summary.particle_steps_per_second =
                 (self.sim.particle_steps - particle_steps_before) as f64 / wall;
         }
+        summary.resumed_from_step = start_step;
         summary.flow = Some(flow_totals(&self.sim));
         self.out.write_summary(&summary).map_err(failed)?;
         Ok(summary)
@@ -234,8 +260,9 @@ pub fn restore(
         let w = &walls.walls[k];
         let source = w.mesh.as_ref().map_or("no mesh", |m| m.source.as_str());
         return Err(input(format!(
-            "checkpoint {} was taken with another mesh for wall \"{}\" than its file now holds ({source}): a run resumes only on the meshes it started with",
+            "checkpoint {} was taken with another mesh for wall \"{}\" than its file now holds ({source}): a run resumes only on the meshes it started with; put the original file back, or point `--mesh {}=PATH` at a copy of it",
             path.display(),
+            w.name,
             w.name
         )));
     }
@@ -275,11 +302,17 @@ fn resume_plan(
         plan.total_steps = (until / dt).round() as u64;
     }
     if plan.total_steps < ck.meta.step {
-        return Err(input(format!(
-            "the checkpoint is at t = {} s, past the end {} s; pass --until to go further",
-            ck.meta.time,
-            crate::sim::time_of(plan.total_steps, dt)
-        )));
+        let end = crate::sim::time_of(plan.total_steps, dt);
+        return Err(input(match until {
+            Some(u) => format!(
+                "--until {u}: the checkpoint is at t = {} s, later than that; pass a later time to go further",
+                ck.meta.time
+            ),
+            None => format!(
+                "the checkpoint is at t = {} s, past the end {end} s; pass --until to go further",
+                ck.meta.time
+            ),
+        }));
     }
     Ok(plan)
 }

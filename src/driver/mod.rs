@@ -6,6 +6,7 @@
 //! - `checks`: the blow-up checks and their messages;
 //! - `control`: a run's [`Control`] from its scenario, and the signal handlers;
 //! - `checkpoints`: choosing the checkpoint to resume from;
+//! - `meshes`: where a resumed run finds its mesh files;
 //! - [`Run`] (in `job`): a run directory with its simulation, started or resumed.
 
 mod checkpoints;
@@ -14,6 +15,7 @@ mod control;
 pub mod estimate;
 mod job;
 pub mod lock;
+mod meshes;
 mod run_loop;
 mod signals;
 
@@ -22,6 +24,7 @@ pub(crate) use signals::install_signals;
 pub use checkpoints::pick_checkpoint;
 pub use control::{control_for, control_unsignalled, scenario_text};
 pub use job::{Resumed, Run, pool, restore};
+pub use meshes::parse_moved;
 pub use run_loop::advance_with;
 
 use crate::scenario::Loaded;

@@ -14,6 +14,7 @@
 
 pub mod atomic;
 pub mod lammps;
+pub mod own;
 pub mod pvd;
 pub mod series;
 pub mod summary;
@@ -28,18 +29,6 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-/// Names scree writes at the top of an output directory; `--force` removes
-/// only these (and their `.tmp` leftovers).
-pub const OWN_FILES: [&str; 7] = [
-    "frames",
-    "particles.pvd",
-    "walls.pvd",
-    "series.csv",
-    "summary.json",
-    "scenario.toml",
-    "checkpoints",
-];
-
 /// The run lock of a directory (`crate::driver::lock`): not an output,
 /// never removed, ignored when a directory is tested for being empty.
 pub const LOCK_FILE: &str = ".scree.lock";
@@ -49,6 +38,15 @@ pub const LOCK_FILE: &str = ".scree.lock";
 pub enum OutputError {
     #[error("output directory {} already exists and is not empty ; pass --force to replace scree's own files in it (other files are kept)", path.display())]
     NotEmpty { path: PathBuf },
+    #[error("--force would replace {}, which is {what} of this run; copy it out of {} or write to another --out", file.display(), dir.display())]
+    WouldReplaceInput {
+        /// The run directory.
+        dir: PathBuf,
+        /// scree's file there that is also an input.
+        file: PathBuf,
+        /// Which input, in words: "the scenario file", "the mesh of wall `silo`".
+        what: String,
+    },
     #[error("output path {} exists and is not a directory", path.display())]
     NotADirectory { path: PathBuf },
     #[error("cannot {action} {}: {source}", path.display())]
@@ -81,16 +79,17 @@ pub struct OutputDir {
 
 impl OutputDir {
     /// Prepares `dir` (created if missing). An existing non-empty directory
-    /// is refused unless `force`, which removes only [`OWN_FILES`] and
-    /// keeps anything else. `plane_half` (m) is the half side of the square
-    /// drawn for each infinite plane.
+    /// is refused unless `force`, which removes only the files scree writes
+    /// ([`own`]) and keeps anything else, in `frames/` and `checkpoints/`
+    /// too. `plane_half` (m) is the half side of the square drawn for each
+    /// infinite plane.
     pub fn create(dir: &Path, force: bool, plane_half: f64) -> Result<Self, OutputError> {
         if Self::check_target(dir, force)? {
-            for name in OWN_FILES {
-                let path = dir.join(name);
+            for path in ctx(own::files_in(dir), "read directory", dir)? {
                 remove(&path)?;
-                remove(&atomic::tmp_path(&path))?;
             }
+            // gone if it held only scree's checkpoints; a user's files keep it
+            let _ = fs::remove_dir(dir.join("checkpoints"));
         }
         let frames = dir.join("frames");
         ctx(fs::create_dir_all(&frames), "create directory", &frames)?;
@@ -128,6 +127,23 @@ impl OutputDir {
             Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(false),
             Err(e) => ctx(Err(e), "inspect", dir),
         }
+    }
+
+    /// Refuses a `--force` run into `dir` that would replace one of its
+    /// own inputs (`(path, what)`: the scenario file, the meshes), each
+    /// compared with scree's files there as a file, links included.
+    pub fn check_inputs(dir: &Path, inputs: &[(PathBuf, String)]) -> Result<(), OutputError> {
+        let own = ctx(own::files_in(dir), "read directory", dir)?;
+        for file in own {
+            if let Some((_, what)) = inputs.iter().find(|(p, _)| own::same_file(p, &file)) {
+                return Err(OutputError::WouldReplaceInput {
+                    dir: dir.to_path_buf(),
+                    file,
+                    what: what.clone(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// The directory.
@@ -208,12 +224,7 @@ impl OutputDir {
         ctx(fs::create_dir_all(&frames), "create directory", &frames)?;
         for e in ctx(fs::read_dir(&frames), "read directory", &frames)?.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
-            let number = name
-                .strip_prefix("particles_")
-                .or_else(|| name.strip_prefix("walls_"))
-                .and_then(|r| r.strip_suffix(".vtu"))
-                .and_then(|r| r.parse::<usize>().ok());
-            if number.is_some_and(|k| k >= n) {
+            if own::frame_number(&name).is_some_and(|k| k >= n) {
                 remove(&e.path())?;
             }
         }
@@ -374,7 +385,12 @@ mod tests {
         assert!(dir.join("notes.txt").is_file());
         assert!(!dir.join("series.csv").exists());
         assert!(!dir.join("particles.pvd").exists());
-        assert_eq!(fs::read_dir(dir.join("frames")).unwrap().count(), 0);
+        // the user's file in frames/ stays, scree's frames go
+        let left: Vec<_> = fs::read_dir(dir.join("frames"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, ["stray.vtu"]);
         out.write_frame(&s).unwrap();
         let pvd = fs::read_to_string(dir.join("particles.pvd")).unwrap();
         assert_eq!(pvd.matches("<DataSet").count(), 1);

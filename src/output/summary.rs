@@ -9,7 +9,12 @@ use std::path::Path;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub particles: usize,
+    /// Steps of the run from its start, those before a resume included.
     pub steps: u64,
+    /// The step this process started from: 0 for a fresh run, the
+    /// checkpoint's step for a resumed one (`wall_seconds` timed the rest).
+    #[serde(default)]
+    pub resumed_from_step: u64,
     /// Simulated time (s).
     pub simulated_time: f64,
     /// Elapsed real time of the step loop (s).
@@ -59,6 +64,7 @@ impl Summary {
         Summary {
             particles,
             steps,
+            resumed_from_step: 0,
             simulated_time,
             wall_seconds,
             particle_steps_per_second: rate,

@@ -28,18 +28,30 @@ pub struct Loaded {
     /// The scenario after overrides, as TOML (for summaries and checkpoints).
     pub resolved: toml::Table,
     pub setup: Setup,
+    /// The file it was read from ([`Self::from_file`]).
+    pub source: Option<std::path::PathBuf>,
 }
 
 /// Makes each mesh wall's relative `file` relative to the scenario file's
 /// folder `dir` instead of the working directory, in the scenario and in
 /// its resolved table (which the run directory and checkpoints keep, so
-/// that a resumed run finds the same file).
+/// that a resumed run finds the same file). Refuses, as `(wall index,
+/// message)`, a path that TOML cannot hold (not UTF-8).
 fn absolute_files(
     dir: Option<&std::path::Path>,
     s: &mut schema::Scenario,
     resolved: &mut toml::Table,
-) {
-    let Some(dir) = dir else { return };
+) -> Result<(), (usize, String)> {
+    let Some(dir) = dir else { return Ok(()) };
+    // a bare file name's parent is the empty path, which `absolute` refuses:
+    // it means the working directory
+    let dir = if dir.as_os_str().is_empty() {
+        std::path::Path::new(".")
+    } else {
+        dir
+    };
+    // `absolute` fails only without a working directory (deleted under
+    // us); the mesh reader then names the relative path it cannot open
     let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
     let tables = resolved.get_mut("walls").and_then(|w| w.as_array_mut());
     let mut tables = tables
@@ -51,28 +63,56 @@ fn absolute_files(
         if p.is_absolute() {
             continue;
         }
-        let full = dir.join(p).display().to_string();
+        let full = dir.join(p);
+        let Some(full) = full.to_str().map(str::to_string) else {
+            return Err((
+                k,
+                format!(
+                    "value {f:?} is relative to the scenario file's folder {}, whose name is not UTF-8, which the run directory's scenario.toml cannot store; give the mesh as an absolute path, or move the scenario to a folder with a UTF-8 name",
+                    dir.display()
+                ),
+            ));
+        };
         if let Some(t) = tables.get_mut(k).and_then(|t| t.as_table_mut()) {
             t.insert("file".into(), toml::Value::String(full.clone()));
         }
         w.file = Some(full);
     }
+    Ok(())
 }
 
 impl Loaded {
     /// Parses and checks `text` (named `name` in messages) with `--set` overrides.
+    /// Relative mesh paths are taken from the folder of `name`.
     pub fn from_text(name: &str, text: &str, sets: &[String]) -> Result<Self, ScenarioErrors> {
+        Self::from_text_in(name, std::path::Path::new(name).parent(), text, sets)
+    }
+
+    /// [`Self::from_text`] with relative mesh paths taken from `dir`.
+    fn from_text_in(
+        name: &str,
+        dir: Option<&std::path::Path>,
+        text: &str,
+        sets: &[String],
+    ) -> Result<Self, ScenarioErrors> {
         let overrides = sets
             .iter()
             .map(|s| Override::parse(s))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| ScenarioErrors(vec![e]))?;
         let (mut scenario, mut resolved) = load::parse(name, text, &overrides)?;
-        absolute_files(
-            std::path::Path::new(name).parent(),
-            &mut scenario,
-            &mut resolved,
-        );
+        if let Err((k, message)) = absolute_files(dir, &mut scenario, &mut resolved) {
+            let path = [
+                Seg::Key("walls".into()),
+                Seg::Index(k),
+                Seg::Key("file".into()),
+            ];
+            return Err(ScenarioErrors(vec![ScenarioError {
+                location: locate(name, text, &overrides, &path),
+                key: path_string(&path),
+                message,
+            }]));
+        }
         let setup = build::build(&scenario).map_err(|issues| {
             ScenarioErrors(
                 issues
@@ -92,6 +132,7 @@ impl Loaded {
             scenario,
             resolved,
             setup,
+            source: None,
         })
     }
 
@@ -105,7 +146,23 @@ impl Loaded {
                 message: format!("cannot read the scenario file: {e}"),
             }])
         })?;
-        Self::from_text(&name, &text, sets)
+        let mut loaded = Self::from_text_in(&name, path.parent(), &text, sets)?;
+        loaded.source = Some(path.to_path_buf());
+        Ok(loaded)
+    }
+
+    /// The files this scenario reads, each with what it is in words: the
+    /// scenario file (if read from one) and each mesh wall's file.
+    pub fn inputs(&self) -> Vec<(std::path::PathBuf, String)> {
+        let scenario = self
+            .source
+            .iter()
+            .map(|p| (p.clone(), "the scenario file".to_string()));
+        let meshes = self.scenario.walls.iter().filter_map(|w| {
+            let f = w.file.as_ref()?;
+            Some((f.into(), format!("the mesh of wall `{}`", w.name)))
+        });
+        scenario.chain(meshes).collect()
     }
 
     fn error_at(&self, path: &[Seg], message: String) -> ScenarioErrors {
