@@ -267,10 +267,11 @@ impl OutputDir {
     }
 }
 
-/// Removes a file or directory tree if it exists.
+/// Removes a file (or a link, not what it points to) if it exists; never
+/// a directory, which is the user's.
 fn remove(path: &Path) -> Result<(), OutputError> {
     let r = match fs::symlink_metadata(path) {
-        Ok(m) if m.is_dir() => fs::remove_dir_all(path),
+        Ok(m) if m.is_dir() => return Ok(()),
         Ok(_) => fs::remove_file(path),
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
         Err(e) => Err(e),
