@@ -34,6 +34,7 @@
 //! - [`analysis`]: metrics of finished runs (drum, ledge);
 //! - [`render`]: pictures of particle frames and plots;
 //! - [`bench`](mod@bench): the fixed benchmark cases and their timing;
+//! - [`files`]: reading the files a user names: regular files only, capped;
 //! - [`error`]: what commands fail with, their messages and exit statuses;
 //! - [`cli`]: the `scree` command line.
 
@@ -46,6 +47,7 @@ pub mod contact_list;
 pub mod driver;
 pub mod energy;
 pub mod error;
+pub mod files;
 pub mod flow;
 pub mod forces;
 pub mod insert;

@@ -198,7 +198,8 @@ def run(
 ) -> RunDir:
     """Runs ``scenario`` to its end into the run directory ``out``, as
     ``scree run SCENARIO --out OUT`` does (the same files, the same bits);
-    returns it opened. ``threads``: worker threads (default: all cores);
+    returns it opened. ``threads``: worker threads, 1 to 4 per core
+    (default: one per core);
     ``force``: replace scree's files in a non-empty ``out``;
     ``allow_large``: run even if the estimate exceeds this machine's
     memory or free disk. Ctrl-C writes a checkpoint and raises
@@ -212,14 +213,18 @@ def resume(
     until: Optional[float] = None,
     from_: Optional[PathLike] = None,
     threads: Optional[int] = None,
+    allow_large: bool = False,
 ) -> RunDir:
     """Continues the run in ``dir`` from its newest checkpoint (or
     ``from_``) to ``until`` seconds (default: its scenario's duration), as
-    ``scree resume`` does; returns it opened."""
+    ``scree resume`` does; returns it opened. ``allow_large``: resume even
+    if the rest of the run's estimate exceeds this machine's memory or the
+    free disk of ``dir``."""
     _scree.resume(
         os.fspath(dir),
         until,
         None if from_ is None else os.fspath(from_),
         threads,
+        allow_large,
     )
     return RunDir(dir)

@@ -18,14 +18,13 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// blow-up checks, `summary.json`), with Ctrl-C asking it to stop as
 /// SIGINT asks `scree run`: a checkpoint, then `KeyboardInterrupt` with
 /// the command line's message.
-fn advance(py: Python<'_>, run: &mut Run, threads: Option<usize>) -> PyResult<()> {
-    let pool = driver::pool(threads).map_err(to_py)?;
+fn advance(py: Python<'_>, run: &mut Run, pool: &rayon::ThreadPool) -> PyResult<()> {
     let flag = Arc::new(AtomicUsize::new(0));
     let mut ctl = driver::control_unsignalled(&run.loaded, &run.dir, &run.scenario_text, &run.sim);
     ctl.stop = Some(Arc::clone(&flag));
     let (out, raised) = run_blocking(
         py,
-        || run.advance_under(&pool, &ctl, |_| {}),
+        || run.advance_under(pool, &ctl, |_| {}),
         || flag.store(2, Ordering::Relaxed),
     );
     match (out, raised) {
@@ -60,6 +59,8 @@ pub fn run(
     force: bool,
     allow_large: bool,
 ) -> PyResult<()> {
+    // its threads start before anything is written
+    let pool = driver::pool(threads).map_err(to_py)?;
     let loaded = scenario.loaded.clone();
     let e = estimate::estimate(&loaded);
     if !allow_large {
@@ -72,25 +73,29 @@ pub fn run(
         .allow_threads(|| loaded.prepare())
         .map_err(|e| scenario_error(&e, &loaded.text))?;
     let mut run = Run::create(loaded, prep.sim, &out, force).map_err(to_py)?;
-    advance(py, &mut run, threads)
+    advance(py, &mut run, &pool)
 }
 
 /// Continues the run in `dir` from its newest checkpoint (or `from_`, a
 /// file name in `dir/checkpoints` or a path) to `until` seconds (default:
-/// the scenario's duration), as `scree resume` does.
+/// the scenario's duration), as `scree resume` does; `allow_large`
+/// resumes even if the rest of the run's estimate exceeds this machine's
+/// memory or the disk of `dir`.
 #[pyfunction]
-#[pyo3(signature = (dir, until=None, from_=None, threads=None))]
+#[pyo3(signature = (dir, until=None, from_=None, threads=None, allow_large=false))]
 pub fn resume(
     py: Python<'_>,
     dir: PathBuf,
     until: Option<f64>,
     from_: Option<PathBuf>,
     threads: Option<usize>,
+    allow_large: bool,
 ) -> PyResult<()> {
+    let pool = driver::pool(threads).map_err(to_py)?;
     let (mut run, _) = py
-        .allow_threads(|| Run::resume(&dir, from_.as_deref(), until))
+        .allow_threads(|| Run::resume(&dir, from_.as_deref(), until, allow_large))
         .map_err(to_py)?;
-    advance(py, &mut run, threads)
+    advance(py, &mut run, &pool)
 }
 
 /// `dir/series.csv` as `(names, {name: float64 array})`.

@@ -35,7 +35,7 @@ impl Frame {
 
 /// `(time in s, path)` of every frame listed in a `.pvd`, in file order.
 pub fn read_pvd(path: &Path) -> Result<Vec<(f64, PathBuf)>, String> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::files::read_text(path, crate::files::TABLE_CAP)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
@@ -76,7 +76,8 @@ struct ArrayInfo {
 
 /// Reads a particle frame written by [`crate::output::vtu::write_particles`].
 pub fn read_particles(path: &Path) -> Result<Frame, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let bytes = crate::files::read(path, crate::files::FRAME_CAP)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     parse_particles(&bytes).map_err(|e| format!("{}: {e}", path.display()))
 }
 

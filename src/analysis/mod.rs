@@ -67,7 +67,7 @@ impl RunDir {
     /// Reads `summary.json`, `series.csv` and `particles.pvd` of `dir`.
     pub fn open(dir: &Path) -> Result<Self, String> {
         let sp = dir.join("summary.json");
-        let text = std::fs::read_to_string(&sp).map_err(|e| {
+        let text = crate::files::read_text(&sp, crate::files::SUMMARY_CAP).map_err(|e| {
             format!(
                 "cannot read {}: {e} (is {} a finished scree run directory?)",
                 sp.display(),

@@ -468,10 +468,32 @@ impl Checkpoint {
         Ok(Checkpoint { meta, body })
     }
 
-    /// Reads and verifies `path`.
+    /// Reads and verifies `path`: a regular file, read only as far as its
+    /// header announces once its size is that.
     pub fn read(path: &Path) -> Result<Self, CheckpointError> {
-        let bytes = std::fs::read(path)
-            .map_err(|e| CheckpointError::Io(format!("cannot read {}: {e}", path.display())))?;
+        use std::io::Read;
+        let io = |e: io::Error| CheckpointError::Io(format!("cannot read {}: {e}", path.display()));
+        let (file, len) = crate::files::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        let mut file = file.take(PREFIX as u64);
+        file.read_to_end(&mut bytes).map_err(io)?;
+        // anything else is named by `decode` from the prefix alone
+        if bytes.len() == PREFIX && &bytes[..8] == MAGIC && bytes[8..12] == FORMAT_VERSION.to_le_bytes() {
+            let meta_len = u32::from_le_bytes(bytes[16..20].try_into().expect("4 bytes"));
+            let body_len = u64::from_le_bytes(bytes[20..28].try_into().expect("8 bytes"));
+            let expected = (PREFIX as u64)
+                .checked_add(meta_len as u64)
+                .and_then(|n| n.checked_add(body_len));
+            if expected != Some(len) {
+                return Err(CheckpointError::Damaged(format!(
+                    "the header announces {} bytes, the file has {len} (truncated or appended to)",
+                    expected.map_or("too many".to_string(), |n| n.to_string()),
+                )));
+            }
+            let mut file = file.into_inner().take(len - PREFIX as u64);
+            bytes.reserve_exact((len - PREFIX as u64) as usize);
+            file.read_to_end(&mut bytes).map_err(io)?;
+        }
         Self::decode(&bytes)
     }
 

@@ -69,6 +69,9 @@ fn export_lammps(
 }
 
 pub fn bench(a: &super::BenchArgs) -> Result<(), Error> {
+    for &t in &a.threads {
+        crate::driver::check_threads(t, "--threads")?;
+    }
     let names: Vec<&str> = if a.case.is_empty() {
         DEFAULT_CASES.to_vec()
     } else {

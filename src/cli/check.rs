@@ -83,7 +83,7 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
     ));
     line(format!(
         "steps: {} ({} s at dt = {} s)",
-        (s.duration / s.params.dt).round() as u64,
+        crate::driver::Plan::new(loaded).total_steps,
         s.duration,
         s.params.dt
     ));

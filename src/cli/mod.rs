@@ -41,7 +41,7 @@ pub struct BenchArgs {
     /// Case to run (repeatable): drum, drum-mesh, long-drum, drum-feed, long-drum-feed, ledge, box-2m. Default: drum, drum-mesh, long-drum, ledge.
     #[arg(long)]
     pub case: Vec<String>,
-    /// Thread counts to time, comma-separated.
+    /// Thread counts to time, comma-separated, each 1 to 4 per core.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
     /// Timed steps per case (default: the case's own).
@@ -107,7 +107,7 @@ pub struct RunArgs {
     /// available, or the outputs the free space where they go.
     #[arg(long)]
     pub allow_large: bool,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Worker threads, 1 to 4 per core (default: one per core). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// No progress bar or report, only errors.
@@ -125,7 +125,11 @@ pub struct ResumeArgs {
     /// Resume from this checkpoint (a file name in DIR/checkpoints or a path) instead of the newest.
     #[arg(long, value_name = "CHECKPOINT")]
     pub from: Option<PathBuf>,
-    /// Worker threads (default: all cores). Results do not depend on it.
+    /// Resume even if the rest of the run is estimated to need more memory
+    /// than this machine has available, or more disk than DIR has free.
+    #[arg(long)]
+    pub allow_large: bool,
+    /// Worker threads, 1 to 4 per core (default: one per core). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// No progress bar or report, only errors.
@@ -166,7 +170,7 @@ pub struct ReproduceArgs {
     /// Total simulated time per combination (s); default: the scenario's (Table 1).
     #[arg(long, value_name = "S")]
     pub duration: Option<f64>,
-    /// Combinations run at once, each on one thread (default 1). Results do not depend on it.
+    /// Combinations run at once, each on one thread: 1 to 4 per core (default 1). Results do not depend on it.
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Override a scenario key for every combination (as for `scree run`).

@@ -22,6 +22,9 @@ struct Job {
 }
 
 pub fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
+    if let Some(n) = a.jobs {
+        crate::driver::check_threads(n, "--jobs")?;
+    }
     let (base, jobs) = load_jobs(a)?;
     let mut walls = vec![f64::NAN; jobs.len()];
     if !a.report_only {
@@ -74,7 +77,7 @@ fn load_jobs(a: &ReproduceArgs) -> Result<(Loaded, Vec<Job>), Error> {
         )));
     };
     let (name, text) = match &a.scenario {
-        Some(p) => match std::fs::read_to_string(p) {
+        Some(p) => match crate::files::read_text(p, crate::files::SCENARIO_CAP) {
             Ok(t) => (p.display().to_string(), t),
             Err(e) => return Err(input(format!("cannot read {}: {e}", p.display()))),
         },

@@ -11,6 +11,8 @@ use std::io::IsTerminal;
 use std::time::Instant;
 
 pub fn run(a: &RunArgs) -> Result<(), Error> {
+    // its threads start before anything is written
+    let pool = driver::pool_for(a.threads, "--threads")?;
     let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
     // before anything is placed or written
     let e = estimate::estimate(&loaded);
@@ -39,11 +41,12 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             eprintln!("warning: run.dt: {w}");
         }
     }
-    go(&mut run, a.threads, a.quiet)
+    go(&mut run, &pool, a.quiet)
 }
 
 pub fn resume(a: &ResumeArgs) -> Result<(), Error> {
-    let (mut run, at) = Run::resume(&a.dir, a.from.as_deref(), a.until)?;
+    let pool = driver::pool_for(a.threads, "--threads")?;
+    let (mut run, at) = Run::resume(&a.dir, a.from.as_deref(), a.until, a.allow_large)?;
     if !a.quiet {
         eprintln!(
             "resuming from {} (step {}, t = {} s)",
@@ -52,12 +55,12 @@ pub fn resume(a: &ResumeArgs) -> Result<(), Error> {
             at.time
         );
     }
-    go(&mut run, a.threads, a.quiet)
+    go(&mut run, &pool, a.quiet)
 }
 
-/// What `run` and `resume` share: the stepping with a progress bar and the report.
-fn go(run: &mut Run, threads: Option<usize>, quiet: bool) -> Result<(), Error> {
-    let pool = driver::pool(threads)?;
+/// What `run` and `resume` share: the stepping on `pool` with a progress
+/// bar and the report.
+fn go(run: &mut Run, pool: &rayon::ThreadPool, quiet: bool) -> Result<(), Error> {
     let plan = run.plan;
     let duration = crate::sim::time_of(plan.total_steps, run.sim.params.dt);
     if !quiet {
@@ -81,7 +84,7 @@ fn go(run: &mut Run, threads: Option<usize>, quiet: bool) -> Result<(), Error> {
         .iter()
         .map(|f| f.state.blocked)
         .collect();
-    let result = run.advance(&pool, |sim: &Simulation| {
+    let result = run.advance(pool, |sim: &Simulation| {
         let rate = (sim.particle_steps - start) as f64 / t0.elapsed().as_secs_f64().max(1e-9);
         bar.set_position(sim.step);
         let mut msg = format!(

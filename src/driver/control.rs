@@ -39,7 +39,7 @@ pub fn control_unsignalled(
     Control {
         checkpoint_dir: Some(checkpoint::dir_of(dir)),
         checkpoint_every: if s.checkpoint.interval > 0.0 {
-            ((s.checkpoint.interval / dt).round() as u64).max(1)
+            super::interval_steps(s.checkpoint.interval, dt)
         } else {
             0
         },

@@ -72,8 +72,11 @@ pub struct Estimate {
 }
 
 impl Estimate {
+    /// The bytes of all outputs (saturating at `u64::MAX`).
     pub fn disk(&self) -> u64 {
-        self.disk_frames + self.disk_series + self.disk_checkpoints
+        self.disk_frames
+            .saturating_add(self.disk_series)
+            .saturating_add(self.disk_checkpoints)
     }
 }
 
@@ -88,17 +91,46 @@ fn mean_mass(radius: &RadiusDist, density: f64) -> f64 {
     density * 4.0 / 3.0 * std::f64::consts::PI * r3
 }
 
-/// Whole particles in `mass` (kg) at `each` (kg), rounded up.
+/// Whole particles in `mass` (kg) at `each` (kg), rounded up (saturating;
+/// 0 for a non-finite or negative quotient).
 fn count_of(mass: f64, each: f64) -> u64 {
-    (mass / each).ceil().min(u64::MAX as f64) as u64
+    whole((mass / each).ceil())
+}
+
+/// `x` as a whole count, saturating at `u64::MAX` (a NaN is 0).
+fn whole(x: f64) -> u64 {
+    // `as` saturates and maps NaN to 0
+    x as u64
+}
+
+/// The outputs written every `every` steps (0: none but the last) in the
+/// steps after `from` up to `to`: each multiple of `every`, the last step,
+/// and the first (step 0) when the span starts there.
+fn written(every: u64, from: u64, to: u64) -> u64 {
+    let on_grid = if every == 0 { 0 } else { to / every - from / every };
+    let last = u64::from(to > from && (every == 0 || !to.is_multiple_of(every)));
+    on_grid + last + u64::from(from == 0)
 }
 
 /// The estimate of `loaded`'s run; a mass target counts particles at the
 /// mean particle mass of its radius distribution, and an inflow what its
 /// rate adds until it stops or the run ends.
 pub fn estimate(loaded: &Loaded) -> Estimate {
+    span(loaded, 0, &super::Plan::new(loaded))
+}
+
+/// The estimate of the rest of a run of `loaded` resumed at step `from`
+/// to `plan`'s last step: the outputs that part adds (the checkpoints it
+/// keeps counted whole), the memory and particles of the run at its end.
+pub fn remaining(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
+    span(loaded, from, plan)
+}
+
+fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
     let setup = &loaded.setup;
-    let duration = setup.duration;
+    let dt = setup.params.dt;
+    let to = plan.total_steps.max(from);
+    let duration = crate::sim::time_of(to, dt);
     let per_group: Vec<u64> = setup
         .groups
         .iter()
@@ -116,7 +148,7 @@ pub fn estimate(loaded: &Loaded) -> Estimate {
             let by_mass = count_of(f.total_mass, each);
             let by_rate = match f.rate {
                 Rate::Mass(r) => count_of(r * elapsed, each),
-                Rate::Particles(r) => (r * elapsed).ceil().min(u64::MAX as f64) as u64,
+                Rate::Particles(r) => whole((r * elapsed).ceil()),
             };
             by_rate.min(by_mass)
         })
@@ -140,25 +172,16 @@ pub fn estimate(loaded: &Loaded) -> Estimate {
         .sum();
     let inflowing = per_inflow.iter().fold(0u64, |a, &b| a.saturating_add(b));
     let memory_placed = BASE_MEMORY
-        .saturating_add(loose.min(u64::MAX as f64) as u64)
+        .saturating_add(whole(loose))
         .saturating_add(packed(inflowing));
     let s = &loaded.scenario;
-    let steps = (duration / setup.params.dt).round() as u64;
-    // written at 0, every interval, and at the end
-    let written = |interval: f64| {
-        if interval <= 0.0 {
-            0
-        } else {
-            let k = (duration / interval + 1e-9).floor() as u64;
-            let on_grid = (duration - k as f64 * interval).abs() <= 1e-9 * interval;
-            k + 1 + u64::from(!on_grid)
-        }
-    };
-    let frames = written(s.output.frame_interval);
+    let frames = written(plan.frame_every, from, to);
     let walls = WallSet::new(setup.walls.clone());
     let wall_frame = vtu::walls_frame_bytes(&walls.meshes(s.output.plane_display_half));
     // two index entries of about 100 bytes per frame
-    let per_frame = vtu::particle_frame_bytes(n) + wall_frame + 200;
+    let per_frame = vtu::particle_frame_bytes(n)
+        .saturating_add(wall_frame)
+        .saturating_add(200);
     let layout = crate::output::series::Layout {
         walls: walls.walls.iter().map(|w| w.name.clone()).collect(),
         audit: setup.params.energy_audit,
@@ -166,13 +189,17 @@ pub fn estimate(loaded: &Loaded) -> Estimate {
         inflows: setup.inflows.iter().map(|f| f.name.clone()).collect(),
     };
     let columns = crate::output::series::header(&layout).split(',').count() as u64;
-    let rows = written(s.output.series_interval);
-    let checkpoint = CHECKPOINT_PER_PARTICLE.saturating_mul(n)
-        + (CHECKPOINT_PER_CONTACT as f64 * CONTACTS_PER_PARTICLE * n as f64) as u64
-        + loaded.text.len() as u64;
+    let rows = written(plan.series_every, from, to);
+    let checkpoint = CHECKPOINT_PER_PARTICLE
+        .saturating_mul(n)
+        .saturating_add(whole(
+            CHECKPOINT_PER_CONTACT as f64 * CONTACTS_PER_PARTICLE * n as f64,
+        ))
+        .saturating_add(loaded.text.len() as u64);
     // the newest `keep` regular ones and the final one
     let regular = if s.checkpoint.interval > 0.0 {
-        ((duration / s.checkpoint.interval) as u64).min(s.checkpoint.keep)
+        let every = super::interval_steps(s.checkpoint.interval, dt);
+        (to / every - from / every).min(s.checkpoint.keep)
     } else {
         0
     };
@@ -180,12 +207,12 @@ pub fn estimate(loaded: &Loaded) -> Estimate {
         per_group,
         per_inflow,
         particles: n,
-        steps,
+        steps: to - from,
         memory: BASE_MEMORY.saturating_add(packed(n)),
         memory_placed,
         frames,
         disk_frames: frames.saturating_mul(per_frame),
-        disk_series: rows.saturating_mul(columns * SERIES_PER_COLUMN),
+        disk_series: rows.saturating_mul(columns.saturating_mul(SERIES_PER_COLUMN)),
         disk_checkpoints: (regular + 1).saturating_mul(checkpoint),
     }
 }
@@ -326,6 +353,19 @@ pub fn bytes(b: u64) -> String {
 /// The refusals of a run of `loaded` writing into `out` (none if it fits
 /// or `allow_large`): what is needed, what there is, the keys to change.
 pub fn refusals(loaded: &Loaded, e: &Estimate, out: Option<&Path>) -> Vec<String> {
+    let shorter = format!("lower run.duration (now {} s)", loaded.setup.duration);
+    refusals_with(loaded, e, out, &shorter)
+}
+
+/// The refusals of the rest of a run of `loaded` resumed in `dir` to
+/// `until` seconds ([`remaining`]'s estimate `e`).
+pub fn resume_refusals(loaded: &Loaded, e: &Estimate, dir: &Path, until: f64) -> Vec<String> {
+    let shorter = format!("resume to an earlier --until (now {until} s)");
+    refusals_with(loaded, e, Some(dir), &shorter)
+}
+
+/// [`refusals`], with `shorter` the way to a shorter run.
+fn refusals_with(loaded: &Loaded, e: &Estimate, out: Option<&Path>, shorter: &str) -> Vec<String> {
     let mut why = Vec::new();
     if let Some(avail) = available_memory()
         && e.memory > avail
@@ -354,7 +394,7 @@ pub fn refusals(loaded: &Loaded, e: &Estimate, out: Option<&Path>) -> Vec<String
     {
         let s = &loaded.scenario;
         why.push(format!(
-            "the outputs need about {} ({} frames {}, checkpoints {}, series {}) and {} has {} free: raise output.frame_interval (now {} s) or lower run.duration (now {} s), or pass --allow-large",
+            "the outputs need about {} ({} frames {}, checkpoints {}, series {}) and {} has {} free: raise output.frame_interval (now {} s) or {shorter}, or pass --allow-large",
             bytes(e.disk()),
             e.frames,
             bytes(e.disk_frames),
@@ -363,7 +403,6 @@ pub fn refusals(loaded: &Loaded, e: &Estimate, out: Option<&Path>) -> Vec<String
             dir.display(),
             bytes(free),
             s.output.frame_interval,
-            loaded.setup.duration
         ));
     }
     why

@@ -41,8 +41,34 @@ pub struct Resumed {
     pub time: f64,
 }
 
-/// A rayon pool of `threads` workers (`None`: all cores).
+/// Most worker threads a run takes per core of the machine.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// Refuses a count of worker threads (given as `name`, e.g. `--threads`)
+/// below 1 or above [`THREADS_PER_CORE`] times this machine's cores: more
+/// only queue on the cores (the results do not depend on the count).
+pub fn check_threads(n: usize, name: &str) -> Result<(), Error> {
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let most = THREADS_PER_CORE * cores;
+    if n == 0 || n > most {
+        return Err(input(format!(
+            "{name} {n}: allowed 1 to {most} ({THREADS_PER_CORE} per core of the {cores} cores this machine has); leave it out for one per core"
+        )));
+    }
+    Ok(())
+}
+
+/// A rayon pool of `threads` workers (`None`: one per core), checked by
+/// [`check_threads`] as the argument `threads`.
 pub fn pool(threads: Option<usize>) -> Result<ThreadPool, Error> {
+    pool_for(threads, "threads")
+}
+
+/// [`pool`], naming the count `name` in a refusal (`--threads`).
+pub fn pool_for(threads: Option<usize>, name: &str) -> Result<ThreadPool, Error> {
+    if let Some(n) = threads {
+        check_threads(n, name)?;
+    }
     let n = threads.unwrap_or(0);
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
@@ -75,14 +101,17 @@ impl Run {
 
     /// The run in `dir` continued from checkpoint `from` (a file name in
     /// `DIR/checkpoints` or a path; `None`: the newest) to `until` seconds
-    /// (`None`: the scenario's duration).
+    /// (`None`: the scenario's duration); refused before the outputs are
+    /// cut back if the rest of the run needs more memory or disk than
+    /// there is, unless `allow_large`.
     pub fn resume(
         dir: &Path,
         from: Option<&Path>,
         until: Option<f64>,
+        allow_large: bool,
     ) -> Result<(Run, Resumed), Error> {
         let spath = dir.join("scenario.toml");
-        let text = std::fs::read_to_string(&spath).map_err(|e| {
+        let text = crate::files::read_text(&spath, crate::files::SCENARIO_CAP).map_err(|e| {
             input(format!(
                 "cannot read {}: {e} (is {} a scree run directory?)",
                 spath.display(),
@@ -100,7 +129,7 @@ impl Run {
                 spath.display()
             )));
         }
-        let plan = resume_plan(&loaded, until, &ck)?;
+        let plan = resume_plan(&loaded, until, &ck, dir, allow_large)?;
         let sim = restore(&loaded, &path, &mut ck)?;
         let out = OutputDir::resume(
             dir,
@@ -258,11 +287,15 @@ pub fn restore(
     Ok(sim)
 }
 
-/// The plan of a resumed run: to `until` if given, never behind the checkpoint.
+/// The plan of a resumed run in `dir`: to `until` if given, never behind
+/// the checkpoint, of at most [`super::MAX_STEPS`] steps, and (unless
+/// `allow_large`) within the memory and the free space of `dir`.
 fn resume_plan(
     loaded: &Loaded,
     until: Option<f64>,
     ck: &checkpoint::Checkpoint,
+    dir: &Path,
+    allow_large: bool,
 ) -> Result<Plan, Error> {
     let dt = loaded.setup.params.dt;
     let mut plan = Plan::new(loaded);
@@ -272,7 +305,13 @@ fn resume_plan(
                 "--until {until}: must be a positive number of seconds"
             )));
         }
-        plan.total_steps = (until / dt).round() as u64;
+        plan.total_steps = super::steps_in(until, dt).ok_or_else(|| {
+            input(format!(
+                "--until {until:e} s: {:.4e} steps of run.dt = {dt:?} s; a run takes at most 2^53 = {} steps",
+                until / dt,
+                super::MAX_STEPS
+            ))
+        })?;
     }
     if plan.total_steps < ck.meta.step {
         return Err(input(format!(
@@ -280,6 +319,14 @@ fn resume_plan(
             ck.meta.time,
             crate::sim::time_of(plan.total_steps, dt)
         )));
+    }
+    if !allow_large && plan.total_steps > ck.meta.step {
+        let e = super::estimate::remaining(loaded, ck.meta.step, &plan);
+        let end = crate::sim::time_of(plan.total_steps, dt);
+        let why = super::estimate::resume_refusals(loaded, &e, dir, end);
+        if !why.is_empty() {
+            return Err(input(why.join("\n")));
+        }
     }
     Ok(plan)
 }

@@ -21,7 +21,7 @@ pub(crate) use signals::install_signals;
 
 pub use checkpoints::pick_checkpoint;
 pub use control::{control_for, control_unsignalled, scenario_text};
-pub use job::{Resumed, Run, pool, restore};
+pub use job::{Resumed, Run, THREADS_PER_CORE, check_threads, pool, pool_for, restore};
 pub use run_loop::advance_with;
 
 use crate::scenario::Loaded;
@@ -43,16 +43,35 @@ pub struct Plan {
     pub frame_every: u64,
 }
 
+/// Most steps a run takes: 2^53, below which every step count is a whole
+/// `f64`, so that `step * dt` is the time of exactly that step. (At a
+/// billion steps a second it is 104 days of computing.)
+pub const MAX_STEPS: u64 = 1 << 53;
+
+/// The steps of `dt` in `t` seconds, rounded; `None` when that is not a
+/// finite number from 0 to [`MAX_STEPS`].
+pub fn steps_in(t: f64, dt: f64) -> Option<u64> {
+    let n = (t / dt).round();
+    (n.is_finite() && (0.0..=MAX_STEPS as f64).contains(&n)).then_some(n as u64)
+}
+
+/// The steps between outputs every `t` seconds: at least 1, and
+/// `u64::MAX` (never within a run) for an interval beyond [`MAX_STEPS`].
+pub fn interval_steps(t: f64, dt: f64) -> u64 {
+    steps_in(t, dt).map_or(u64::MAX, |n| n.max(1))
+}
+
 impl Plan {
+    /// The plan of `loaded`'s whole run; its step count fits (validation
+    /// refuses a `run.duration` of more than [`MAX_STEPS`] steps).
     pub fn new(loaded: &Loaded) -> Self {
         let dt = loaded.setup.params.dt;
         let o = &loaded.scenario.output;
-        let steps = |t: f64| ((t / dt).round() as u64).max(1);
         Plan {
-            total_steps: (loaded.setup.duration / dt).round() as u64,
-            series_every: steps(o.series_interval),
+            total_steps: steps_in(loaded.setup.duration, dt).unwrap_or(MAX_STEPS),
+            series_every: interval_steps(o.series_interval, dt),
             frame_every: if o.frame_interval > 0.0 {
-                steps(o.frame_interval)
+                interval_steps(o.frame_interval, dt)
             } else {
                 0
             },

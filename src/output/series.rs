@@ -8,7 +8,7 @@
 use crate::sim::Simulation;
 use glam::DVec3;
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufRead, BufWriter, Read, Write};
 use std::path::Path;
 
 /// Columns before the per-wall ones.
@@ -121,30 +121,35 @@ impl Series {
 
     /// Reopens `path` for appending after its header and first `rows` data
     /// rows; anything after them (rows written after a checkpoint, a torn
-    /// last line) is cut off. The header must match `layout`.
+    /// last line) is cut off. The header must match `layout`. Only a
+    /// regular file is read, and only as far as those rows.
     pub fn resume(path: &Path, layout: &Layout, rows: u64) -> io::Result<Self> {
-        let text = std::fs::read(path)?;
+        let (file, _) = crate::files::open(path)?;
+        let mut text = io::BufReader::new(file);
         let head = header(layout);
-        if !text.starts_with(head.as_bytes()) {
+        let mut first = vec![0; head.len()];
+        if text.read_exact(&mut first).is_err() || first != head.as_bytes() {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidData,
                 "its header does not match the scenario's walls, materials, inflows and output.energy_audit",
             ));
         }
-        let mut end = head.len();
+        let mut end = head.len() as u64;
+        let mut line = Vec::new();
         for k in 0..rows {
-            match text[end..].iter().position(|&b| b == b'\n') {
-                Some(p) => end += p + 1,
-                None => {
-                    return Err(io::Error::new(
-                        io::ErrorKind::InvalidData,
-                        format!("it has {k} complete rows, the checkpoint recorded {rows}"),
-                    ));
-                }
+            line.clear();
+            let n = text.read_until(b'\n', &mut line)?;
+            if line.last() != Some(&b'\n') {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!("it has {k} complete rows, the checkpoint recorded {rows}"),
+                ));
             }
+            end += n as u64;
         }
+        drop(text);
         let file = std::fs::OpenOptions::new().write(true).open(path)?;
-        file.set_len(end as u64)?;
+        file.set_len(end)?;
         file.sync_all()?;
         drop(file);
         let file = std::fs::OpenOptions::new().append(true).open(path)?;

@@ -268,14 +268,16 @@ pub fn particle_frame_bytes(n: u64) -> u64 {
     // are the blocks' running sums (with 8-byte length prefixes)
     let (mut head, mut data) = (g.header().len() as u64 + 2 * (digits(n) - 1), 0u64);
     let (mut at_one, mut at_n) = (0u64, 0u64);
+    // saturating: an estimate of too many particles is refused, not wrapped
     for d in g.blocks() {
-        head = head + digits(at_n) - digits(at_one);
+        head = (head + digits(at_n)).saturating_sub(digits(at_one));
         let per = d.nbytes();
+        let block = per.saturating_mul(n).saturating_add(8);
         at_one += 8 + per;
-        at_n += 8 + per * n;
-        data += 8 + per * n;
+        at_n = at_n.saturating_add(block);
+        data = data.saturating_add(block);
     }
-    head + data + TAIL.len() as u64
+    head.saturating_add(data).saturating_add(TAIL.len() as u64)
 }
 
 /// A wall frame's grid, given to `f`.

@@ -95,10 +95,11 @@ impl Loaded {
         })
     }
 
-    /// Reads a scenario file.
+    /// Reads a scenario file: a regular file of at most
+    /// [`crate::files::SCENARIO_CAP`] bytes.
     pub fn from_file(path: &std::path::Path, sets: &[String]) -> Result<Self, ScenarioErrors> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::files::read_text(path, crate::files::SCENARIO_CAP).map_err(|e| {
             ScenarioErrors(vec![ScenarioError {
                 location: name.clone(),
                 key: String::new(),

@@ -123,7 +123,7 @@ impl Outcome {
 
 /// The wall seconds a finished run's `summary.json` records (NaN if unreadable).
 fn read_wall_seconds(dir: &Path) -> f64 {
-    std::fs::read_to_string(dir.join("summary.json"))
+    crate::files::read_text(&dir.join("summary.json"), crate::files::SUMMARY_CAP)
         .ok()
         .and_then(|t| serde_json::from_str::<Value>(&t).ok())
         .and_then(|v| v["wall_seconds"].as_f64())

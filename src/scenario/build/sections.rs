@@ -13,7 +13,8 @@ pub(super) struct RunValues {
     pub gravity: DVec3,
 }
 
-/// `[run]`: positive duration and step, the step within the duration.
+/// `[run]`: positive duration and step, the step within the duration, at
+/// most [`crate::driver::MAX_STEPS`] steps in all.
 pub(super) fn run(c: &mut Check, r: &schema::Run) -> RunValues {
     let duration = c.positive(p(&["run", "duration"]), r.duration, " s");
     let dt = c.positive(p(&["run", "dt"]), r.dt, " s");
@@ -21,6 +22,21 @@ pub(super) fn run(c: &mut Check, r: &schema::Run) -> RunValues {
         c.bad(
             p(&["run", "dt"]),
             format!("value {dt} exceeds run.duration = {duration}"),
+        );
+    }
+    if dt > 0.0
+        && duration > 0.0
+        && dt.is_finite()
+        && duration.is_finite()
+        && crate::driver::steps_in(duration, dt).is_none()
+    {
+        c.bad(
+            p(&["run", "duration"]),
+            format!(
+                "value {duration:e} s is {:.4e} steps of run.dt = {dt:?} s; allowed: at most 2^53 = {} steps. Fix: lower run.duration or raise run.dt",
+                duration / dt,
+                crate::driver::MAX_STEPS
+            ),
         );
     }
     let gravity = c.vec3(p(&["run", "gravity"]), r.gravity);

@@ -19,13 +19,14 @@ const REC: u64 = 50;
 /// the file is exactly `84 + 50 n` bytes for the count `n` in its header (a
 /// binary header may itself begin with "solid"), else ASCII if it begins with
 /// "solid". The whole file is read into memory first, so a bogus count cannot
-/// make the reader allocate or loop; no input makes this panic.
+/// make the reader allocate or loop; no input makes this panic. Only a
+/// regular file of at most [`crate::files::MESH_CAP`] bytes is read.
 ///
 /// Errors name the path: missing or unreadable file, empty file, unknown
 /// format, parse errors (with the facet and line for ASCII STL), non-finite
 /// coordinates (with the triangle), nothing left after cleaning, bad `opts`.
 pub fn load(path: &Path, opts: &MeshOptions) -> Result<TriMesh, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+    let bytes = crate::files::read(path, crate::files::MESH_CAP).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
