@@ -132,3 +132,41 @@ fn a_long_placement_stops_cleanly_on_sigint() {
     }
     assert!(!out.exists(), "run wrote {out:?}");
 }
+
+/// The box scenario (dt = 2e-5 s) with `run.duration` and `output.frame_interval` set.
+fn box_for(duration: &str, frame_interval: &str) -> scree::scenario::Loaded {
+    let sets = [
+        format!("run.duration={duration}"),
+        format!("output.frame_interval={frame_interval}"),
+    ];
+    scree::scenario::Loaded::from_text("box.toml", support::scenarios::BOX, &sets).unwrap()
+}
+
+/// At the largest step count a run takes (2^53 less a little), a frame
+/// every step: the counts are exact and the bytes saturate instead of
+/// wrapping to a few MB.
+#[test]
+fn the_largest_run_saturates_its_estimate() {
+    let e = scree::driver::estimate::estimate(&box_for("1.8e11", "2e-5"));
+    assert_eq!(e.steps, (1.8e11f64 / 2e-5).round() as u64);
+    assert!(e.steps > 8_999_999_999_999_000, "{}", e.steps);
+    assert_eq!(e.frames, e.steps + 1);
+    assert_eq!(e.disk_frames, u64::MAX);
+    assert_eq!(e.disk(), u64::MAX);
+}
+
+/// The rest of a run resumed half-way adds the outputs after the
+/// checkpoint: of frames at 0, 0.01 and 0.02 s and rows every 0.005 s,
+/// one frame and two rows; without frames in between, first and last.
+#[test]
+fn the_rest_of_a_run_counts_the_outputs_after_its_checkpoint() {
+    let loaded = box_for("0.02", "0.01");
+    let plan = scree::driver::Plan::new(&loaded);
+    let whole = scree::driver::estimate::estimate(&loaded);
+    let rest = scree::driver::estimate::remaining(&loaded, 500, &plan);
+    assert_eq!((whole.frames, whole.steps), (3, 1000));
+    assert_eq!((rest.frames, rest.steps), (1, 500));
+    assert_eq!(whole.disk_series, 5 * rest.disk_series / 2);
+    let e = scree::driver::estimate::estimate(&box_for("0.02", "0"));
+    assert_eq!(e.frames, 2);
+}

@@ -105,7 +105,10 @@ fn files_that_are_not_regular_are_refused_at_once() {
         if cmd == "run" {
             args.extend(["--out", arg(&out)]);
         }
-        refused(&args, &[arg(&fifo), "a FIFO (named pipe), not a regular file"]);
+        refused(
+            &args,
+            &[arg(&fifo), "a FIFO (named pipe), not a regular file"],
+        );
         refused(
             &[cmd, "/dev/zero", "--out", arg(&out)][..if cmd == "run" { 4 } else { 2 }],
             &["/dev/zero", "a character device, not a regular file"],
@@ -181,7 +184,10 @@ fn step_counts_that_do_not_fit_are_refused_with_the_keys() {
     let before = snapshot(&run);
     refused(
         &["resume", arg(&run), "--until", "1e300"],
-        &["--until 1e300 s: 5.0000e304 steps of run.dt = 2e-5 s", "2^53"],
+        &[
+            "--until 1e300 s: 5.0000e304 steps of run.dt = 2e-5 s",
+            "2^53",
+        ],
     );
     // the disk guard: 1e11 frames of the rest of the run
     refused(
@@ -202,7 +208,10 @@ fn thread_counts_beyond_the_cap_are_refused_before_anything_is_written() {
     let sc = write(&d, "box.toml", BOX);
     let out = d.join("out");
     let cores = std::thread::available_parallelism().unwrap().get();
-    let cap = format!("allowed 1 to {} (4 per core of the {cores} cores", 4 * cores);
+    let cap = format!(
+        "allowed 1 to {} (4 per core of the {cores} cores",
+        4 * cores
+    );
     for n in ["0", "100000"] {
         refused(
             &["run", arg(&sc), "--out", arg(&out), "--threads", n],
@@ -213,7 +222,14 @@ fn thread_counts_beyond_the_cap_are_refused_before_anything_is_written() {
     let run = finished_run(&d);
     let before = snapshot(&run);
     refused(
-        &["resume", arg(&run), "--until", "0.03", "--threads", "100000"],
+        &[
+            "resume",
+            arg(&run),
+            "--until",
+            "0.03",
+            "--threads",
+            "100000",
+        ],
         &["--threads 100000: ", &cap],
     );
     assert!(snapshot(&run) == before, "a refused resume changed {run:?}");
@@ -223,7 +239,14 @@ fn thread_counts_beyond_the_cap_are_refused_before_anything_is_written() {
     );
     let rep = d.join("rep");
     refused(
-        &["reproduce", "drum-60", "--out", arg(&rep), "--jobs", "100000"],
+        &[
+            "reproduce",
+            "drum-60",
+            "--out",
+            arg(&rep),
+            "--jobs",
+            "100000",
+        ],
         &["--jobs 100000: ", &cap],
     );
     assert!(!rep.exists(), "reproduce wrote {rep:?}");

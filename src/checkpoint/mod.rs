@@ -478,7 +478,10 @@ impl Checkpoint {
         let mut file = file.take(PREFIX as u64);
         file.read_to_end(&mut bytes).map_err(io)?;
         // anything else is named by `decode` from the prefix alone
-        if bytes.len() == PREFIX && &bytes[..8] == MAGIC && bytes[8..12] == FORMAT_VERSION.to_le_bytes() {
+        if bytes.len() == PREFIX
+            && &bytes[..8] == MAGIC
+            && bytes[8..12] == FORMAT_VERSION.to_le_bytes()
+        {
             let meta_len = u32::from_le_bytes(bytes[16..20].try_into().expect("4 bytes"));
             let body_len = u64::from_le_bytes(bytes[20..28].try_into().expect("8 bytes"));
             let expected = (PREFIX as u64)

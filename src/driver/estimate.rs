@@ -107,7 +107,7 @@ fn whole(x: f64) -> u64 {
 /// steps after `from` up to `to`: each multiple of `every`, the last step,
 /// and the first (step 0) when the span starts there.
 fn written(every: u64, from: u64, to: u64) -> u64 {
-    let on_grid = if every == 0 { 0 } else { to / every - from / every };
+    let on_grid = to.checked_div(every).map_or(0, |t| t - from / every);
     let last = u64::from(to > from && (every == 0 || !to.is_multiple_of(every)));
     on_grid + last + u64::from(from == 0)
 }

@@ -26,10 +26,11 @@ const REC: u64 = 50;
 /// format, parse errors (with the facet and line for ASCII STL), non-finite
 /// coordinates (with the triangle), nothing left after cleaning, bad `opts`.
 pub fn load(path: &Path, opts: &MeshOptions) -> Result<TriMesh, MeshError> {
-    let bytes = crate::files::read(path, crate::files::MESH_CAP).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes =
+        crate::files::read(path, crate::files::MESH_CAP).map_err(|source| MeshError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
     if bytes.is_empty() {
         return Err(MeshError::Empty {
             path: path.to_path_buf(),
