@@ -82,8 +82,8 @@ impl Scenario {
         match loaded {
             Ok(loaded) => Ok(Scenario { loaded, sets }),
             Err(e) => {
-                let text = scree::files::read_text(&path, scree::files::SCENARIO_CAP)
-                    .unwrap_or_default();
+                let text =
+                    scree::files::read_text(&path, scree::files::SCENARIO_CAP).unwrap_or_default();
                 Err(scenario_error(&e, &text))
             }
         }
