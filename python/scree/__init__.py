@@ -198,7 +198,8 @@ def run(
 ) -> RunDir:
     """Runs ``scenario`` to its end into the run directory ``out``, as
     ``scree run SCENARIO --out OUT`` does (the same files, the same bits);
-    returns it opened. ``threads``: worker threads (default: all cores);
+    returns it opened. ``threads``: worker threads, 1 to 4 per core
+    (default: one per core);
     ``force``: replace scree's files in a non-empty ``out``;
     ``allow_large``: run even if the estimate exceeds this machine's
     memory or free disk. Ctrl-C writes a checkpoint and raises
@@ -212,18 +213,22 @@ def resume(
     until: Optional[float] = None,
     from_: Optional[PathLike] = None,
     threads: Optional[int] = None,
+    allow_large: bool = False,
     meshes: Optional[dict] = None,
 ) -> RunDir:
     """Continues the run in ``dir`` from its newest checkpoint (or
     ``from_``) to ``until`` seconds (default: its scenario's duration), as
-    ``scree resume`` does; returns it opened. ``meshes``: ``{wall name:
-    path}`` for mesh files that have moved since the run started (each
-    must hold the same mesh), as ``--mesh WALL=PATH``."""
+    ``scree resume`` does; returns it opened. ``allow_large``: resume even
+    if the rest of the run's estimate exceeds this machine's memory or the
+    free disk of ``dir``. ``meshes``: ``{wall name: path}`` for mesh files
+    that have moved since the run started (each must hold the same mesh),
+    as ``--mesh WALL=PATH``."""
     _scree.resume(
         os.fspath(dir),
         until,
         None if from_ is None else os.fspath(from_),
         threads,
+        allow_large,
         None if meshes is None else {k: os.fspath(v) for k, v in meshes.items()},
     )
     return RunDir(dir)

@@ -36,6 +36,23 @@ fn command_line() -> String {
     args.join(" ")
 }
 
+/// How [`Run::resume`] continues a run.
+#[derive(Clone, Debug, Default)]
+pub struct ResumeOptions {
+    /// The checkpoint: a file name in `DIR/checkpoints` or a path; `None`:
+    /// the newest.
+    pub from: Option<PathBuf>,
+    /// The end of the run (s); `None`: the scenario's `run.duration`.
+    pub until: Option<f64>,
+    /// Resume even if the rest of the run is estimated to exceed the
+    /// machine's memory or the free disk of the run directory.
+    pub allow_large: bool,
+    /// Mesh files that have moved since the run started: `(wall name, new
+    /// path)`. Each must hold the mesh the checkpoint was taken with (its
+    /// CRC32); `DIR/scenario.toml` is then rewritten with the new paths.
+    pub moved_meshes: Vec<(String, PathBuf)>,
+}
+
 /// Where a resumed run starts.
 #[derive(Clone, Debug)]
 pub struct Resumed {
@@ -45,8 +62,34 @@ pub struct Resumed {
     pub time: f64,
 }
 
-/// A rayon pool of `threads` workers (`None`: all cores).
+/// Most worker threads a run takes per core of the machine.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// Refuses a count of worker threads (given as `name`, e.g. `--threads`)
+/// below 1 or above [`THREADS_PER_CORE`] times this machine's cores: more
+/// only queue on the cores (the results do not depend on the count).
+pub fn check_threads(n: usize, name: &str) -> Result<(), Error> {
+    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+    let most = THREADS_PER_CORE * cores;
+    if n == 0 || n > most {
+        return Err(input(format!(
+            "{name} {n}: allowed 1 to {most} ({THREADS_PER_CORE} per core of the {cores} cores this machine has); leave it out for one per core"
+        )));
+    }
+    Ok(())
+}
+
+/// A rayon pool of `threads` workers (`None`: one per core), checked by
+/// [`check_threads`] as the argument `threads`.
 pub fn pool(threads: Option<usize>) -> Result<ThreadPool, Error> {
+    pool_for(threads, "threads")
+}
+
+/// [`pool`], naming the count `name` in a refusal (`--threads`).
+pub fn pool_for(threads: Option<usize>, name: &str) -> Result<ThreadPool, Error> {
+    if let Some(n) = threads {
+        check_threads(n, name)?;
+    }
     let n = threads.unwrap_or(0);
     rayon::ThreadPoolBuilder::new()
         .num_threads(n)
@@ -79,29 +122,14 @@ impl Run {
         })
     }
 
-    /// The run in `dir` continued from checkpoint `from` (a file name in
-    /// `DIR/checkpoints` or a path; `None`: the newest) to `until` seconds
-    /// (`None`: the scenario's duration).
-    pub fn resume(
-        dir: &Path,
-        from: Option<&Path>,
-        until: Option<f64>,
-    ) -> Result<(Run, Resumed), Error> {
-        Self::resume_with(dir, from, until, &[])
-    }
-
-    /// [`Self::resume`] with mesh files that have moved since the run
-    /// started: `(wall name, new path)`. Each must hold the mesh the
-    /// checkpoint was taken with (its CRC32); `DIR/scenario.toml` is then
-    /// rewritten with the new paths.
-    pub fn resume_with(
-        dir: &Path,
-        from: Option<&Path>,
-        until: Option<f64>,
-        moved: &[(String, PathBuf)],
-    ) -> Result<(Run, Resumed), Error> {
+    /// The run in `dir` continued as `opts` says ([`ResumeOptions`]):
+    /// refused before the outputs are cut back if the rest of the run needs
+    /// more memory or disk than there is, unless `opts.allow_large`.
+    pub fn resume(dir: &Path, opts: &ResumeOptions) -> Result<(Run, Resumed), Error> {
+        let (from, until, allow_large) = (opts.from.as_deref(), opts.until, opts.allow_large);
+        let moved = &opts.moved_meshes[..];
         let spath = dir.join("scenario.toml");
-        let text = std::fs::read_to_string(&spath).map_err(|e| {
+        let text = crate::files::read_text(&spath, crate::files::SCENARIO_CAP).map_err(|e| {
             input(format!(
                 "cannot read {}: {e} (is {} a scree run directory?)",
                 spath.display(),
@@ -120,7 +148,7 @@ impl Run {
                 spath.display()
             )));
         }
-        let plan = resume_plan(&loaded, until, &ck)?;
+        let plan = resume_plan(&loaded, until, &ck, dir, allow_large)?;
         let sim = restore(&loaded, &path, &mut ck)?;
         let out = OutputDir::resume(
             dir,
@@ -285,11 +313,15 @@ pub fn restore(
     Ok(sim)
 }
 
-/// The plan of a resumed run: to `until` if given, never behind the checkpoint.
+/// The plan of a resumed run in `dir`: to `until` if given, never behind
+/// the checkpoint, of at most [`super::MAX_STEPS`] steps, and (unless
+/// `allow_large`) within the memory and the free space of `dir`.
 fn resume_plan(
     loaded: &Loaded,
     until: Option<f64>,
     ck: &checkpoint::Checkpoint,
+    dir: &Path,
+    allow_large: bool,
 ) -> Result<Plan, Error> {
     let dt = loaded.setup.params.dt;
     let mut plan = Plan::new(loaded);
@@ -299,7 +331,13 @@ fn resume_plan(
                 "--until {until}: must be a positive number of seconds"
             )));
         }
-        plan.total_steps = (until / dt).round() as u64;
+        plan.total_steps = super::steps_in(until, dt).ok_or_else(|| {
+            input(format!(
+                "--until {until:e} s: {:.4e} steps of run.dt = {dt:?} s; a run takes at most 2^53 = {} steps",
+                until / dt,
+                super::MAX_STEPS
+            ))
+        })?;
     }
     if plan.total_steps < ck.meta.step {
         let end = crate::sim::time_of(plan.total_steps, dt);
@@ -313,6 +351,14 @@ fn resume_plan(
                 ck.meta.time
             ),
         }));
+    }
+    if !allow_large && plan.total_steps > ck.meta.step {
+        let e = super::estimate::remaining(loaded, ck.meta.step, &plan);
+        let end = crate::sim::time_of(plan.total_steps, dt);
+        let why = super::estimate::resume_refusals(loaded, &e, dir, end);
+        if !why.is_empty() {
+            return Err(input(why.join("\n")));
+        }
     }
     Ok(plan)
 }
