@@ -9,7 +9,9 @@
 //! convex vertex rebound at the plane's restitution; a sphere slides down
 //! a meshed incline at `g (sin t - mu cos t)`; a lifting floor carries a
 //! sphere at its speed and a moving belt brings one to `2/7` of its speed;
-//! a tilt program holds its angles at the programmed times.
+//! a tilt program holds its angles at the programmed times; a stray
+//! triangle 1,000 km off a shipped silo leaves its triangles as they were
+//! and `check` warns of it.
 
 mod support;
 
@@ -357,6 +359,61 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
 
 /// The drum mesh that `scenarios/drum-60-mesh.toml` reads is what
 /// `examples/drum_mesh.rs` writes.
+/// A shipped silo with one triangle appended 1,000 km away keeps every
+/// triangle, and `scree check` warns of the stray piece, naming it; the
+/// particle-size warning judges the silo, not the box the stray widens.
+#[test]
+fn check_warns_of_a_far_stray_triangle_and_keeps_the_mesh() {
+    use scree::walls::trimesh::{MeshOptions, load, write_stl};
+    let silo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/meshes/silo.stl");
+    let m = load(&silo, &MeshOptions::default()).unwrap();
+    let mut tris: Vec<[DVec3; 3]> = (0..m.len() as u32).map(|t| m.triangle(t)).collect();
+    let far = DVec3::new(1e6, 0.0, 0.0);
+    tris.push([far, far + DVec3::X, far + DVec3::Y]);
+    let d = support::binary::tmpdir("mesh_walls", "stray");
+    write_stl(&d.join("silo.stl"), &tris).unwrap();
+    let text = r#"[run]
+duration = 0.01
+dt = 5e-6
+
+[contact]
+kn = 1.0e4
+ks = 4.0e3
+
+[contact.pp]
+restitution = 0.5
+
+[contact.wp]
+restitution = 0.5
+
+[[particles]]
+count = 10
+density = 2500.0
+radius = { distribution = "fixed", value = 0.002 }
+region = { kind = "box", min = [-0.01, -0.01, 0.2], max = [0.01, 0.01, 0.25] }
+
+[[walls]]
+name = "silo"
+kind = "mesh"
+file = "silo.stl"
+"#;
+    let sc = write(&d, "s.toml", text);
+    let out = support::binary::stdout(&scree_ok(&["check", arg(&sc)]));
+    assert!(out.contains(&format!("{} triangles", m.len() + 1)), "{out}");
+    assert!(
+        out.contains(
+            "warning: mesh `silo`: 1 triangle(s) in 1 piece(s) lie far from the rest, the nearest 1.0000e6 m from the main piece (largest extent 3.6000e-1 m)"
+        ),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("the first is triangle {} (0-based, in file order)", m.len())),
+        "{out}"
+    );
+    assert!(!out.contains("is scale right"), "{out}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn shipped_drum_mesh_is_the_generator_output() {
     support::binary::assert_shipped_mesh_is_example_output("drum_mesh", "drum-60.stl");

@@ -10,7 +10,9 @@
 //! checkpoint, the advice and 143/130, SIGKILL at random moments leaves only
 //! complete files, and both resume exactly; a huge dt blows up with the
 //! step, the particle, the cause and one inspection checkpoint; an injected
-//! NaN is caught within one scan interval and named; an unwritable output
+//! NaN is caught within one scan interval and named; an impact too fast
+//! for the stiffness is named as such with the stiffness that would hold
+//! it, not blamed on dt; an unwritable output
 //! is a clear error and a full disk keeps the old checkpoint.
 
 mod support;
@@ -392,6 +394,58 @@ fn huge_dt_blows_up_with_step_cause_and_inspection_files() {
         .collect();
     assert_eq!(blow.len(), 1, "{blow:?}");
     check_files(&dir);
+}
+
+/// A sphere at 100 m/s into a plane with `k_n = 16000 N/m` overlaps by half
+/// its radius whatever dt (here 0.001 of the critical time): the spring
+/// stops it only at `v sqrt(m/k_n)`, 8 radii. The blow-up names the impact,
+/// its speed and the stiffness that would hold it, not dt.
+#[test]
+fn a_too_fast_impact_is_blamed_on_the_stiffness_not_dt() {
+    let d = tmpdir("impact");
+    let text = r#"[run]
+duration = 0.001
+dt = 1.8e-6
+
+[contact]
+kn = 16000.0
+ks = 4000.0
+
+[contact.pp]
+restitution = 0.9
+
+[contact.wp]
+restitution = 0.9
+
+[[particles]]
+count = 1
+density = 2500.0
+velocity = [0.0, 0.0, -100.0]
+radius = { distribution = "fixed", value = 0.01 }
+region = { kind = "box", min = [-0.0105, -0.0105, 0.0095], max = [0.0105, 0.0105, 0.0305] }
+
+[[walls]]
+name = "floor"
+kind = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+"#;
+    let sc = write(&d, "s.toml", text);
+    let o = scree(&["run", arg(&sc), "--out", arg(&d.join("run")), "-q"]);
+    let e = failed_with(&o, 3);
+    assert!(e.contains("blow-up at step "), "{e}");
+    assert!(e.contains("against wall `floor`"), "{e}");
+    assert!(
+        e.contains("an impact too fast for the stiffness, not dt: the contact closes at 9.9")
+            || e.contains("closes at 1.0000e2 m/s"),
+        "{e}"
+    );
+    assert!(e.contains("k_n = 16000 N/m"), "{e}");
+    // v sqrt(m/k_n) = 100 sqrt(0.010472 / 16000) = 0.0809 m; the k_n that
+    // holds it to 0.5 r: m (v / 0.005)^2 = 4.19e6 N/m
+    assert!(e.contains("v sqrt(m*/k_n) = 8.0"), "{e}");
+    assert!(e.contains("k_n >= 4.1"), "{e}");
+    assert!(!e.contains("dt too large"), "{e}");
 }
 
 #[test]

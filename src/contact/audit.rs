@@ -236,3 +236,13 @@ pub fn discarded(
         unbalanced: 0.0,
     }
 }
+
+/// The energy (J) the springs of a contact with history `h` and overlap
+/// `overlap` (m) hold: the sum of [`discarded`]'s terms, the same as the
+/// `stored` term of [`step`] after the step that left `h` (normal spring
+/// `k_n d^2 / 2` or `2/5 |F_n| d`, the tangential, rolling and twisting
+/// springs at the stiffness the history keeps). `r_roll` is `R*` (m).
+pub fn held(law: ContactLaw, t: &PairTable, h: &History, r_roll: f64, overlap: f64) -> f64 {
+    let e = discarded(law, t, h, r_roll, overlap);
+    e.normal + e.sliding + e.rolling + e.twisting
+}

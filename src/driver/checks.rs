@@ -4,7 +4,8 @@ use super::Control;
 use crate::checkpoint;
 use crate::output::OutputDir;
 use crate::scenario::Loaded;
-use crate::sim::Simulation;
+use crate::contact::NormalModel;
+use crate::sim::{Between, ContactView, Simulation};
 use crate::state::Particles;
 use crate::walls::WallSet;
 
@@ -98,51 +99,102 @@ pub(super) fn check(
     Ok(())
 }
 
+/// The deepest contact now (pairs, walls and meshes), by overlap over the
+/// smaller radius (a NaN ratio first), with its description: ids and
+/// positions.
+fn deepest(sim: &Simulation) -> Option<(ContactView<'_>, String)> {
+    let p = &sim.particles;
+    let mut best: Option<(f64, ContactView)> = None;
+    sim.for_each_contact(|c| {
+        let r = c.overlap / c.radius;
+        if best.as_ref().is_none_or(|b| r > b.0) || r.is_nan() {
+            best = Some((r, *c));
+        }
+    });
+    let (_, c) = best?;
+    let what = match c.between {
+        Between::Pair(a, b) => format!(
+            "particles {} at {:?} and {} at {:?}",
+            p.id[a],
+            p.x[a].to_array(),
+            p.id[b],
+            p.x[b].to_array()
+        ),
+        Between::Wall(k, w) => format!(
+            "particle {} at {:?} against wall `{}`{}",
+            p.id[k],
+            p.x[k].to_array(),
+            sim.walls.walls[w as usize].name,
+            if sim.step <= 10 {
+                " (so early that the particle was probably inserted inside or behind the wall)"
+            } else {
+                ""
+            }
+        ),
+    };
+    Some((c, what))
+}
+
 /// The deepest contact of the last evaluation, described with ids and positions.
 fn worst_overlap(sim: &Simulation) -> String {
-    let p = &sim.particles;
-    let mut best = (f64::NEG_INFINITY, String::new());
-    for pr in &sim.nl.pairs {
-        let (a, b) = (pr[0] as usize, pr[1] as usize);
-        let d = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).length();
-        let r = d / p.radius[a].min(p.radius[b]);
-        if r > best.0 || r.is_nan() {
-            best = (
-                r,
-                format!(
-                    "particles {} at {:?} and {} at {:?}",
-                    p.id[a],
-                    p.x[a].to_array(),
-                    p.id[b],
-                    p.x[b].to_array()
-                ),
-            );
+    deepest(sim).map(|d| d.1).unwrap_or_default()
+}
+
+/// Where the deepest contact is deep because its impact is too fast for
+/// the stiffness, the numbers that say so; `None` where it is not.
+///
+/// The speed at first touch `v` follows from the overlap `d` and approach
+/// speed `v_n` now, the spring's energy given back to the motion (damping
+/// only lowers `v_n`, so `v` is a lower bound): `m* v^2 / 2 = m* v_n^2 / 2 +
+/// U(d)`, `U = k_n d^2 / 2` (Hooke) or `8/15 E* sqrt(R*) d^(5/2)` (Hertz).
+/// The spring stops that speed at the overlap `delta = v sqrt(m*/k_n)`
+/// (Hooke), `(15 m* v^2 / (16 E* sqrt(R*)))^(2/5)` (Hertz). Where `delta`
+/// exceeds `limit` times the smaller radius `r`, no dt can keep the overlap
+/// under the limit: the stiffness that holds it is `k_n = m* (v / (limit
+/// r))^2`, `E* = 15 m* v^2 / (16 sqrt(R*) (limit r)^(5/2))`.
+pub(super) fn impact_note(sim: &Simulation, limit: f64) -> Option<String> {
+    let (c, _) = deepest(sim)?;
+    let (m, d, r) = (c.m_eff, c.overlap, c.radius);
+    let hold = limit * r;
+    let (v, delta, law, need) = match sim.law.normal {
+        NormalModel::Hooke => {
+            let k = c.table.c.kn;
+            let v = (c.approach * c.approach + k / m * d * d).sqrt();
+            let need = m * (v / hold).powi(2);
+            (
+                v,
+                v * (m / k).sqrt(),
+                format!("k_n = {k} N/m"),
+                format!("k_n >= {need:.4e} N/m"),
+            )
         }
-    }
-    for c in &sim.nl.walls {
-        let k = c.particle as usize;
-        let s = &sim.walls.surfaces[c.surface as usize];
-        if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
-            let r = hit.overlap / p.radius[k];
-            if r > best.0 {
-                let wall = &sim.walls.walls[s.wall as usize].name;
-                best = (
-                    r,
-                    format!(
-                        "particle {} at {:?} against wall `{wall}`{}",
-                        p.id[k],
-                        p.x[k].to_array(),
-                        if sim.step <= 10 {
-                            " (so early that the particle was probably inserted inside or behind the wall)"
-                        } else {
-                            ""
-                        }
-                    ),
-                );
-            }
+        NormalModel::Hertz => {
+            let (e, rs) = (c.table.c.e_star, c.r_eff.sqrt());
+            let v = (c.approach * c.approach + 16.0 / 15.0 * e * rs * d.powf(2.5) / m).sqrt();
+            let delta = (15.0 * m * v * v / (16.0 * e * rs)).powf(0.4);
+            let need = 15.0 * m * v * v / (16.0 * rs * hold.powf(2.5));
+            (
+                v,
+                delta,
+                format!("E* = {e:.4e} Pa, R* = {:.4e} m", c.r_eff),
+                format!("E* >= {need:.4e} Pa"),
+            )
         }
+    };
+    if !(v.is_finite() && delta.is_finite() && delta > hold) {
+        return None;
     }
-    best.1
+    let spring = match sim.law.normal {
+        NormalModel::Hooke => "v sqrt(m*/k_n)",
+        NormalModel::Hertz => "(15 m* v^2 / (16 E* sqrt(R*)))^(2/5)",
+    };
+    Some(format!(
+        "an impact too fast for the stiffness, not dt: the contact closes at {v:.4e} m/s \
+         (m* = {m:.4e} kg, {law}), which the spring stops only at an overlap {spring} = {delta:.4e} m, \
+         {:.4} times the smaller radius {r:.4e} m (limit checks.max_overlap_ratio = {limit}); \
+         {need} would hold it at that speed, or the speed must be lower",
+        delta / r
+    ))
 }
 
 /// Writes the last good frame and an inspection checkpoint; builds the message.
@@ -179,17 +231,35 @@ pub(super) fn blow_up(
             Err(e) => notes.push(format!("could not write {}: {e}", path.display())),
         }
     }
+    let deep = sim.max_overlap_ratio > ctl.max_overlap_ratio;
+    let impact = (deep && ctl.dt_resolved)
+        .then(|| impact_note(sim, ctl.max_overlap_ratio))
+        .flatten();
     super::Failure::BlowUp(format!(
         "blow-up at step {} (t = {} s): {what}. Likely cause: {}. {}",
         sim.step,
         sim.time(),
-        if ctl.dt_note.is_empty() {
-            "dt too large for the stiffness and the smallest mass".to_string()
-        } else {
-            ctl.dt_note.clone()
+        match impact {
+            Some(why) => why,
+            None if ctl.dt_note.is_empty() => {
+                "dt too large for the stiffness and the smallest mass".to_string()
+            }
+            None => ctl.dt_note.clone(),
         },
         notes.join("; ")
     ))
+}
+
+/// True where dt is within `run.max_dt_fraction` of the critical time
+/// (the contacts' oscillations are resolved).
+pub(super) fn dt_resolved(loaded: &Loaded, sim: &Simulation) -> bool {
+    let d = crate::scenario::derived::derive(
+        &loaded.setup,
+        &sim.particles,
+        loaded.scenario.run.max_dt_fraction,
+        loaded.scenario.run.reference_speed,
+    );
+    d.dt_fraction <= loaded.scenario.run.max_dt_fraction
 }
 
 /// The numbers behind "dt too large" for a blow-up message.

@@ -1,7 +1,7 @@
 //! A run's [`Control`] from its scenario.
 
 use super::Control;
-use super::checks::dt_note;
+use super::checks::{dt_note, dt_resolved};
 use super::signals::install_signals;
 use crate::checkpoint;
 use crate::scenario::Loaded;
@@ -51,6 +51,7 @@ pub fn control_unsignalled(
         scan_interval: s.checks.scan_interval,
         stop: None,
         dt_note: dt_note(loaded, sim),
+        dt_resolved: dt_resolved(loaded, sim),
     }
 }
 

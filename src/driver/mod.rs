@@ -83,6 +83,10 @@ pub struct Control {
     pub stop: Option<Arc<AtomicUsize>>,
     /// The time-step numbers for a blow-up message.
     pub dt_note: String,
+    /// dt is within `run.max_dt_fraction` of the critical time: a deep
+    /// overlap is then blamed on the impact speed where that explains it
+    /// (`checks::impact_note`), not on dt.
+    pub dt_resolved: bool,
 }
 
 impl Default for Control {
@@ -98,6 +102,7 @@ impl Default for Control {
             scan_interval: 16,
             stop: None,
             dt_note: String::new(),
+            dt_resolved: false,
         }
     }
 }

@@ -31,7 +31,8 @@ pub struct MeshInfo {
     /// What the cleaning did and found, the area (m^2) and box (m).
     #[serde(flatten)]
     pub report: crate::walls::trimesh::MeshReport,
-    /// Warnings on the mesh (its size against the particles).
+    /// Warnings on the mesh (its size against the particles, pieces far
+    /// from the rest).
     pub warnings: Vec<String>,
 }
 
@@ -188,8 +189,18 @@ fn mesh_infos(setup: &Setup, rmax: f64) -> Vec<MeshInfo> {
     for w in &setup.walls {
         let Some(data) = &w.mesh else { continue };
         let r = &data.mesh.report;
-        let size = (r.max - r.min).max_element();
         let mut warnings = Vec::new();
+        if let Some(f) = &r.far {
+            warnings.push(format!(
+                "{} triangle(s) in {} piece(s) lie far from the rest, the nearest {:.4e} m from the main piece (largest extent {:.4e} m), over 100 times either's size; the first is triangle {} (0-based, in file order): a stray triangle? It stays a wall, and it widens the mesh's box, which coarsens the contact search",
+                f.triangles, f.pieces, f.gap, f.main_extent, f.first_triangle
+            ));
+        }
+        // the main piece's size, where a stray piece widens the box
+        let size = r
+            .far
+            .as_ref()
+            .map_or((r.max - r.min).max_element(), |f| f.main_extent);
         if rmax > 0.0 && size < 4.0 * rmax {
             warnings.push(format!(
                 "its largest extent {size:.4e} m is under two particle diameters ({:.4e} m): is scale right (a file in m read with scale = 0.001)?",

@@ -6,19 +6,22 @@
 //! closing kick, and in a span of steps ([`Simulation::steps_while`]) the
 //! next step's opening kick and drift: one parallel region per step.
 
-use crate::contact::{self, ContactLaw, PairCoeffs, Tables};
+use crate::contact::{ContactLaw, PairCoeffs, Tables};
 use crate::energy::{self, EnergyAudit};
 use crate::flow::Flow;
 use crate::forces::{self, ForcePass, WallLoads};
 use crate::integrate;
-use crate::neighbor::{CellGrid, NO_SLOT, NeighborList};
+use crate::neighbor::{CellGrid, NeighborList};
 use crate::state::Particles;
 use crate::team::{Team, TeamSlot};
 use crate::walls::WallSet;
 use glam::DVec3;
 
+mod contacts;
 mod exchange;
 mod restore;
+
+pub use contacts::{Between, ContactView};
 
 pub use restore::LastEvaluation;
 
@@ -107,7 +110,7 @@ pub struct Simulation {
     /// about 5,600 listed pairs; docs/performance.md): a guess for where
     /// the split stops paying, not a measurement.
     pub parallel_min_pairs: usize,
-    /// Evaluate particle pairs [`contact::batch::LANES`] at a time with the
+    /// Evaluate particle pairs [`crate::contact::batch::LANES`] at a time with the
     /// packed kernel where the law allows it (the same bits as the scalar
     /// kernel, faster); false forces the scalar kernel, for comparison.
     pub batch_pairs: bool,
@@ -406,45 +409,6 @@ impl Simulation {
     /// history.
     pub fn mesh_overflow(&self) -> usize {
         self.pass.mesh_overflow()
-    }
-
-    /// Elastic energy stored in the normal and tangential springs (J), for
-    /// energy balances. Hooke: `k_n d^2/2 + k_s |s|^2/2`; Hertz: `8/15 E* sqrt(R*) d^(5/2)`.
-    pub fn spring_energy(&self) -> f64 {
-        let p = &self.particles;
-        let mut e = 0.0;
-        let mut add = |c: &PairCoeffs, d: f64, r_eff: f64, s: DVec3| {
-            e += match self.law.normal {
-                contact::NormalModel::Hooke => 0.5 * c.kn * d * d + 0.5 * c.ks * s.length_squared(),
-                contact::NormalModel::Hertz => 8.0 / 15.0 * c.e_star * r_eff.sqrt() * d.powf(2.5),
-            };
-        };
-        for (pr, &slot) in self.nl.pairs.iter().zip(&self.nl.slot) {
-            let (a, b) = (pr[0] as usize, pr[1] as usize);
-            let d = p.radius[a] + p.radius[b] - (p.x[b] - p.x[a]).length();
-            if d > 0.0 {
-                let s = if slot == NO_SLOT {
-                    DVec3::ZERO
-                } else {
-                    self.nl.store.hist[slot as usize].s
-                };
-                add(
-                    self.tables.pp(p.material[a], p.material[b]),
-                    d,
-                    p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]),
-                    s,
-                );
-            }
-        }
-        for c in &self.nl.walls {
-            let k = c.particle as usize;
-            let s = &self.walls.surfaces[c.surface as usize];
-            if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
-                let t = self.tables.wp(p.material[k], s.wall);
-                add(t, hit.overlap, p.radius[k], c.hist.s);
-            }
-        }
-        e
     }
 
     /// Listed pairs whose distance the last force pass tested (all listed

@@ -6,21 +6,39 @@ use glam::{DQuat, DVec3};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
-/// Relative tolerance: vertices closer than `TOL * diagonal` (m) are one
-/// vertex, and closest points that near a vertex or edge snap onto it.
-const TOL: f64 = 1e-9;
+/// Merge tolerance as a fraction of the shortest edge at a corner: two
+/// corners closer than this fraction of the shortest edge meeting at
+/// either are one vertex.
+///
+/// Local, not relative to the mesh's box, so that a far piece (a stray
+/// triangle 1,000 km off) does not change how the rest is welded. The
+/// fraction is small enough that what it joins is no feature at the
+/// scale of the triangles around it (the merged vertex moves by at most
+/// 1e-6 of the shortest edge there), and large enough to weld a soup's
+/// copies of a vertex written with a few more digits or a little
+/// round-off of their own.
+pub(crate) const MERGE: f64 = 1e-6;
+
+/// Snap distance as a fraction of the longest edge (see [`TriMesh::snap`]):
+/// far above the round-off of closest points on triangles of that size
+/// near the origin, and unchanged by where a stray piece lies.
+const SNAP: f64 = 1e-9;
 
 /// Builds a mesh from triangles given as corner positions (file units; `opts`
 /// places them), with the same cleaning as [`super::load`]:
 ///
 /// - a non-finite coordinate is an error naming the triangle (0-based);
-/// - vertices closer than `1e-9` of the bounding-box diagonal are merged, the
-///   first occurrence kept (so a triangle soup gets its topology back);
-/// - triangles with two merged corners, or thinner than that tolerance (height
-///   over their longest edge), are dropped as degenerate;
+/// - two corners closer than `1e-6` ([`MERGE`]) of the shortest edge meeting
+///   at either are merged into one vertex, the lowest-numbered one kept
+///   (so a triangle soup gets its topology back): a tolerance of each
+///   vertex's own edges, so that far pieces do not coarsen it;
+/// - triangles with two merged corners, or thinner (height over their
+///   longest edge) than `1e-6` of their shortest edge, are dropped as
+///   degenerate;
 /// - a triangle with the same vertex set as an earlier one is dropped;
 /// - edges get ids in first-seen order, and open, non-manifold and
-///   inconsistently oriented edges are counted in the [`MeshReport`].
+///   inconsistently oriented edges are counted in the [`MeshReport`], with
+///   the pieces far from the rest ([`super::FarPieces`]).
 ///
 /// An empty result is an error. Errors name the path `<triangles>`.
 pub fn from_triangles(tris: &[[DVec3; 3]], opts: &MeshOptions) -> Result<TriMesh, MeshError> {
@@ -65,45 +83,71 @@ fn placement(opts: &MeshOptions, path: &Path) -> Result<(f64, DQuat, DVec3), Mes
     Ok((opts.scale, q.normalize(), opts.translate))
 }
 
-/// Merges near-coincident points deterministically: hashed into cells of
-/// side `2 tol`, a point can only be within `tol` of points in the 8 cells on
-/// its nearer sides; it maps onto the lowest-numbered kept point within `tol`,
-/// or becomes a new one. Returns the kept points and the map from input points.
-fn merge_points(pts: &[DVec3], min: DVec3, tol: f64) -> (Vec<DVec3>, Vec<u32>) {
-    let inv = 0.5 / tol;
-    let mut heads: HashMap<[i64; 3], u32> = HashMap::with_capacity(pts.len() / 2);
+/// Merges near-coincident points deterministically: point `p` maps onto
+/// the lowest-numbered kept point `k` with `|p - k| <= min(tol_p, tol_k)`
+/// (`tols` per point, m; `tol_k` the smallest of the points merged into
+/// `k`), or becomes a new one. Exact copies always merge. Kept points are
+/// hashed by their tolerance's power of 256 into cells of side twice that
+/// power, so a point can only be within tolerance of points in the 8 cells
+/// on its nearer sides of each level. Returns the kept points and the map
+/// from input points.
+fn merge_points(pts: &[DVec3], tols: &[f64]) -> (Vec<DVec3>, Vec<u32>) {
+    // -0.0 and 0.0 are one coordinate
+    let bits = |p: DVec3| [p.x + 0.0, p.y + 0.0, p.z + 0.0].map(f64::to_bits);
+    let mut exact: HashMap<[u64; 3], u32> = HashMap::with_capacity(pts.len() / 2);
+    // level exponent -> (cell side, cell heads)
+    let mut levels: Vec<(i32, f64, HashMap<[i64; 3], u32>)> = Vec::new();
     let mut next: Vec<u32> = Vec::new();
     let mut kept: Vec<DVec3> = Vec::new();
+    let mut kept_tol: Vec<f64> = Vec::new();
     let mut map = Vec::with_capacity(pts.len());
-    let tol2 = tol * tol;
-    for &p in pts {
-        let f = (p - min) * inv;
-        let cell = [f.x.floor(), f.y.floor(), f.z.floor()];
-        let side = [
-            if f.x - cell[0] < 0.5 { -1 } else { 1 },
-            if f.y - cell[1] < 0.5 { -1 } else { 1 },
-            if f.z - cell[2] < 0.5 { -1 } else { 1 },
-        ];
-        let key = cell.map(|c| c as i64);
-        let mut found = u32::MAX;
-        for k in 0..8 {
-            let nb = [
-                key[0] + if k & 1 != 0 { side[0] } else { 0 },
-                key[1] + if k & 2 != 0 { side[1] } else { 0 },
-                key[2] + if k & 4 != 0 { side[2] } else { 0 },
-            ];
-            let mut i = heads.get(&nb).copied().unwrap_or(u32::MAX);
-            while i != u32::MAX {
-                if i < found && (kept[i as usize] - p).length_squared() < tol2 {
-                    found = i;
+    let cell_of = |p: DVec3, side: f64| -> ([i64; 3], [i64; 3]) {
+        let f = p / side;
+        let c = [f.x.floor(), f.y.floor(), f.z.floor()];
+        let s = [0, 1, 2].map(|k| if f[k] - c[k] < 0.5 { -1 } else { 1 });
+        (c.map(|c| c as i64), s)
+    };
+    for (&p, &tol) in pts.iter().zip(tols) {
+        let mut found = exact.get(&bits(p)).copied().unwrap_or(u32::MAX);
+        if tol > 0.0 {
+            for (_, side, heads) in &levels {
+                let (key, side_of) = cell_of(p, *side);
+                for k in 0..8 {
+                    let nb = [0, 1, 2].map(|a| key[a] + if k & (1 << a) != 0 { side_of[a] } else { 0 });
+                    let mut i = heads.get(&nb).copied().unwrap_or(u32::MAX);
+                    while i != u32::MAX {
+                        let t = tol.min(kept_tol[i as usize]);
+                        if i < found && (kept[i as usize] - p).length_squared() <= t * t {
+                            found = i;
+                        }
+                        i = next[i as usize];
+                    }
                 }
-                i = next[i as usize];
             }
         }
         if found == u32::MAX {
             found = kept.len() as u32;
             kept.push(p);
-            next.push(heads.insert(key, found).unwrap_or(u32::MAX));
+            kept_tol.push(tol);
+            exact.insert(bits(p), found);
+            let mut link = u32::MAX;
+            if tol > 0.0 {
+                let e = (tol.log2() / 8.0).ceil() as i32;
+                let at = match levels.iter().position(|l| l.0 == e) {
+                    Some(at) => at,
+                    None => {
+                        levels.push((e, 2.0 * 256f64.powi(e), HashMap::new()));
+                        levels.len() - 1
+                    }
+                };
+                let (_, side, heads) = &mut levels[at];
+                let (key, _) = cell_of(p, *side);
+                link = heads.insert(key, found).unwrap_or(u32::MAX);
+            }
+            next.push(link);
+        } else {
+            let t = &mut kept_tol[found as usize];
+            *t = t.min(tol);
         }
         map.push(found);
     }
@@ -147,26 +191,35 @@ pub(crate) fn build(
         report.degenerate_dropped = soup.len();
         return Err(none_left(&report));
     }
-    let tol = TOL * diag;
-    let (merged, map) = merge_points(&pts, lo, tol);
+    // each corner's tolerance: of the shortest of its two edges
+    let tols: Vec<f64> = (0..pts.len())
+        .map(|c| {
+            let (t, k) = (c / 3 * 3, c % 3);
+            let at = pts[c];
+            let a = (pts[t + (k + 1) % 3] - at).length();
+            let b = (pts[t + (k + 2) % 3] - at).length();
+            MERGE * a.min(b)
+        })
+        .collect();
+    let (merged, map) = merge_points(&pts, &tols);
     report.vertices_merged = pts.len() - merged.len();
 
     // Drop degenerate and duplicate triangles.
     let mut seen: HashSet<[u32; 3]> = HashSet::with_capacity(soup.len());
     let mut tris: Vec<[u32; 3]> = Vec::with_capacity(soup.len());
+    let mut input: Vec<usize> = Vec::with_capacity(soup.len());
     for i in 0..soup.len() {
         let t = [map[3 * i], map[3 * i + 1], map[3 * i + 2]];
         let p = t.map(|k| merged[k as usize]);
-        let longest = (p[1] - p[0])
-            .length()
-            .max((p[2] - p[1]).length())
-            .max((p[0] - p[2]).length());
+        let e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]].map(|e| e.length());
+        let (longest, shortest) = (e[0].max(e[1]).max(e[2]), e[0].min(e[1]).min(e[2]));
         let twice_area = (p[1] - p[0]).cross(p[2] - p[0]).length();
+        // height below the merge tolerance of its shortest edge
         if t[0] == t[1]
             || t[1] == t[2]
             || t[2] == t[0]
             || twice_area.is_nan()
-            || twice_area < tol * longest
+            || twice_area < MERGE * shortest * longest
         {
             report.degenerate_dropped += 1;
             continue;
@@ -178,6 +231,7 @@ pub(crate) fn build(
             continue;
         }
         tris.push(t);
+        input.push(i);
     }
     drop(seen);
     if tris.is_empty() {
@@ -278,6 +332,16 @@ pub(crate) fn build(
     report.area = area;
     report.min = min;
     report.max = max;
+    report.far = super::pieces::far_pieces(&vertices, &tris, &input);
+    // snap: of the triangles' sizes, not of their spread
+    let mut longest = 0.0f64;
+    for t in &tris {
+        let p = t.map(|k| vertices[k as usize]);
+        for k in 0..3 {
+            longest = longest.max((p[(k + 1) % 3] - p[k]).length());
+        }
+    }
+    let snap = SNAP * longest;
     let grid = Grid::build(&vertices, &tris, min, max);
     Ok(TriMesh {
         vertices,
@@ -292,7 +356,7 @@ pub(crate) fn build(
         min_height,
         edge_planes,
         grid,
-        snap: tol,
+        snap,
         cos_smooth: opts.smooth_angle.cos(),
         sphere: (centre, radius),
     })

@@ -31,8 +31,8 @@
 //! vertex. Orientation plays no part, so inconsistently oriented meshes and
 //! contacts from either side of a sheet work alike.
 //!
-//! Closest points within a small snap distance (`1e-9` of the bounding-box
-//! diagonal) of a vertex or edge are classified as that vertex or edge, so that
+//! Closest points within a small snap distance (`1e-9` of the longest edge)
+//! of a vertex or edge are classified as that vertex or edge, so that
 //! round-off cannot make two triangles disagree about a shared feature.
 //!
 //! # Why merge
@@ -47,6 +47,7 @@ mod clean;
 mod closest;
 mod contacts;
 mod grid;
+mod pieces;
 mod read;
 #[cfg(test)]
 mod tests;
@@ -141,7 +142,7 @@ fn no_triangles(read: usize, degenerate: usize, duplicate: usize) -> String {
 pub struct MeshReport {
     /// Triangles in the input.
     pub triangles_read: usize,
-    /// Dropped: two corners merged, or thinner than the snap tolerance.
+    /// Dropped: two corners merged, or thinner than the merge tolerance.
     pub degenerate_dropped: usize,
     /// Dropped: same vertex set as an earlier triangle (either orientation).
     pub duplicate_dropped: usize,
@@ -160,6 +161,24 @@ pub struct MeshReport {
     /// Bounding box corners after cleaning (m).
     pub min: DVec3,
     pub max: DVec3,
+    /// Pieces far from the rest (a stray triangle), if any.
+    pub far: Option<FarPieces>,
+}
+
+/// The pieces of a mesh (triangles joined through shared vertices) whose
+/// bounding box lies farther from the main piece's (the one with the most
+/// triangles) than 100 times the larger of the two boxes' diagonals.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct FarPieces {
+    /// How many such pieces, and their triangles.
+    pub pieces: usize,
+    pub triangles: usize,
+    /// The first of their triangles (0-based, in input order).
+    pub first_triangle: usize,
+    /// The smallest gap between such a piece's box and the main piece's (m).
+    pub gap: f64,
+    /// The main piece's largest extent (m).
+    pub main_extent: f64,
 }
 
 /// Which part of the surface a contact point lies on.

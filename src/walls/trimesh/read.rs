@@ -188,7 +188,16 @@ fn read_obj(bytes: &[u8], path: &Path) -> Result<Vec<[DVec3; 3]>, MeshError> {
                         | L::InvalidObjectName
                         | L::ScalingByZeroError
                 );
-                parse(path, here.then(|| buf.line()), format!("OBJ: {e}"))
+                let out_of_bounds = matches!(
+                    e,
+                    L::FaceVertexOutOfBounds
+                        | L::FaceTexCoordOutOfBounds
+                        | L::FaceNormalOutOfBounds
+                );
+                match bad_index(bytes).filter(|_| out_of_bounds) {
+                    Some((line, why)) => parse(path, Some(line), format!("OBJ: {why}")),
+                    None => parse(path, here.then(|| buf.line()), format!("OBJ: {e}")),
+                }
             },
         )?;
     let mut soup = Vec::new();
@@ -221,6 +230,75 @@ fn read_obj(bytes: &[u8], path: &Path) -> Result<Vec<[DVec3; 3]>, MeshError> {
         }
     }
     Ok(soup)
+}
+
+/// The first face of an OBJ text with an index out of range, as tobj
+/// checks them when an object ends (an `o` or `g` line, or the end of the
+/// file): its line (1-based) and what is wrong, naming the face (1-based,
+/// counting `f` lines) and the index as written. Relative (negative)
+/// indices count back from the elements read before the face.
+fn bad_index(bytes: &[u8]) -> Option<(usize, String)> {
+    const KIND: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+    const TAG: [&str; 3] = ["v", "vt", "vn"];
+    let mut count = [0usize; 3];
+    // (line, face, component, as written, resolved 0-based index)
+    let mut pending: Vec<(usize, usize, usize, isize, Option<usize>)> = Vec::new();
+    let mut faces = 0;
+    let check = |pending: &mut Vec<(usize, usize, usize, isize, Option<usize>)>, count: &[usize; 3]| {
+        let bad = pending.iter().find(|(.., j, _, at)| {
+            // tobj reads texture and normal indices only where the file has some
+            (*j == 0 || count[*j] > 0) && at.is_none_or(|i| i >= count[*j])
+        });
+        let found = bad.map(|&(line, face, j, x, _)| {
+            let why = if x == 0 {
+                "OBJ indices start at 1".to_string()
+            } else if x < 0 {
+                "a relative index before the first one".to_string()
+            } else {
+                format!(
+                    "the file has {} {} (`{}` lines) when its object ends",
+                    count[j],
+                    KIND[j],
+                    TAG[j]
+                )
+            };
+            (line, format!("face {face} (1-based, counting `f` lines) refers to {} {x}: {why}", KIND[j]))
+        });
+        pending.clear();
+        found
+    };
+    for (i, l) in bytes.split(|c| *c == b'\n').enumerate() {
+        let text = String::from_utf8_lossy(l);
+        let mut words = text.split_whitespace();
+        match words.next() {
+            Some("v") => count[0] += 1,
+            Some("vt") => count[1] += 1,
+            Some("vn") => count[2] += 1,
+            Some("o" | "g") => {
+                if let Some(bad) = check(&mut pending, &count) {
+                    return Some(bad);
+                }
+            }
+            Some("f") => {
+                faces += 1;
+                for w in words {
+                    for (j, part) in w.split('/').enumerate().take(3) {
+                        let Ok(x) = part.parse::<isize>() else {
+                            continue;
+                        };
+                        let at = match x {
+                            0 => None,
+                            x if x < 0 => count[j].checked_sub(x.unsigned_abs()),
+                            x => Some(x as usize - 1),
+                        };
+                        pending.push((i + 1, faces, j, x, at));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    check(&mut pending, &count)
 }
 
 /// A byte slice read line by line that counts the lines consumed, so that an

@@ -50,6 +50,40 @@ fn cleaning_soup_degenerate_duplicate_open() {
     assert_eq!(mesh(&t).report.nonmanifold_edges, 1);
 }
 
+/// One triangle appended 1,000 or 10,000 km off a shipped mesh changes
+/// nothing of the mesh itself (the merge tolerance is each vertex's own) and
+/// is reported as a far piece; a mesh of two walls a few sizes apart has
+/// none.
+#[test]
+fn a_far_stray_triangle_keeps_the_mesh_and_is_reported() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/meshes");
+    for name in ["silo.stl", "drum-60.stl"] {
+        let path = dir.join(name);
+        let base = load(&path, &MeshOptions::default()).unwrap();
+        assert!(base.report.far.is_none(), "{name}: {:?}", base.report.far);
+        let n = base.len();
+        for off in [1e6, 1e7] {
+        let mut soup: Vec<[DVec3; 3]> = (0..n as u32).map(|t| base.triangle(t)).collect();
+        let far = v(off, 0.0, 0.0);
+        soup.push([far, far + v(0.005, 0.0, 0.0), far + v(0.0, 0.005, 0.0)]);
+        let m = mesh(&soup);
+        assert_eq!(m.len(), n + 1, "{name}: triangles kept");
+        assert_eq!(m.vertices.len(), base.vertices.len() + 3, "{name}");
+        assert_eq!(m.report.degenerate_dropped, 0, "{name}");
+        assert_eq!(m.snap(), base.snap(), "{name}: the snap distance is local too");
+        let f = m.report.far.as_ref().expect("the stray triangle is reported");
+        assert_eq!((f.pieces, f.triangles, f.first_triangle), (1, 1, n), "{name}");
+        assert!((f.gap - off).abs() < 1.0, "{f:?}");
+        let (lo, hi) = base.bounds();
+        assert_eq!(f.main_extent, (hi - lo).max_element(), "{name}");
+        }
+    }
+    // two cubes 3 sizes apart: one machine, nothing far
+    let mut two = cube(DVec3::ZERO, DVec3::ONE, false);
+    two.extend(cube(v(4., 0., 0.), v(5., 1., 1.), false));
+    assert_eq!(mesh(&two).report.far, None);
+}
+
 #[test]
 fn cleaning_errors() {
     let mut c = cube(DVec3::ZERO, DVec3::ONE, false);

@@ -144,6 +144,28 @@ fn obj_quad_is_two_triangles() {
     assert_eq!(m.report.open_edges, 5);
     let e = fails(&d.file("bad.obj", b"v 0 0 0\nv 1 0 0\nf 1 2 9\n"));
     assert!(matches!(e, MeshError::Parse { .. }), "{e}");
+    // an index out of range names the face and its line
+    for (text, line, said) in [
+        (
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n# x\nf 2 3 9\n",
+            6,
+            "face 2 (1-based, counting `f` lines) refers to vertex 9: the file has 3 vertex",
+        ),
+        (
+            "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2 0\no b\nf 1 2 3\n",
+            5,
+            "face 1 (1-based, counting `f` lines) refers to vertex 0: OBJ indices start at 1",
+        ),
+        (
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n",
+            4,
+            "face 1 (1-based, counting `f` lines) refers to vertex -4: a relative index",
+        ),
+    ] {
+        let e = fails(&d.file("idx.obj", text.as_bytes()));
+        assert!(matches!(e, MeshError::Parse { line: Some(l), .. } if l == line), "{e}");
+        assert!(e.to_string().contains(said), "{e}");
+    }
     for text in [
         "v 0 0 0\n# c\nv 1 x 0\nv 1 1 0\nf 1 2 3\n",
         "v 0 0 0\n\nv 1 x 0",
