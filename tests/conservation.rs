@@ -191,7 +191,10 @@ fn elastic_sphere_in_a_meshed_box_keeps_its_energy_and_raises_no_alarm() {
     }
     println!("meshed box: {bounces} bounces, max |E - E0| = {worst:.3e} J of {scale:.3e} J");
     assert!(bounces >= 20, "{bounces} bounces");
-    assert!(worst < 1e-3 * scale, "|E - E0| up to {worst:.3e} J of {scale:.3e} J");
+    assert!(
+        worst < 1e-3 * scale,
+        "|E - E0| up to {worst:.3e} J of {scale:.3e} J"
+    );
 
     // the run loop's check, every step, at 1e-3 of growth
     let (mut sim, _) = sphere_in_meshed_box(false);
@@ -229,7 +232,13 @@ fn spring_energy_is_the_audits_stored_energy_with_meshes() {
         SimBuilder::new()
             .dt(2e-7)
             .skin(0.2 * RADIUS)
-            .law(law(NormalModel::Hertz, Damping::Rd, Rolling::Epsd, Bending::Ssr, true))
+            .law(law(
+                NormalModel::Hertz,
+                Damping::Rd,
+                Rolling::Epsd,
+                Bending::Ssr,
+                true,
+            ))
             .coeffs(c)
             .sphere(
                 DVec3::new(0.0, 0.0, RADIUS - d_eq),

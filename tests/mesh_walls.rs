@@ -407,7 +407,10 @@ file = "silo.stl"
         "{out}"
     );
     assert!(
-        out.contains(&format!("the first is triangle {} (0-based, in file order)", m.len())),
+        out.contains(&format!(
+            "the first is triangle {} (0-based, in file order)",
+            m.len()
+        )),
         "{out}"
     );
     assert!(!out.contains("is scale right"), "{out}");

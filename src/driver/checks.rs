@@ -2,9 +2,9 @@
 
 use super::Control;
 use crate::checkpoint;
+use crate::contact::NormalModel;
 use crate::output::OutputDir;
 use crate::scenario::Loaded;
-use crate::contact::NormalModel;
 use crate::sim::{Between, ContactView, Simulation};
 use crate::state::Particles;
 use crate::walls::WallSet;

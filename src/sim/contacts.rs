@@ -23,7 +23,7 @@ pub enum Between {
 #[derive(Clone, Copy, Debug)]
 pub struct ContactView<'a> {
     pub between: Between,
-    /// Overlap (m), > 0.
+    /// Overlap (m), > 0 (or NaN, for a pair of a blown-up state).
     pub overlap: f64,
     /// Approach speed along the normal (m/s), positive while closing.
     pub approach: f64,
@@ -53,7 +53,8 @@ impl Simulation {
             let d = p.x[b] - p.x[a];
             let dist = d.length();
             let overlap = p.radius[a] + p.radius[b] - dist;
-            if !(overlap > 0.0) {
+            // a NaN overlap is kept: the blow-up checks name it
+            if overlap <= 0.0 {
                 continue;
             }
             let n = d / dist;
@@ -106,8 +107,13 @@ impl Simulation {
                 continue;
             };
             let tris = &self.nl.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
-            data.mesh
-                .contacts(tris, m.to_mesh(p.x[k]), p.radius[k], &mut scratch, &mut hits);
+            data.mesh.contacts(
+                tris,
+                m.to_mesh(p.x[k]),
+                p.radius[k],
+                &mut scratch,
+                &mut hits,
+            );
             // the force pass left each contact's normal in its slot
             // (crate::neighbor::mesh): the nearest started one is its own
             let mut taken = 0u8;
@@ -121,7 +127,14 @@ impl Simulation {
                     taken |= 1 << j;
                     kept.0[j].hist
                 });
-                f(&wall_view(k, s.wall, m.q * h.n, m.to_world(h.p), h.overlap, hist));
+                f(&wall_view(
+                    k,
+                    s.wall,
+                    m.q * h.n,
+                    m.to_world(h.p),
+                    h.overlap,
+                    hist,
+                ));
             }
         }
     }

@@ -113,7 +113,8 @@ fn merge_points(pts: &[DVec3], tols: &[f64]) -> (Vec<DVec3>, Vec<u32>) {
             for (_, side, heads) in &levels {
                 let (key, side_of) = cell_of(p, *side);
                 for k in 0..8 {
-                    let nb = [0, 1, 2].map(|a| key[a] + if k & (1 << a) != 0 { side_of[a] } else { 0 });
+                    let nb =
+                        [0, 1, 2].map(|a| key[a] + if k & (1 << a) != 0 { side_of[a] } else { 0 });
                     let mut i = heads.get(&nb).copied().unwrap_or(u32::MAX);
                     while i != u32::MAX {
                         let t = tol.min(kept_tol[i as usize]);

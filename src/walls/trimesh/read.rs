@@ -244,7 +244,8 @@ fn bad_index(bytes: &[u8]) -> Option<(usize, String)> {
     // (line, face, component, as written, resolved 0-based index)
     let mut pending: Vec<(usize, usize, usize, isize, Option<usize>)> = Vec::new();
     let mut faces = 0;
-    let check = |pending: &mut Vec<(usize, usize, usize, isize, Option<usize>)>, count: &[usize; 3]| {
+    let check = |pending: &mut Vec<(usize, usize, usize, isize, Option<usize>)>,
+                 count: &[usize; 3]| {
         let bad = pending.iter().find(|(.., j, _, at)| {
             // tobj reads texture and normal indices only where the file has some
             (*j == 0 || count[*j] > 0) && at.is_none_or(|i| i >= count[*j])
@@ -257,12 +258,16 @@ fn bad_index(bytes: &[u8]) -> Option<(usize, String)> {
             } else {
                 format!(
                     "the file has {} {} (`{}` lines) when its object ends",
-                    count[j],
-                    KIND[j],
-                    TAG[j]
+                    count[j], KIND[j], TAG[j]
                 )
             };
-            (line, format!("face {face} (1-based, counting `f` lines) refers to {} {x}: {why}", KIND[j]))
+            (
+                line,
+                format!(
+                    "face {face} (1-based, counting `f` lines) refers to {} {x}: {why}",
+                    KIND[j]
+                ),
+            )
         });
         pending.clear();
         found

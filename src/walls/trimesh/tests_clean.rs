@@ -63,19 +63,31 @@ fn a_far_stray_triangle_keeps_the_mesh_and_is_reported() {
         assert!(base.report.far.is_none(), "{name}: {:?}", base.report.far);
         let n = base.len();
         for off in [1e6, 1e7] {
-        let mut soup: Vec<[DVec3; 3]> = (0..n as u32).map(|t| base.triangle(t)).collect();
-        let far = v(off, 0.0, 0.0);
-        soup.push([far, far + v(0.005, 0.0, 0.0), far + v(0.0, 0.005, 0.0)]);
-        let m = mesh(&soup);
-        assert_eq!(m.len(), n + 1, "{name}: triangles kept");
-        assert_eq!(m.vertices.len(), base.vertices.len() + 3, "{name}");
-        assert_eq!(m.report.degenerate_dropped, 0, "{name}");
-        assert_eq!(m.snap(), base.snap(), "{name}: the snap distance is local too");
-        let f = m.report.far.as_ref().expect("the stray triangle is reported");
-        assert_eq!((f.pieces, f.triangles, f.first_triangle), (1, 1, n), "{name}");
-        assert!((f.gap - off).abs() < 1.0, "{f:?}");
-        let (lo, hi) = base.bounds();
-        assert_eq!(f.main_extent, (hi - lo).max_element(), "{name}");
+            let mut soup: Vec<[DVec3; 3]> = (0..n as u32).map(|t| base.triangle(t)).collect();
+            let far = v(off, 0.0, 0.0);
+            soup.push([far, far + v(0.005, 0.0, 0.0), far + v(0.0, 0.005, 0.0)]);
+            let m = mesh(&soup);
+            assert_eq!(m.len(), n + 1, "{name}: triangles kept");
+            assert_eq!(m.vertices.len(), base.vertices.len() + 3, "{name}");
+            assert_eq!(m.report.degenerate_dropped, 0, "{name}");
+            assert_eq!(
+                m.snap(),
+                base.snap(),
+                "{name}: the snap distance is local too"
+            );
+            let f = m
+                .report
+                .far
+                .as_ref()
+                .expect("the stray triangle is reported");
+            assert_eq!(
+                (f.pieces, f.triangles, f.first_triangle),
+                (1, 1, n),
+                "{name}"
+            );
+            assert!((f.gap - off).abs() < 1.0, "{f:?}");
+            let (lo, hi) = base.bounds();
+            assert_eq!(f.main_extent, (hi - lo).max_element(), "{name}");
         }
     }
     // two cubes 3 sizes apart: one machine, nothing far

@@ -163,7 +163,10 @@ fn obj_quad_is_two_triangles() {
         ),
     ] {
         let e = fails(&d.file("idx.obj", text.as_bytes()));
-        assert!(matches!(e, MeshError::Parse { line: Some(l), .. } if l == line), "{e}");
+        assert!(
+            matches!(e, MeshError::Parse { line: Some(l), .. } if l == line),
+            "{e}"
+        );
         assert!(e.to_string().contains(said), "{e}");
     }
     for text in [
