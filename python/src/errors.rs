@@ -85,7 +85,7 @@ fn value_of(key: &str, location: &str, text: &str) -> Option<toml::Value> {
     if let Some(raw) = location.strip_prefix("--set ") {
         let o = Override::parse(raw).ok()?;
         // the override's value, or the part of it below its key
-        let path = parse_path(key);
+        let path = parse_path(key).ok()?;
         let rest = path.strip_prefix(o.path.as_slice()).unwrap_or(&[]);
         return lookup(&o.value, rest).cloned();
     }
@@ -93,7 +93,7 @@ fn value_of(key: &str, location: &str, text: &str) -> Option<toml::Value> {
         return None;
     }
     let table: toml::Table = toml::from_str(text).ok()?;
-    lookup(&toml::Value::Table(table), &parse_path(key)).cloned()
+    lookup(&toml::Value::Table(table), &parse_path(key).ok()?).cloned()
 }
 
 fn lookup<'a>(v: &'a toml::Value, path: &[scree::scenario::load::Seg]) -> Option<&'a toml::Value> {

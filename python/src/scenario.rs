@@ -3,7 +3,7 @@
 
 use crate::errors::{input, scenario_error, to_py};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use scree::driver::estimate;
 use scree::scenario::Loaded;
 use std::path::PathBuf;
@@ -60,7 +60,7 @@ fn literal(v: &Bound<'_, PyAny>) -> PyResult<String> {
 #[pymethods]
 impl Scenario {
     /// Reads the scenario file `path` with overrides `set` (a dict
-    /// `{"KEY": value}` or a list of `"KEY=VALUE"` strings, as
+    /// `{"KEY": value}`, a list of `"KEY=VALUE"` strings or one such string, as
     /// `--set KEY=VALUE` on the command line) and checks it. Raises
     /// `ScenarioError` with the command line's message.
     #[staticmethod]
@@ -68,7 +68,10 @@ impl Scenario {
     fn load(py: Python<'_>, path: PathBuf, set: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let mut sets = Vec::new();
         if let Some(set) = set {
-            if let Ok(d) = set.downcast::<PyDict>() {
+            if let Ok(one) = set.downcast::<PyString>() {
+                // one "KEY=VALUE", not a sequence of one-letter overrides
+                sets.push(one.extract::<String>()?);
+            } else if let Ok(d) = set.downcast::<PyDict>() {
                 for (k, v) in d.iter() {
                     sets.push(format!("{}={}", k.extract::<String>()?, set_value(&v)?));
                 }

@@ -120,8 +120,9 @@ impl Simulation {
                     ))
                 })?;
                 let text = ck.body.scenario.clone();
-                let name = format!("{} (scenario)", path.display());
-                let loaded = Loaded::from_text(&name, &text, &[])?;
+                let name = format!("{}, the scenario it holds", path.display());
+                let loaded =
+                    Loaded::from_text(&name, &text, &[]).map_err(|e| e.located_at(&name))?;
                 let sim = driver::restore(&loaded, &path, &mut ck)?;
                 Ok::<_, scree::error::Error>((loaded, sim))
             })
@@ -150,8 +151,11 @@ impl Simulation {
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
         let dt = sim.params.dt;
         let until = until.unwrap_or(me.loaded.setup.duration);
-        if !until.is_finite() {
-            return Err(input(format!("until = {until}: must be a finite time (s)")));
+        // as `scree resume --until`
+        if !until.is_finite() || until <= 0.0 {
+            return Err(input(format!(
+                "until = {until}: must be a positive number of seconds"
+            )));
         }
         let target = (until / dt).round().max(0.0) as u64;
         views::detach(py, &mut me.views, &mut sim.particles, false);

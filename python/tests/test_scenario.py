@@ -89,6 +89,13 @@ def test_unknown_key_suggests_and_bare_strings_pass():
     assert r["run"]["gravity"] == [0.0, 0, -9.0]
 
 
+def test_one_override_string_is_one_override():
+    # a str is one KEY=VALUE, not a sequence of one-letter overrides
+    s = scree.Scenario.load(LEDGE, set="run.duration=0.5")
+    assert s.overrides == ["run.duration=0.5"]
+    assert s.resolved["run"]["duration"] == 0.5
+
+
 def test_a_missing_file_is_a_scenario_error():
     with pytest.raises(scree.ScenarioError, match="cannot read the scenario file"):
         scree.Scenario.load(ROOT / "no-such.toml")

@@ -61,6 +61,15 @@ def test_run_until_and_step_counts(scenario):
     assert sim.run() == 1700  # to run.duration
 
 
+def test_run_refuses_what_resume_until_refuses(scenario):
+    # `scree resume --until` refuses a time that is not positive
+    sim = scree.Simulation(scenario, threads=1)
+    for bad in (-1.0, 0.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="must be a positive number of seconds"):
+            sim.run(until=bad)
+    assert sim.steps == 0
+
+
 def test_threads_give_the_same_bits(scenario):
     a = scree.Simulation(scenario, threads=1)
     b = scree.Simulation(scenario, threads=2)

@@ -80,8 +80,9 @@ impl RunDir {
             .map_err(|e| format!("{}: `scenario`: {e}", sp.display()))?;
         let toml_text = toml::to_string(&table).map_err(|e| format!("{}: {e}", sp.display()))?;
         // the problems one a line, without the `error:` the command adds
-        let loaded = Loaded::from_text(&format!("{} (scenario)", sp.display()), &toml_text, &[])
-            .map_err(|e| crate::error::Error::from(e).to_string())?;
+        let place = format!("{}, its `scenario` table", sp.display());
+        let loaded = Loaded::from_text(&place, &toml_text, &[])
+            .map_err(|e| crate::error::Error::from(e.located_at(&place)).to_string())?;
         Ok(RunDir {
             frames: frames::frame_index(dir)?,
             series: Table::read(&dir.join("series.csv"))?,

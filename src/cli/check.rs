@@ -69,10 +69,18 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
     for l in s.material_lines() {
         line(l);
     }
-    line(format!(
-        "radius: min {:.4e} m, mean {:.4e} m, max {:.4e} m",
-        d.radius_min, d.radius_mean, d.radius_max
-    ));
+    if d.particles > 0 {
+        line(format!(
+            "radius: min {:.4e} m, mean {:.4e} m, max {:.4e} m",
+            d.radius_min, d.radius_mean, d.radius_max
+        ));
+    } else {
+        // no particle at the start: the radii are the inflows' only
+        line(format!(
+            "radius: no particles at the start; the inflows' radii from {:.4e} m to {:.4e} m",
+            d.radius_min, d.radius_max
+        ));
+    }
     line(format!(
         "contact duration (smallest pair): {:.4e} s",
         d.contact_duration
@@ -135,15 +143,12 @@ pub fn report(loaded: &Loaded, prep: &Prepared) -> String {
                 line(format!("mesh `{}`: {count} {what}", m.wall));
             }
         }
-        for w in &m.warnings {
-            line(format!("warning: mesh `{}`: {w}", m.wall));
-        }
     }
     for n in &d.notes {
         line(format!("note: {n}"));
     }
-    if let Some(w) = &prep.dt_warning {
-        line(format!("warning: run.dt: {w} (run.allow_large_dt = true)"));
+    for w in prep.warnings(loaded) {
+        line(format!("warning: {w}"));
     }
     out
 }

@@ -26,7 +26,11 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         }
     }
     let prep = super::placing::prepare(&loaded, e.particles, a.quiet)?;
-    let (reports, dt_warning) = (prep.reports, prep.dt_warning);
+    // warnings go to stderr with --quiet too, as a compiler's do
+    for w in prep.warnings(&loaded) {
+        eprintln!("warning: {w}");
+    }
+    let reports = prep.reports;
     let mut run = Run::create(loaded, prep.sim, &a.out, a.force)?;
     if !a.quiet {
         for (k, r) in reports.iter().enumerate() {
@@ -34,9 +38,6 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
                 "particles[{k}]: placed {} particles, {:.4} kg",
                 r.placed, r.mass
             );
-        }
-        if let Some(w) = &dt_warning {
-            eprintln!("warning: run.dt: {w}");
         }
     }
     go(&mut run, a.threads, a.quiet)

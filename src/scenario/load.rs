@@ -29,24 +29,49 @@ pub fn path_string(path: &[Seg]) -> String {
     s
 }
 
-/// Parses `walls[1].rotation.rpm` or `walls.1.rotation.rpm`.
-pub fn parse_path(s: &str) -> Vec<Seg> {
+/// Parses `walls[1].rotation.rpm` or `walls.1.rotation.rpm`; refuses a
+/// key with an empty part (`run..dt`), an unclosed or stray bracket
+/// (`walls[0.scale`) or a bracket that holds no whole number, saying which.
+pub fn parse_path(s: &str) -> Result<Vec<Seg>, String> {
     let mut out = Vec::new();
     for part in s.split('.') {
-        let (name, rest) = part.split_once('[').map_or((part, ""), |(a, b)| (a, b));
+        let (name, mut rest) = part
+            .split_once('[')
+            .map_or((part, None), |(a, b)| (a, Some(b)));
+        if name.contains(']') {
+            return Err(format!("`{part}` has a `]` with no `[` before it"));
+        }
+        if name.is_empty() && rest.is_none() {
+            return Err(format!(
+                "key `{s}` has an empty part; give KEY as a.b.c, walls[0].scale or walls.NAME.scale"
+            ));
+        }
         if !name.is_empty() {
             match name.parse::<usize>() {
                 Ok(i) => out.push(Seg::Index(i)),
                 Err(_) => out.push(Seg::Key(name.to_string())),
             }
         }
-        for idx in rest.split('[') {
-            if let Ok(i) = idx.trim_end_matches(']').parse::<usize>() {
-                out.push(Seg::Index(i));
-            }
+        while let Some(r) = rest {
+            let Some((idx, after)) = r.split_once(']') else {
+                return Err(format!("`{part}` has a `[` with no `]` after it"));
+            };
+            let i = idx.parse::<usize>().map_err(|_| {
+                format!("`[{idx}]` in `{part}` is not a list index; allowed: a whole number >= 0, as in walls[0]")
+            })?;
+            out.push(Seg::Index(i));
+            rest = match after.strip_prefix('[') {
+                Some(more) => Some(more),
+                None if after.is_empty() => None,
+                None => {
+                    return Err(format!(
+                        "`{after}` follows `]` in `{part}`; a key goes after a dot, as in walls[0].scale"
+                    ));
+                }
+            };
         }
     }
-    out
+    Ok(out)
 }
 
 /// An error in a scenario, with where it is.
@@ -87,6 +112,19 @@ impl fmt::Display for ScenarioErrors {
 
 impl std::error::Error for ScenarioErrors {}
 
+impl ScenarioErrors {
+    /// The errors of a scenario text that scree rebuilt or stored (the
+    /// `scenario` of a `summary.json`, the text in a checkpoint), located
+    /// at `place` by key alone: a line:column in a text the user never
+    /// sees would point nowhere.
+    pub fn located_at(mut self, place: &str) -> Self {
+        for e in &mut self.0 {
+            e.location = place.to_string();
+        }
+        self
+    }
+}
+
 /// A `--set KEY=VALUE` override.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
@@ -107,13 +145,30 @@ impl Override {
         let (k, v) = raw
             .split_once('=')
             .ok_or_else(|| err("expected KEY=VALUE, e.g. --set run.duration=0.5"))?;
-        let path = parse_path(k.trim());
-        if path.is_empty() {
+        if k.trim().is_empty() {
             return Err(err("empty key"));
         }
+        let path = parse_path(k.trim()).map_err(|m| err(&m))?;
         let v = v.trim();
         let value = match toml::from_str::<toml::Table>(&format!("v = {v}")) {
+            // more than the one key: the value's line break started another
+            Ok(t) if t.len() > 1 => {
+                return Err(err(
+                    "the value holds more than one TOML value (a line break in it?); give one value after `=`",
+                ));
+            }
             Ok(mut t) => t.remove("v").unwrap_or(Value::String(v.to_string())),
+            Err(e) if too_large(e.message()) => {
+                let allowed = super::build::integer_range(&path)
+                    .map_or(format!("a whole number at most {}", i64::MAX), |r| {
+                        r.describe()
+                    });
+                return Err(ScenarioError {
+                    location: format!("--set {raw}"),
+                    key: path_string(&path),
+                    message: format!("value {v} is out of range; allowed: {allowed}"),
+                });
+            }
             Err(_) => Value::String(v.to_string()),
         };
         Ok(Override {
@@ -137,19 +192,31 @@ impl Override {
     }
 }
 
+/// True for the TOML parser's message on an integer that does not fit
+/// its 64-bit signed integers.
+fn too_large(message: &str) -> bool {
+    message.contains("too large") || message.contains("overflow")
+}
+
 /// Sets `value` at `path` below `cur`, creating tables on the way; a key
 /// segment on a list selects the element whose `name` is that key.
 fn set_path(cur: &mut Value, path: &[Seg], value: &Value) -> Result<(), String> {
+    set_below(cur, &[], path, value)
+}
+
+/// [`set_path`] at `done`, the part of the key already followed.
+fn set_below(cur: &mut Value, done: &[Seg], path: &[Seg], value: &Value) -> Result<(), String> {
     let Some((seg, rest)) = path.split_first() else {
         *cur = value.clone();
         return Ok(());
     };
+    let here = [done, std::slice::from_ref(seg)].concat();
     match (seg, cur) {
         (Seg::Key(key), Value::Table(t)) => {
             let next = t
                 .entry(key.clone())
                 .or_insert_with(|| Value::Table(toml::Table::new()));
-            set_path(next, rest, value)
+            set_below(next, &here, rest, value)
         }
         (Seg::Key(key), Value::Array(a)) => {
             let name = |e: &Value| e.get("name").and_then(Value::as_str).map(str::to_owned);
@@ -164,16 +231,28 @@ fn set_path(cur: &mut Value, path: &[Seg], value: &Value) -> Result<(), String> 
                     did_you_mean(key, &names)
                 ));
             };
-            set_path(&mut a[k], rest, value)
+            set_below(&mut a[k], &here, rest, value)
         }
         (Seg::Index(i), Value::Array(a)) => {
             let len = a.len();
             let e = a.get_mut(*i).ok_or_else(|| {
                 format!("index {i} is out of range: the list has {len} element(s)")
             })?;
-            set_path(e, rest, value)
+            set_below(e, &here, rest, value)
         }
-        _ => Err("this key does not lead to a table or list".into()),
+        (Seg::Index(i), Value::Table(t)) if t.is_empty() => Err(format!(
+            "`{}` is not given in the scenario, so it has no element [{i}]; set the whole list instead, as in {}=[...]",
+            path_string(done),
+            path_string(done)
+        )),
+        (Seg::Index(i), Value::Table(_)) => Err(format!(
+            "`{}` is a table, not a list: it has no element [{i}]; select its keys by name",
+            path_string(done)
+        )),
+        (_, v) => Err(format!(
+            "`{}` is a single value ({v}), not a table or list: nothing is below it",
+            path_string(done)
+        )),
     }
 }
 
@@ -295,10 +374,14 @@ pub fn parse(
             }
             None => name.to_string(),
         };
+        let mut message = format!("invalid TOML: {}", e.message().trim_end());
+        if too_large(e.message()) {
+            message += &format!("; TOML integers are at most {} (2^63 - 1)", i64::MAX);
+        }
         one(ScenarioError {
             location,
             key: String::new(),
-            message: format!("invalid TOML: {}", e.message()),
+            message,
         })
     })?;
     for o in overrides {

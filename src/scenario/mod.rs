@@ -6,6 +6,7 @@ pub mod derived;
 pub mod load;
 pub mod names;
 pub mod schema;
+pub mod warnings;
 
 pub use build::Setup;
 pub use derived::Derived;

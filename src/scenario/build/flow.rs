@@ -173,8 +173,9 @@ fn material(
                 );
                 return (0, None);
             };
+            // the material's own validator checks its density, on its key
             match materials[k].density {
-                Some(d) => (k as u16, Some(density(c, d))),
+                Some(d) => (k as u16, Some(d)),
                 None => {
                     c.bad(
                         join(base, &["material"]),
@@ -215,7 +216,10 @@ fn material(
 fn face_of(c: &mut Check, base: &[Seg], f: &FaceSpec) -> Option<Face> {
     let kind = c.choice::<FaceKind>(join(base, &["kind"]), &f.kind)?;
     let center = c.vec3(join(base, &["center"]), f.center);
+    // a refused normal is reported once: nothing is checked against it
+    let before = c.issues.len();
     let normal = c.direction(join(base, &["normal"]), f.normal);
+    let normal_ok = c.issues.len() == before;
     let why = |k: &str| format!("for face kind = \"{k}\"");
     let (u, v, shape) = match kind {
         FaceKind::Disk => {
@@ -231,14 +235,20 @@ fn face_of(c: &mut Check, base: &[Seg], f: &FaceSpec) -> Option<Face> {
             let u = c.required(join(base, &["u"]), f.u, &why("rectangle"))?;
             let size = c.required(join(base, &["size"]), f.size, &why("rectangle"))?;
             let u = c.direction(join(base, &["u"]), u);
-            let u = c.in_plane(join(base, &["u"]), u, normal)?;
             let (a, b) = (
                 c.positive(join(base, &["size"]), size[0], " m"),
                 c.positive(join(base, &["size"]), size[1], " m"),
             );
+            if !normal_ok {
+                return None;
+            }
+            let u = c.in_plane(join(base, &["u"]), u, normal)?;
             (u, normal.cross(u), FaceShape::Rectangle(0.5 * a, 0.5 * b))
         }
     };
+    if !normal_ok {
+        return None;
+    }
     Some(Face {
         center,
         normal,

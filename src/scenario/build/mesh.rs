@@ -26,6 +26,7 @@ pub(super) fn mesh_keys(w: &WallSpec) -> [(&'static str, bool); 6] {
 /// scenario was read).
 pub(super) fn mesh(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Option<MeshData> {
     let file = c.required(join(base, &["file"]), w.file.as_ref().map(|_| ()), why);
+    let before = c.issues.len();
     let scale = w.scale.map_or(1.0, |s| {
         c.range(
             join(base, &["scale"]),
@@ -80,14 +81,21 @@ pub(super) fn mesh(c: &mut Check, base: &[Seg], w: &WallSpec, why: &str) -> Opti
     });
     file?;
     let path = w.file.as_deref()?;
-    let opts = MeshOptions {
-        scale,
-        rotate,
-        translate,
-        smooth_angle: smooth.to_radians(),
+    // a placement refused above is reported once, on its key: the file is
+    // still read, for its own problems, with the identity placement
+    let placed = c.issues.len() == before;
+    let opts = if placed {
+        MeshOptions {
+            scale,
+            rotate,
+            translate,
+            smooth_angle: smooth.to_radians(),
+        }
+    } else {
+        MeshOptions::default()
     };
     match trimesh::load(Path::new(path), &opts) {
-        Ok(m) => Some(MeshData::new(m, path.to_string())),
+        Ok(m) => placed.then(|| MeshData::new(m, path.to_string())),
         Err(e) => {
             c.bad(join(base, &["file"]), e.to_string());
             None

@@ -20,9 +20,10 @@ use super::schema::Scenario;
 use crate::contact::{ContactLaw, PairCoeffs, Tables};
 use crate::flow::{InflowSpec, Outflow};
 use crate::insert::Group;
+use crate::output::series::{self, Owner};
 use crate::sim::SimParams;
 use crate::walls::Wall;
-use check::{Check, IntRange};
+use check::{Check, IntRange, item, p};
 
 pub use materials::{MaterialInfo, PairRow, Source};
 
@@ -93,10 +94,10 @@ const SCAN_INTERVAL: IntRange = IntRange {
     hi: 1_000_000,
     unit: "steps",
 };
-/// `run.seed`.
+/// `run.seed`: TOML's integers are signed 64-bit ones.
 const SEED: IntRange = IntRange {
     lo: 0,
-    hi: u64::MAX,
+    hi: i64::MAX as u64,
     unit: "",
 };
 /// `neighbor.reorder_interval` (0: never).
@@ -127,6 +128,49 @@ pub(crate) fn integer_range(path: &[Seg]) -> Option<IntRange> {
     })
 }
 
+/// Refuses names that would give two `series.csv` columns one name
+/// (walls `floor` and `floor_model` both give `floor_model_power`): the
+/// columns are those [`series::columns`] lays out, so none escapes.
+fn series_names(c: &mut Check, s: &Scenario) {
+    let layout = series::Layout {
+        walls: s.walls.iter().map(|w| w.name.clone()).collect(),
+        audit: s.output.energy_audit,
+        materials: s.materials.iter().map(|m| m.name.clone()).collect(),
+        inflows: s.inflows.iter().map(|f| f.name.clone()).collect(),
+    };
+    let entry = |o: Owner| -> Option<(&str, usize, &str)> {
+        match o {
+            Owner::Fixed => None,
+            Owner::Wall(k) => Some(("walls", k, &s.walls[k].name)),
+            Owner::Material(k) => Some(("materials", k, &s.materials[k].name)),
+            Owner::Inflow(k) => Some(("inflows", k, &s.inflows[k].name)),
+        }
+    };
+    for (column, earlier, later) in series::collisions(&layout) {
+        let (first, second) = (entry(earlier), entry(later));
+        // the entry to rename: not a fixed column, else the later one
+        let Some((section, k, name)) = second.or(first) else {
+            continue;
+        };
+        let other = match (first, second) {
+            (Some((s1, k1, n1)), Some(_)) => {
+                if s1 == section && n1 == name {
+                    // a repeated name, refused by its section's validator
+                    continue;
+                }
+                format!("for {s1}[{k1}] \"{n1}\"; rename one of them")
+            }
+            _ => "as one of series.csv's own columns; rename it".to_string(),
+        };
+        c.bad(
+            item(section, k).into_iter().chain(p(&["name"])).collect(),
+            format!(
+                "value \"{name}\": its series.csv column {column} would also be written {other}"
+            ),
+        );
+    }
+}
+
 /// Checks every value and converts. All problems are returned at once.
 pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
     let mut c = Check::default();
@@ -145,6 +189,7 @@ pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
     let groups = particles::particles(&mut c, &s.particles, &walls, &mats, !s.inflows.is_empty());
     let inflows = flow::inflows(&mut c, &s.inflows, &s.materials, s.run.seed);
     let outflows = flow::outflows(&mut c, &s.outflows);
+    series_names(&mut c, s);
     if !c.issues.is_empty() {
         return Err(c.issues);
     }
