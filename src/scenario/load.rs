@@ -158,15 +158,16 @@ impl Override {
                 ));
             }
             Ok(mut t) => t.remove("v").unwrap_or(Value::String(v.to_string())),
-            Err(e) if too_large(e.message()) => {
-                let allowed = super::build::integer_range(&path)
-                    .map_or(format!("a whole number at most {}", i64::MAX), |r| {
-                        r.describe()
-                    });
+            // an integer key's value past TOML's integers: its range
+            Err(e) if too_large(e.message()) && super::build::integer_range(&path).is_some() => {
+                let allowed = super::build::integer_range(&path).map(|r| r.describe());
                 return Err(ScenarioError {
                     location: format!("--set {raw}"),
                     key: path_string(&path),
-                    message: format!("value {v} is out of range; allowed: {allowed}"),
+                    message: format!(
+                        "value {v} is out of range; allowed: {}",
+                        allowed.unwrap_or_default()
+                    ),
                 });
             }
             Err(_) => Value::String(v.to_string()),
