@@ -11,6 +11,9 @@ use std::fs::File;
 use std::io::{self, BufRead, BufWriter, Read, Write};
 use std::path::Path;
 
+mod columns;
+pub use columns::{Owner, collisions, columns};
+
 /// Columns before the per-wall ones.
 pub const GLOBAL_COLUMNS: [&str; 6] = [
     "time",
@@ -197,28 +200,7 @@ impl Series {
 
 /// The header line (with newline).
 pub fn header(layout: &Layout) -> String {
-    let (wall_names, audit) = (&layout.walls, layout.audit);
-    let mut cols: Vec<String> = GLOBAL_COLUMNS.iter().map(|c| c.to_string()).collect();
-    cols.extend(FLOW_COLUMNS.iter().map(|c| c.to_string()));
-    for name in &layout.materials {
-        cols.push(csv_field(&format!("mass_in_system_{name}")));
-    }
-    for name in &layout.inflows {
-        cols.push(csv_field(&format!("inflow_backlog_{name}")));
-        cols.push(csv_field(&format!("inflow_blocked_{name}")));
-    }
-    for name in wall_names {
-        cols.extend(
-            WALL_COLUMNS
-                .iter()
-                .map(|c| csv_field(&format!("{name}_{c}"))),
-        );
-    }
-    if audit {
-        cols.extend(ENERGY_COLUMNS.iter().map(|c| c.to_string()));
-        cols.extend(wall_names.iter().map(|n| csv_field(&format!("work_{n}"))));
-        cols.extend(ENERGY_TAIL.iter().map(|c| c.to_string()));
-    }
+    let cols: Vec<String> = columns(layout).iter().map(|(c, _)| csv_field(c)).collect();
     cols.join(",") + "\n"
 }
 
