@@ -67,9 +67,11 @@ impl BodyLoads {
     /// The body's part of the pass's energy: its owned contacts' and the
     /// leapfrog's term ([`crate::contact::audit`]), the work that the
     /// mechanisms do on the body beyond their power at the law's velocities,
-    /// `F . a dt^2 / 2 + T . alpha dt^2 / 2` for its acceleration `a`
-    /// (m/s^2) and angular acceleration `alpha` (rad/s^2) of the step, as
-    /// dissipation (the negative of that work).
+    /// `F . a dt^2 / 2 + T . alpha dt^2 / 2` for the part of its
+    /// acceleration `a` (m/s^2) and angular acceleration `alpha` (rad/s^2)
+    /// that the law's velocities do not hold (the step's whole acceleration
+    /// at the half-step velocity; its change since the last step at the
+    /// synchronized one), as dissipation (the negative of that work).
     #[inline(always)]
     pub fn pass_energy(&self, a: DVec3, alpha: DVec3, dt: f64) -> StepEnergy<f64> {
         let h = -0.5 * dt * dt;

@@ -237,8 +237,9 @@ fn twisting_dissipates_the_spin() {
 }
 
 /// The drum scenario made small: 400 particles, settled for 0.4 s, then
-/// turning at 60 rpm (ramped over 0.1 s) until `end`.
-fn small_drum(bending: &str, rolling: &str, end: f64) -> Simulation {
+/// turning at 60 rpm (ramped over 0.1 s) until `end`, the contact law
+/// reading the velocity `velocity` (`run.velocity_at_force`).
+fn small_drum(bending: &str, rolling: &str, velocity: &str, end: f64) -> Simulation {
     let sets: Vec<String> = [
         "particles.0.count=400".to_string(),
         "output.energy_audit=true".into(),
@@ -247,6 +248,7 @@ fn small_drum(bending: &str, rolling: &str, end: f64) -> Simulation {
         "walls.drum.rotation.start=0.4".into(),
         "walls.drum.rotation.ramp=0.1".into(),
         format!("run.duration={end}"),
+        format!("run.velocity_at_force={velocity}"),
     ]
     .into();
     let loaded = Loaded::from_text("drum", scenarios::DRUM, &sets).unwrap();
@@ -277,7 +279,7 @@ fn bed_about_axis(sim: &Simulation, c: DVec3, axis: DVec3) -> (f64, f64) {
 #[test]
 fn balanced_drum_torque_matches_the_bed_angular_momentum() {
     for bending in ["objective", "ssr", "rsr"] {
-        let mut sim = small_drum(bending, "epsd", 1.0);
+        let mut sim = small_drum(bending, "epsd", "half-step", 1.0);
         let rot = sim.walls.walls[0].spin().unwrap();
         let (c, axis) = (rot.point, rot.axis);
         let dt = sim.params.dt;
@@ -312,43 +314,54 @@ fn balanced_drum_torque_matches_the_bed_angular_momentum() {
 
 /// Closure within 1e-3 of the energy turned over, over the small drum
 /// (filling, settling and turning) with the objective form and with no
-/// rolling friction, and over a ledge collapse.
+/// rolling friction, each at either velocity the law may read, and over a
+/// ledge collapse.
 #[test]
 fn energy_closes_over_drum_and_ledge_runs() {
-    for (bending, rolling) in [("objective", "epsd"), ("ssr", "none")] {
-        let mut sim = small_drum(bending, rolling, 0.8);
+    let cases = [
+        ("objective", "epsd", "half-step"),
+        ("ssr", "none", "half-step"),
+        ("objective", "epsd", "synchronized"),
+        ("ssr", "none", "synchronized"),
+    ];
+    for (bending, rolling, velocity) in cases {
+        let mut sim = small_drum(bending, rolling, velocity, 0.8);
         let n = (0.8 / sim.params.dt).round() as u64;
         sim.steps_while(n, |_| true);
         let (cl, to) = (closure(&sim), turnover(&sim));
         assert!(
             cl.abs() < 1e-3 * to,
-            "{bending} {rolling}: closure {cl} J of {to} J"
+            "{bending} {rolling} {velocity}: closure {cl} J of {to} J"
         );
+        println!("{bending} {rolling} {velocity}: closure {cl:.3e} J of {to:.4e} J");
         assert!(audit(&sim).work_walls[0] > 0.1 * to, "the drive works");
     }
-    let sets: Vec<String> = [
-        "particles.0.count=500",
-        "output.energy_audit=true",
-        "contact.bending=objective",
-        "run.duration=0.2",
-        "walls.ledge_left.remove_at=0.1",
-        "walls.ledge_right.remove_at=0.1",
-    ]
-    .map(String::from)
-    .into();
-    let ledge = include_str!("../scenarios/ledge.toml");
-    let mut sim = Loaded::from_text("ledge", ledge, &sets)
-        .unwrap()
-        .prepare()
-        .unwrap()
-        .sim;
-    let n = (0.2 / sim.params.dt).round() as u64;
-    sim.steps_while(n, |_| true);
-    let (cl, to) = (closure(&sim), turnover(&sim));
-    assert!(
-        to > 0.0 && cl.abs() < 1e-3 * to,
-        "ledge: closure {cl} J of {to} J"
-    );
+    for velocity in ["half-step", "synchronized"] {
+        let sets: Vec<String> = [
+            "particles.0.count=500".to_string(),
+            "output.energy_audit=true".into(),
+            "contact.bending=objective".into(),
+            "run.duration=0.2".into(),
+            "walls.ledge_left.remove_at=0.1".into(),
+            "walls.ledge_right.remove_at=0.1".into(),
+            format!("run.velocity_at_force={velocity}"),
+        ]
+        .into();
+        let ledge = include_str!("../scenarios/ledge.toml");
+        let mut sim = Loaded::from_text("ledge", ledge, &sets)
+            .unwrap()
+            .prepare()
+            .unwrap()
+            .sim;
+        let n = (0.2 / sim.params.dt).round() as u64;
+        sim.steps_while(n, |_| true);
+        let (cl, to) = (closure(&sim), turnover(&sim));
+        println!("ledge {velocity}: closure {cl:.3e} J of {to:.4e} J");
+        assert!(
+            to > 0.0 && cl.abs() < 1e-3 * to,
+            "ledge {velocity}: closure {cl} J of {to} J"
+        );
+    }
 }
 
 /// The audit changes no bit of the trajectory, and its sums have the same

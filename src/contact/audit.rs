@@ -18,11 +18,13 @@
 //! - twisting: `-T . (w_i - w_j) dt - (U_t' - U_t)`, `U_t = k_t theta^2 / 2`
 //!   (eqs. 17-22).
 //!
-//! The velocities are those the law sees, half a step before the force.
-//! Velocity Verlet pairs the force with the mean of the half steps before
-//! and after it, so the work it does on a body is larger by `F . a dt^2 /
-//! 2` (`T . alpha dt^2 / 2` for a torque), `a` the body's acceleration of
-//! the step, known once the pass is complete: [`Mechanisms`] carries each
+//! The velocities are those the law sees: the half step before the force,
+//! or with `run.velocity_at_force = "synchronized"` that plus the last
+//! step's acceleration times `dt/2`. Velocity Verlet pairs the force with
+//! the mean of the half steps before and after it, so the work it does on
+//! a body is larger by `F . a dt^2 / 2` (`T . alpha dt^2 / 2` for a
+//! torque), `a` the body's acceleration of the step (synchronized: its
+//! change since the last step), known once the pass is complete: [`Mechanisms`] carries each
 //! mechanism's force and torques to the bodies' sums, from which the
 //! force pass takes that term off (`crate::forces`). Without it a stuck
 //! spring would dissipate `k |v dt|^2 / 2` a step and a dashpot that starts

@@ -116,7 +116,7 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                         overlap: h.overlap,
                         p: m.to_world(h.p),
                     };
-                    let rest = (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
+                    let rest = (sh.vc[k], sh.wc[k], sh.m[k], sh.inertia[k]);
                     let (g, load) = contact_at(sh.walls, surf.wall, hit, (x, r), rest);
                     contacts += 1;
                     ratio = integrate::raised(ratio, g.overlap / g.radius_i);

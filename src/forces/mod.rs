@@ -65,7 +65,7 @@ use crate::contact::batch::{self, LANES};
 use crate::contact::lanes::L;
 use crate::contact::{Coeffs, ContactLaw, History, PairConst, PairTable, Tables};
 use crate::energy::BodyLoads;
-use crate::integrate::{Closing, FusedKicks};
+use crate::integrate::{self, Closing, FusedKicks, VelocityAtForce};
 use crate::neighbor::NeighborList;
 use crate::state::Particles;
 use crate::team::Team;
@@ -112,6 +112,9 @@ pub struct ForcePass {
     /// Per particle, its contacts' mechanism loads, if the pass audits
     /// energy ([`PassOptions::audit`]).
     mech: Vec<BodyLoads>,
+    /// The velocities and angular velocities the contact law reads with
+    /// [`VelocityAtForce::Synchronized`] (empty otherwise).
+    synced: (Vec<DVec3>, Vec<DVec3>),
 }
 
 impl ForcePass {
@@ -124,6 +127,7 @@ impl ForcePass {
             + self.near_from.capacity() * size_of::<DVec3>()
             + self.fused.bytes()
             + self.mech.capacity() * size_of::<BodyLoads>()
+            + (self.synced.0.capacity() + self.synced.1.capacity()) * size_of::<DVec3>()
             + self.bounds.capacity() * size_of::<usize>()
             + self
                 .bufs
@@ -203,8 +207,16 @@ struct Shared<'a> {
     /// Audit the contacts' energy ([`PassOptions::audit`]).
     audit: bool,
     x: &'a [DVec3],
+    /// The velocities the kicks start from: the half-step's.
     v: &'a [DVec3],
     w: &'a [DVec3],
+    /// The velocities the contact law reads ([`PassOptions::velocity`]).
+    vc: &'a [DVec3],
+    wc: &'a [DVec3],
+    /// The `h` (s) of `vc = v + f(n)/m h` when the law reads synchronized
+    /// velocities (the energy audit takes the last step's acceleration
+    /// back out of them).
+    synced_h: Option<f64>,
     r: &'a [f64],
     m: &'a [f64],
     inertia: &'a [f64],
@@ -314,6 +326,12 @@ pub struct PassOptions<'t> {
     /// Audit the energy of every contact ([`crate::energy`]); it does not
     /// change a bit of the forces.
     pub audit: bool,
+    /// The velocity the contact law reads in a pass that kicks: with
+    /// [`VelocityAtForce::Synchronized`], `v + f/m h` and `w + t/I h` for
+    /// the kick's `h` from the forces still in `f`, `t` (the last step's);
+    /// a pass that does not kick (the first evaluation, velocities at the
+    /// positions' time already) reads the velocities as they are.
+    pub velocity: VelocityAtForce,
 }
 
 /// Evaluates all contact forces, and the loads on each wall into
@@ -337,6 +355,14 @@ pub fn compute(
     let near = pass.near_for(nl, &p.x, &opt);
     pass.mech
         .resize(if opt.audit { p.len() } else { 0 }, BodyLoads::default());
+    let sync = opt
+        .kick
+        .filter(|_| opt.velocity == VelocityAtForce::Synchronized);
+    if let Some(h) = sync {
+        // before the sweeps overwrite `f`, `t` with this step's forces
+        let (sv, sw) = &mut pass.synced;
+        integrate::kicked_into(p, h, (sv, sw));
+    }
     {
         let ForcePass {
             bounds,
@@ -345,9 +371,11 @@ pub fn compute(
             fused,
             near_from,
             mech,
+            synced,
             ..
         } = &mut *pass;
-        let scratch = (&bounds[..], fused, &near_from[..], &mut mech[..]);
+        let synced = sync.map(|h| (&synced.0[..], &synced.1[..], h));
+        let scratch = (&bounds[..], fused, &near_from[..], &mut mech[..], synced);
         let (shared, parts) = views(law, tables, walls, step, &opt, scratch, p, nl);
         sweep::sweep_all(opt.team, &shared, parts, lists, bufs, near);
     }
@@ -370,11 +398,12 @@ fn views<'a>(
     walls: &'a WallSet,
     (dt, gravity): (f64, DVec3),
     opt: &PassOptions,
-    (bounds, fused, near_from, mech): (
+    (bounds, fused, near_from, mech, synced): (
         &[usize],
         &'a mut FusedKicks,
         &'a [DVec3],
         &'a mut [BodyLoads],
+        Option<(&'a [DVec3], &'a [DVec3], f64)>,
     ),
     p: &'a mut Particles,
     nl: &'a mut NeighborList,
@@ -396,6 +425,10 @@ fn views<'a>(
         material,
         ..
     } = p;
+    let (vc, wc, synced_h) = match synced {
+        Some((vc, wc, h)) => (vc, wc, Some(h)),
+        None => (&v[..], &w[..], None),
+    };
     // with one wall table, wall 0's is every wall's
     let ((tp, cp), (tw, cw)) = (tables.pp_at(0), tables.wp_at(tables.wp_index(0, 0)));
     let shared = Shared {
@@ -417,6 +450,9 @@ fn views<'a>(
         x,
         v,
         w,
+        vc,
+        wc,
+        synced_h,
         r: radius,
         m: mass,
         inertia,

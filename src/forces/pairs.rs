@@ -376,7 +376,7 @@ fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: 
                 simd,
                 sh.law,
                 k,
-                (sh.v, sh.w, sh.r),
+                (sh.vc, sh.wc, sh.r),
                 &q.ab,
                 &q.d,
                 q.dist2,
@@ -403,7 +403,7 @@ fn pair_geometry(
     (a, b, d, dist2): (usize, usize, DVec3, f64),
     pc: &PairConst,
 ) -> (Geometry, f64) {
-    let (v, w, r, m, inertia) = (sh.v, sh.w, sh.r, sh.m, sh.inertia);
+    let (v, w, r, m, inertia) = (sh.vc, sh.wc, sh.r, sh.m, sh.inertia);
     let dist = dist2.sqrt();
     let overlap = r[a] + r[b] - dist;
     let g = Geometry::particles_with(

@@ -167,10 +167,18 @@ fn sweep<S: Simd, const AUDIT: bool>(
             }
             if AUDIT {
                 // the forces are complete: each particle's energy of the pass,
-                // with the leapfrog's term
+                // with the leapfrog's term from the acceleration the law's
+                // velocities do not hold (all of this step's at the half
+                // step; its change since the last step when synchronized)
                 for (k, b) in mech.iter_mut().enumerate() {
                     let (m, inertia) = (sh.m[lo + k], sh.inertia[lo + k]);
-                    b.energy = b.pass_energy(f[k] / m, t[k] / inertia, sh.dt);
+                    let (mut a, mut alpha) = (f[k] / m, t[k] / inertia);
+                    if let Some(h) = sh.synced_h {
+                        let j = lo + k;
+                        a -= (sh.vc[j] - sh.v[j]) / h;
+                        alpha -= (sh.wc[j] - sh.w[j]) / h;
+                    }
+                    b.energy = b.pass_energy(a, alpha, sh.dt);
                 }
             }
             if let Some(c) = &sh.closing {

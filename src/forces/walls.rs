@@ -57,7 +57,7 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                 let c = &mut cands[ci];
                 let k = c.particle as usize;
                 // the rest of the body only for a candidate that touches
-                let rest = || (sh.v[k], sh.w[k], sh.m[k], sh.inertia[k]);
+                let rest = || (sh.vc[k], sh.wc[k], sh.m[k], sh.inertia[k]);
                 let forget = |h: &History, wall: u32, removed: Option<&Shape>| {
                     if AUDIT {
                         // a removed surface still overlapping takes its normal spring too

@@ -1,8 +1,9 @@
 //! Velocity Verlet for translation and rotation (spheres: isotropic inertia).
 //!
-//! A step is `kick(dt/2) + drift(dt) -> forces -> kick(dt/2)`. Forces that
-//! depend on velocity (dashpots, friction) see the half-step velocity, as in
-//! LAMMPS and LIGGGHTS. Each pass is one loop over all arrays of a particle
+//! A step is `kick(dt/2) + drift(dt) -> forces -> kick(dt/2)`. The force
+//! pass of step n+1 finds the positions `x(n+1)` and the half-step velocity
+//! `v(n+1/2)`; which velocity the contact law sees is [`VelocityAtForce`]
+//! (docs/model.md, "The velocity the contact law sees"). Each pass is one loop over all arrays of a particle
 //! (one dispatch to the step's [`Team`], not one per array); below
 //! [`PARALLEL_MIN`] particles, or without a team, it runs on the calling
 //! thread. Every
@@ -25,6 +26,22 @@ pub(crate) use fused::{Closing, ClosingOut, FusedKicks, close_range};
 use crate::state::Particles;
 use crate::team::Team;
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// The velocity that the contact law of step n+1 reads (`run.velocity_at_force`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocityAtForce {
+    /// The half-step velocity `v(n+1/2)`, as LAMMPS and LIGGGHTS: half a
+    /// step behind the positions, so a contact whose load accelerates its
+    /// particle at `a` reads a false approach speed `a dt/2`.
+    #[default]
+    HalfStep,
+    /// `v(n+1/2) + a(n) dt/2` with `a(n)` the particle's last acceleration
+    /// `f(n)/m` (and `w(n+1/2) + t(n)/I dt/2`): the velocity at the
+    /// positions' time to first order, exact under a steady acceleration.
+    Synchronized,
+}
 
 /// Particles from which a pass is split over the team's threads. The
 /// drum and the ledge (1,600-1,700 particles) gain from the split on two
@@ -251,6 +268,24 @@ fn run(
     // maxima: the same whichever part found them
     let max = |j: usize| parts.iter().map(|part| part.moved2[j]).fold(0.0, f64::max);
     [max(0), max(1)]
+}
+
+/// The velocities `v + f/m h` and angular velocities `w + t/I h` of every
+/// particle into `out`, the particles unchanged: at the start of step n+1's
+/// force pass, with `h = dt/2`, `f(n)` still in `f` and `v(n+1/2)` in `v`,
+/// [`VelocityAtForce::Synchronized`]'s velocities (the operations of a kick).
+pub(crate) fn kicked_into(p: &Particles, h: f64, out: (&mut Vec<DVec3>, &mut Vec<DVec3>)) {
+    let (ov, ow) = out;
+    ov.clear();
+    ow.clear();
+    let it = (p.v.iter().zip(&p.w))
+        .zip(p.f.iter().zip(&p.t))
+        .zip(p.mass.iter().zip(&p.inertia));
+    for (((v, w), (f, t)), (m, i)) in it {
+        let (v, w) = kicked((*v, *w), (*f, *t), (*m, *i), h);
+        ov.push(v);
+        ow.push(w);
+    }
 }
 
 /// `v += f/m h`, `w += t/I h`.

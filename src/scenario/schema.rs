@@ -127,6 +127,10 @@ pub struct Run {
     /// Impact speed (m/s) used to estimate the Hertzian contact duration.
     #[serde(default = "default_reference_speed")]
     pub reference_speed: f64,
+    /// The velocity the contact law reads: "half-step" or "synchronized"
+    /// ([`crate::integrate::VelocityAtForce`]).
+    #[serde(default = "default_velocity_at_force")]
+    pub velocity_at_force: String,
 }
 
 /// `[neighbor]`: neighbour search.
@@ -464,6 +468,9 @@ fn default_reorder() -> u64 {
 }
 fn default_normal() -> String {
     super::names::name_of(&ContactLaw::default().normal)
+}
+fn default_velocity_at_force() -> String {
+    super::names::name_of(&crate::integrate::VelocityAtForce::default())
 }
 fn default_damping() -> String {
     super::names::name_of(&ContactLaw::default().damping)

@@ -36,6 +36,8 @@ pub struct SimParams {
     /// Keep the energy audit ([`crate::energy`]); it does not change a bit
     /// of the trajectory.
     pub energy_audit: bool,
+    /// The velocity the contact law reads (`run.velocity_at_force`).
+    pub velocity_at_force: integrate::VelocityAtForce,
 }
 
 impl Default for SimParams {
@@ -46,6 +48,7 @@ impl Default for SimParams {
             skin: 1e-3,
             reorder_interval: 0,
             energy_audit: false,
+            velocity_at_force: integrate::VelocityAtForce::default(),
         }
     }
 }
@@ -373,6 +376,7 @@ impl Simulation {
                 kick,
                 drift,
                 audit,
+                velocity: self.params.velocity_at_force,
             },
             &mut self.particles,
             &mut self.nl,

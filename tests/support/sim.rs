@@ -6,6 +6,7 @@ use glam::DVec3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use scree::contact::{Bending, ContactLaw, Damping, NormalModel, PairCoeffs, Rolling};
+use scree::integrate::VelocityAtForce;
 use scree::sim::{SimParams, Simulation};
 use scree::state::Particles;
 use scree::walls::{Plane, Shape, Wall, WallSet};
@@ -34,6 +35,7 @@ impl Default for SimBuilder {
                 skin: 1e-3,
                 reorder_interval: 0,
                 energy_audit: false,
+                velocity_at_force: VelocityAtForce::HalfStep,
             },
             law: ContactLaw::default(),
             pp: c,
@@ -69,6 +71,11 @@ impl SimBuilder {
     /// Cell-order re-ordering every this many steps (0: never).
     pub fn reorder_interval(mut self, steps: u64) -> Self {
         self.params.reorder_interval = steps;
+        self
+    }
+    /// The velocity the contact law reads.
+    pub fn velocity_at_force(mut self, v: VelocityAtForce) -> Self {
+        self.params.velocity_at_force = v;
         self
     }
     /// Keeps the energy audit ([`scree::energy`]).

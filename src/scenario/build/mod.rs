@@ -160,6 +160,7 @@ pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
             skin: s.neighbor.skin.unwrap_or(0.5 * rmin),
             reorder_interval: s.neighbor.reorder_interval,
             energy_audit: s.output.energy_audit,
+            velocity_at_force: run.velocity_at_force,
         },
         law: contact
             .law

@@ -3,6 +3,7 @@
 
 use super::check::{Check, p};
 use super::{KEEP, SCAN_INTERVAL};
+use crate::integrate::VelocityAtForce;
 use crate::scenario::schema;
 use glam::DVec3;
 
@@ -11,6 +12,7 @@ pub(super) struct RunValues {
     pub duration: f64,
     pub dt: f64,
     pub gravity: DVec3,
+    pub velocity_at_force: VelocityAtForce,
 }
 
 /// `[run]`: positive duration and step, the step within the duration.
@@ -33,10 +35,14 @@ pub(super) fn run(c: &mut Check, r: &schema::Run) -> RunValues {
         "",
     );
     c.positive(p(&["run", "reference_speed"]), r.reference_speed, " m/s");
+    let velocity_at_force = c
+        .choice(p(&["run", "velocity_at_force"]), &r.velocity_at_force)
+        .unwrap_or_default();
     RunValues {
         duration,
         dt,
         gravity,
+        velocity_at_force,
     }
 }
 
