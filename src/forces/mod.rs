@@ -388,6 +388,10 @@ pub fn compute(
     (contacts, ratio, opt.audit.then(|| energy_of(&pass.mech)))
 }
 
+/// The synchronized velocities and angular velocities of a pass and the
+/// `h` (s) of the kick they were made with ([`PassOptions::velocity`]).
+type Synced<'a> = (&'a [DVec3], &'a [DVec3], f64);
+
 /// What every range reads ([`Shared`]), and each range's own part, which
 /// only its sweep writes: its particles' forces, torques and contact
 /// counts, their wall candidates and their part of the kicks' scratch.
@@ -403,7 +407,7 @@ fn views<'a>(
         &'a mut FusedKicks,
         &'a [DVec3],
         &'a mut [BodyLoads],
-        Option<(&'a [DVec3], &'a [DVec3], f64)>,
+        Option<Synced<'a>>,
     ),
     p: &'a mut Particles,
     nl: &'a mut NeighborList,

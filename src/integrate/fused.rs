@@ -271,7 +271,7 @@ fn kick_then_kick_drift<S: Simd>(
 }
 
 /// Particles whose kick factors [`twice`] divides out in one loop.
-const KICK_CHUNK: usize = 64;
+pub(super) const KICK_CHUNK: usize = 64;
 
 /// [`kick_then_kick_drift`], measuring from `since` (with `S`) and `near`
 /// (with `N`).

@@ -276,15 +276,31 @@ fn run(
 /// [`VelocityAtForce::Synchronized`]'s velocities (the operations of a kick).
 pub(crate) fn kicked_into(p: &Particles, h: f64, out: (&mut Vec<DVec3>, &mut Vec<DVec3>)) {
     let (ov, ow) = out;
-    ov.clear();
-    ow.clear();
-    let it = (p.v.iter().zip(&p.w))
-        .zip(p.f.iter().zip(&p.t))
-        .zip(p.mass.iter().zip(&p.inertia));
-    for (((v, w), (f, t)), (m, i)) in it {
-        let (v, w) = kicked((*v, *w), (*f, *t), (*m, *i), h);
-        ov.push(v);
-        ow.push(w);
+    let n = p.len();
+    ov.resize(n, DVec3::ZERO);
+    ow.resize(n, DVec3::ZERO);
+    let outs = ov
+        .chunks_mut(fused::KICK_CHUNK)
+        .zip(ow.chunks_mut(fused::KICK_CHUNK));
+    let (mass, inertia) = (
+        p.mass.chunks(fused::KICK_CHUNK),
+        p.inertia.chunks(fused::KICK_CHUNK),
+    );
+    let (mut qm, mut qi) = ([0.0; fused::KICK_CHUNK], [0.0; fused::KICK_CHUNK]);
+    let mut k = 0;
+    for ((ov, ow), (mc, ic)) in outs.zip(mass.zip(inertia)) {
+        // the factors in a loop of their own: packed divisions
+        for ((qm, qi), (m, i)) in qm.iter_mut().zip(qi.iter_mut()).zip(mc.iter().zip(ic)) {
+            (*qm, *qi) = (h / *m, h / *i);
+        }
+        let n = mc.len();
+        let vw = p.v[k..k + n].iter().zip(&p.w[k..k + n]);
+        let ft = p.f[k..k + n].iter().zip(&p.t[k..k + n]);
+        let dst = ov.iter_mut().zip(ow.iter_mut());
+        for ((((ov, ow), (v, w)), (f, t)), q) in dst.zip(vw).zip(ft).zip(qm.iter().zip(&qi)) {
+            (*ov, *ow) = kicked_by((*v, *w), (*f, *t), (*q.0, *q.1));
+        }
+        k += n;
     }
 }
 
