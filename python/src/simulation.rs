@@ -151,13 +151,17 @@ impl Simulation {
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
         let dt = sim.params.dt;
         let until = until.unwrap_or(me.loaded.setup.duration);
-        // as `scree resume --until`
-        if !until.is_finite() || until <= 0.0 {
-            return Err(input(format!(
-                "until = {until}: must be a positive number of seconds"
-            )));
-        }
-        let target = (until / dt).round().max(0.0) as u64;
+        // a time the run can reach: 0 (the start) to MAX_STEPS steps
+        let target = (until >= 0.0)
+            .then(|| scree::driver::steps_in(until, dt))
+            .flatten()
+            .ok_or_else(|| {
+                input(format!(
+                    "until = {until}: must be a time in seconds from 0 to {:.4e} ({} steps of dt = {dt} s)",
+                    scree::driver::MAX_STEPS as f64 * dt,
+                    scree::driver::MAX_STEPS
+                ))
+            })?;
         views::detach(py, &mut me.views, &mut sim.particles, false);
         let n = target.saturating_sub(sim.step);
         advance(py, sim, &me.pool, n)

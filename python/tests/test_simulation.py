@@ -62,12 +62,14 @@ def test_run_until_and_step_counts(scenario):
 
 
 def test_run_refuses_what_resume_until_refuses(scenario):
-    # `scree resume --until` refuses a time that is not positive
+    # a time before the start, not a number, or past 2^53 steps is refused
     sim = scree.Simulation(scenario, threads=1)
-    for bad in (-1.0, 0.0, float("nan"), float("inf")):
-        with pytest.raises(ValueError, match="must be a positive number of seconds"):
+    for bad in (-1.0, float("nan"), float("inf"), 1e300):
+        with pytest.raises(ValueError, match="must be a time in seconds from 0 to"):
             sim.run(until=bad)
     assert sim.steps == 0
+    # the start itself is a time the run is at: no step
+    assert sim.run(until=0.0) == 0
 
 
 def test_threads_give_the_same_bits(scenario):
