@@ -324,3 +324,31 @@ fn from_and_until_messages_say_what_was_wrong() {
         "{e}"
     );
 }
+
+#[test]
+fn an_unreadable_series_refuses_resume_before_frames_are_cut() {
+    let d = tray_case("fifo_series");
+    let out = d.join("out");
+    scree_ok(&[
+        "run",
+        arg(&d.join("s.toml")),
+        "--out",
+        arg(&out),
+        "-q",
+        "--set",
+        "checkpoint.interval=0.005",
+    ]);
+    // the checkpoint at 0.015 s lists frames 0 and 1; frame 2 (0.02 s) would go
+    let series = out.join("series.csv");
+    std::fs::remove_file(&series).unwrap();
+    let c = std::ffi::CString::new(series.to_str().unwrap()).unwrap();
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+    let pvd = std::fs::read(out.join("particles.pvd")).unwrap();
+    let e = failed_with(
+        &scree(&["resume", arg(&out), "--from", "checkpoint-000000000750.bin"]),
+        2,
+    );
+    assert!(e.contains("series.csv"), "{e}");
+    assert!(out.join("frames/particles_000002.vtu").is_file());
+    assert_eq!(std::fs::read(out.join("particles.pvd")).unwrap(), pvd);
+}

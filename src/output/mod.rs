@@ -213,6 +213,12 @@ impl OutputDir {
         state: &crate::checkpoint::OutputState,
         layout: &series::Layout,
     ) -> Result<Self, OutputError> {
+        // a series.csv that cannot be read refuses the resume before any
+        // frame or index is cut back
+        let path = dir.join("series.csv");
+        if fs::symlink_metadata(&path).is_ok() {
+            ctx(crate::files::open(&path).map(|_| ()), "resume", &path)?;
+        }
         let mut particles_pvd = Pvd::new(&dir.join("particles.pvd"));
         let mut walls_pvd = Pvd::new(&dir.join("walls.pvd"));
         let n = state.frame_times.len();
@@ -230,7 +236,6 @@ impl OutputDir {
         }
         ctx(particles_pvd.write(), "write", particles_pvd.path())?;
         ctx(walls_pvd.write(), "write", walls_pvd.path())?;
-        let path = dir.join("series.csv");
         let series = ctx(
             Series::resume(&path, layout, state.series_rows),
             "resume",
