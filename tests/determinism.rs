@@ -105,6 +105,46 @@ fn run_with(
     })
 }
 
+/// The falling box with the contact law reading synchronized velocities
+/// (`run.velocity_at_force`), the force pass split whenever there are
+/// threads: final state, contacts, builds, wall loads.
+fn run_synchronized(threads: usize) -> Outcome {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sim = falling_box().build();
+        sim.parallel_min_pairs = 0;
+        sim.params.velocity_at_force = scree::integrate::VelocityAtForce::Synchronized;
+        for _ in 0..3000 {
+            sim.step();
+        }
+        (
+            state_bits(&sim),
+            sim.contacts,
+            sim.nl.builds,
+            wall_bits(&sim),
+        )
+    })
+}
+
+/// The synchronized correction is per particle: 1 thread vs 2 and 3,
+/// identical bits; and it is a different trajectory from the half-step
+/// one (the key is read).
+#[test]
+fn synchronized_velocities_agree_bit_for_bit() {
+    let (s1, c1, b1, w1) = run_synchronized(1);
+    for threads in [2, 3] {
+        let (s, c, b, w) = run_synchronized(threads);
+        assert_eq!((c1, b1), (c, b), "{threads} threads");
+        assert_eq!(w1, w, "wall loads, {threads} threads");
+        assert_same_bits(&s1, &s, &format!("synchronized, 1 vs {threads} threads"));
+    }
+    let half = run_with(1, ContactLaw::default(), true, 3000, usize::MAX, NEAR, 0).0;
+    assert_ne!(half.0, s1, "the synchronized velocities changed nothing");
+}
+
 /// 1 thread vs 2 and 3 threads (an uneven split, and re-balanced from
 /// measured times, so not the same split twice): identical bits of the
 /// state and of the loads on the walls. Tolerance: zero.

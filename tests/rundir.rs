@@ -187,21 +187,20 @@ fn force_keeps_the_users_files_in_frames_and_checkpoints() {
     write(&frames, "view.pvsm", "my ParaView state");
     write(&frames, "particles_best.vtu", "my frame");
     write(&cks, "before-change.bin", "my copy");
+    // named like scree's, but not with its twelve digits: the user's
+    write(&cks, "checkpoint-7.bin", "my numbered copy");
     write(&out, "notes.txt", "mine");
     let n_ck = |dir: &Path| {
         std::fs::read_dir(dir)
             .unwrap()
             .filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .starts_with("checkpoint-")
+                let name = e.as_ref().unwrap().file_name();
+                scree::output::own::is_checkpoint(&name.to_string_lossy())
             })
             .count()
     };
     assert_eq!(n_ck(&cks), 2);
-    // a shorter run with one frame and no regular checkpoint before its end
+    // a shorter run, whose checkpoint rotation must pass the user's by too
     scree_ok(&[
         "run",
         arg(&sc),
@@ -211,11 +210,14 @@ fn force_keeps_the_users_files_in_frames_and_checkpoints() {
         "--force",
         "--set",
         "run.duration=0.004",
+        "--set",
+        "checkpoint.interval=0.001",
     ]);
     for (dir, f, text) in [
         (&frames, "view.pvsm", "my ParaView state"),
         (&frames, "particles_best.vtu", "my frame"),
         (&cks, "before-change.bin", "my copy"),
+        (&cks, "checkpoint-7.bin", "my numbered copy"),
         (&out, "notes.txt", "mine"),
     ] {
         assert_eq!(std::fs::read_to_string(dir.join(f)).unwrap(), text, "{f}");
@@ -223,7 +225,8 @@ fn force_keeps_the_users_files_in_frames_and_checkpoints() {
     // frames at 0 and at the end; the earlier run's third is gone
     assert!(frames.join("particles_000001.vtu").is_file());
     assert!(!frames.join("particles_000002.vtu").exists());
-    assert_eq!(n_ck(&cks), 1);
+    assert_eq!(n_ck(&cks), 2);
+    assert!(cks.join("checkpoint-000000000200.bin").is_file());
 }
 
 #[test]

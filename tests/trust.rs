@@ -436,8 +436,12 @@ normal = [0.0, 0.0, 1.0]
     assert!(e.contains("blow-up at step "), "{e}");
     assert!(e.contains("against wall `floor`"), "{e}");
     assert!(
-        e.contains("an impact too fast for the stiffness, not dt: the contact closes at 9.9")
-            || e.contains("closes at 1.0000e2 m/s"),
+        e.contains("an impact too fast for the stiffness, not dt"),
+        "{e}"
+    );
+    // the speed at first touch, worked back from the deepest overlap
+    assert!(
+        e.contains("closes at 9.9") || e.contains("closes at 1.0000e2 m/s"),
         "{e}"
     );
     assert!(e.contains("k_n = 16000 N/m"), "{e}");

@@ -13,7 +13,10 @@ pub fn file_name(step: u64) -> String {
     format!("checkpoint-{step:012}.bin")
 }
 
-/// The regular checkpoints in `dir` (a `checkpoints` folder), newest first.
+/// The regular checkpoints in `dir` (a `checkpoints` folder), newest first:
+/// only names scree writes ([`crate::output::own::is_checkpoint`]), so
+/// that a user's `checkpoint-5.bin` is neither resumed from nor rotated
+/// away.
 pub fn list(dir: &Path) -> Vec<(u64, PathBuf)> {
     let mut out: Vec<(u64, PathBuf)> = std::fs::read_dir(dir)
         .into_iter()
@@ -21,6 +24,9 @@ pub fn list(dir: &Path) -> Vec<(u64, PathBuf)> {
         .flatten()
         .filter_map(|e| {
             let name = e.file_name().into_string().ok()?;
+            if !crate::output::own::is_checkpoint(&name) {
+                return None;
+            }
             let step = name
                 .strip_prefix("checkpoint-")?
                 .strip_suffix(".bin")?

@@ -512,7 +512,10 @@ impl Checkpoint {
             return Ok(());
         }
         let parse = |text: &str| {
-            let mut t: toml::Table = toml::from_str(text).unwrap_or_default();
+            let Ok(mut t) = toml::from_str::<toml::Table>(text) else {
+                // unreadable: compared as text, never as an empty table
+                return toml::Value::String(format!("(not TOML) {text}"));
+            };
             let walls = t.get_mut("walls").and_then(|w| w.as_array_mut());
             for w in walls.into_iter().flatten() {
                 if let Some(w) = w.as_table_mut() {

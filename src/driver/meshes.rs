@@ -64,7 +64,9 @@ pub fn relocate(spath: &Path, text: &str, moved: &[(String, PathBuf)]) -> Result
         let Some(file) = w.get("file").and_then(|f| f.as_str()) else {
             continue;
         };
-        if !Path::new(file).exists() {
+        // as `Loaded::from_text` reads it: a relative path from DIR
+        let at = spath.parent().unwrap_or(Path::new("")).join(file);
+        if !at.exists() {
             let name = name.as_deref().unwrap_or("?");
             return Err(input(format!(
                 "the mesh of wall `{name}` is not at {file}, where the run read it from ({}); if it has moved, resume with `--mesh {name}=NEW_PATH` (the checkpoint checks that it holds the same mesh)",

@@ -19,9 +19,10 @@ use std::path::{Path, PathBuf};
 /// round-off of their own.
 pub(crate) const MERGE: f64 = 1e-6;
 
-/// Snap distance as a fraction of the longest edge (see [`TriMesh::snap`]):
-/// far above the round-off of closest points on triangles of that size
-/// near the origin, and unchanged by where a stray piece lies.
+/// Snap distance as a fraction of the diagonal of the mesh's bounding box,
+/// far pieces left out (see [`TriMesh::snap`]): far above the round-off of
+/// closest points on triangles within that box near the origin, and
+/// unchanged by where a stray piece lies.
 const SNAP: f64 = 1e-9;
 
 /// Builds a mesh from triangles given as corner positions (file units; `opts`
@@ -333,16 +334,14 @@ pub(crate) fn build(
     report.area = area;
     report.min = min;
     report.max = max;
-    report.far = super::pieces::far_pieces(&vertices, &tris, &input);
-    // snap: of the triangles' sizes, not of their spread
-    let mut longest = 0.0f64;
-    for t in &tris {
-        let p = t.map(|k| vertices[k as usize]);
-        for k in 0..3 {
-            longest = longest.max((p[(k + 1) % 3] - p[k]).length());
-        }
-    }
-    let snap = SNAP * longest;
+    let far = super::pieces::far_pieces(&vertices, &tris, &input);
+    // snap: of the mesh's size without its far pieces, which would
+    // otherwise coarsen it for the rest
+    let snap = SNAP
+        * far
+            .as_ref()
+            .map_or(diag, |(_, (lo, hi))| (*hi - *lo).length());
+    report.far = far.map(|f| f.0);
     let grid = Grid::build(&vertices, &tris, min, max);
     Ok(TriMesh {
         vertices,

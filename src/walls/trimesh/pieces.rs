@@ -20,13 +20,14 @@ fn root(parent: &mut [u32], mut v: u32) -> u32 {
 }
 
 /// The pieces (triangles joined through shared vertices) of `tris` over
-/// `vertices` (m) that lie far from the main piece ([`FAR`]), or `None`.
-/// `input` maps each triangle to its index in the input.
+/// `vertices` (m) that lie far from the main piece ([`FAR`]), or `None`;
+/// with them, the bounding box (m) of the other pieces. `input` maps each
+/// triangle to its index in the input.
 pub(crate) fn far_pieces(
     vertices: &[DVec3],
     tris: &[[u32; 3]],
     input: &[usize],
-) -> Option<FarPieces> {
+) -> Option<(FarPieces, (DVec3, DVec3))> {
     let mut parent: Vec<u32> = (0..vertices.len() as u32).collect();
     for t in tris {
         let mut a = root(&mut parent, t[0]);
@@ -77,9 +78,11 @@ pub(crate) fn far_pieces(
         main_extent: (m.hi - m.lo).max_element(),
         ..FarPieces::default()
     };
+    let mut near = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for (k, p) in pieces.iter().enumerate() {
         let gap = (m.lo - p.hi).max(p.lo - m.hi).max(DVec3::ZERO).length();
         if k == main || gap <= FAR * size(m).max(size(p)) {
+            near = (near.0.min(p.lo), near.1.max(p.hi));
             continue;
         }
         if far.pieces == 0 || gap < far.gap {
@@ -91,5 +94,5 @@ pub(crate) fn far_pieces(
         far.pieces += 1;
         far.triangles += p.count;
     }
-    (far.pieces > 0).then_some(far)
+    (far.pieces > 0).then_some((far, near))
 }
