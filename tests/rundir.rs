@@ -7,8 +7,8 @@
 //! that has moved is refused with the way out named, `--mesh WALL=PATH`
 //! resumes on it bit-identically and a different mesh there is refused;
 //! `--force` removes scree's frames and checkpoints and keeps the user's
-//! files beside them; `--force` refuses to replace the scenario file being
-//! run, leaving it as it was; a run directory whose name is not UTF-8 runs
+//! files beside them; `--force` refuses to replace the scenario file or a
+//! mesh being run, leaving it as it was; a run directory whose name is not UTF-8 runs
 //! and resumes; `--from` of a missing file and `--until` before the
 //! checkpoint say what was wrong.
 
@@ -255,6 +255,20 @@ fn force_refuses_to_replace_the_scenario_being_run() {
         2,
     );
     assert_eq!(std::fs::read_to_string(&sc).unwrap(), mine);
+    // a mesh kept under one of scree's names (any name but .obj reads as STL)
+    let mesh = out.join("summary.json");
+    std::fs::write(&mesh, tray_stl(0.0)).unwrap();
+    let other = write(
+        &d,
+        "other.toml",
+        &tray_scenario().replace("meshes/tray.stl", arg(&mesh)),
+    );
+    let e = failed_with(
+        &scree(&["run", arg(&other), "--out", arg(&out), "--force"]),
+        2,
+    );
+    assert!(e.contains("the mesh of wall `tray`"), "{e}");
+    assert_eq!(std::fs::read_to_string(&mesh).unwrap(), tray_stl(0.0));
 }
 
 #[test]
