@@ -30,14 +30,20 @@ pub const FRAME_CAP: u64 = 64 << 30;
 
 /// What `meta`'s file is, for a message: `a FIFO (named pipe)`, `a directory`.
 fn kind(meta: &std::fs::Metadata) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
     let t = meta.file_type();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        match () {
+            _ if t.is_fifo() => return "a FIFO (named pipe)",
+            _ if t.is_socket() => return "a socket",
+            _ if t.is_block_device() => return "a block device",
+            _ if t.is_char_device() => return "a character device",
+            _ => {}
+        }
+    }
     match () {
         _ if t.is_dir() => "a directory",
-        _ if t.is_fifo() => "a FIFO (named pipe)",
-        _ if t.is_socket() => "a socket",
-        _ if t.is_block_device() => "a block device",
-        _ if t.is_char_device() => "a character device",
         _ if t.is_symlink() => "a symbolic link",
         _ => "not a plain file",
     }
@@ -71,11 +77,14 @@ pub fn open(path: &Path) -> io::Result<(File, u64)> {
     if !meta.is_file() {
         return Err(not_regular(&meta));
     }
-    use std::os::unix::fs::OpenOptionsExt;
-    let file = std::fs::OpenOptions::new()
-        .read(true)
-        .custom_flags(libc::O_NONBLOCK)
-        .open(path)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path)?;
     let meta = file.metadata()?;
     if !meta.is_file() {
         return Err(not_regular(&meta));

@@ -108,9 +108,17 @@ impl Simulation {
     /// Continues the simulation saved in checkpoint `path` (by
     /// `Simulation.checkpoint` or a run's `checkpoints/`), which holds its
     /// scenario; the same bits as if it had not stopped.
+    /// `meshes`, `{wall name: path}`: mesh files that have moved since
+    /// (each must hold the same mesh, as the checkpoint's CRC32 tells).
     #[staticmethod]
-    #[pyo3(signature = (path, threads=None))]
-    fn resume(py: Python<'_>, path: PathBuf, threads: Option<usize>) -> PyResult<Self> {
+    #[pyo3(signature = (path, threads=None, meshes=None))]
+    fn resume(
+        py: Python<'_>,
+        path: PathBuf,
+        threads: Option<usize>,
+        meshes: Option<std::collections::BTreeMap<String, PathBuf>>,
+    ) -> PyResult<Self> {
+        let moved: Vec<(String, PathBuf)> = meshes.unwrap_or_default().into_iter().collect();
         let (loaded, sim) = py
             .allow_threads(|| {
                 let mut ck = Checkpoint::read(&path).map_err(|e| {
@@ -119,7 +127,7 @@ impl Simulation {
                         path.display()
                     ))
                 })?;
-                let text = ck.body.scenario.clone();
+                let text = driver::relocate(&path, &ck.body.scenario, &moved)?;
                 let name = format!("{}, the scenario it holds", path.display());
                 let loaded =
                     Loaded::from_text(&name, &text, &[]).map_err(|e| e.located_at(&name))?;

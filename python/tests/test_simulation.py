@@ -126,3 +126,24 @@ def test_checkpoint_and_resume_are_bit_identical(scenario, tmp_path):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
     with pytest.raises(ValueError, match="cannot be used"):
         scree.Simulation.resume(tmp_path / "missing.bin")
+
+
+def test_resume_reads_a_moved_mesh_with_the_same_bits(tmp_path):
+    from conftest import ROOT
+
+    mesh = tmp_path / "drum.stl"
+    mesh.write_bytes((ROOT / "scenarios" / "meshes" / "drum-60.stl").read_bytes())
+    text = (ROOT / "scenarios" / "drum-60-mesh.toml").read_text()
+    (tmp_path / "drum.toml").write_text(text.replace("meshes/drum-60.stl", "drum.stl"))
+    a = scree.Simulation(scree.Scenario.load(tmp_path / "drum.toml"), threads=1)
+    a.step(50)
+    ck = tmp_path / "ck.bin"
+    a.checkpoint(ck)
+    moved = tmp_path / "moved.stl"
+    mesh.rename(moved)
+    with pytest.raises(ValueError, match='meshes=\\{"drum"'):
+        scree.Simulation.resume(ck)
+    b = scree.Simulation.resume(ck, threads=1, meshes={"drum": moved})
+    a.step(50)
+    b.step(50)
+    assert np.array_equal(a.positions, b.positions)

@@ -288,7 +288,7 @@ pub fn restore(
         let w = &walls.walls[k];
         let source = w.mesh.as_ref().map_or("no mesh", |m| m.source.as_str());
         return Err(input(format!(
-            "checkpoint {} was taken with another mesh for wall \"{}\" than its file now holds ({source}): a run resumes only on the meshes it started with; put the original file back, or point `--mesh {}=PATH` at a copy of it",
+            "checkpoint {} was taken with another mesh for wall \"{}\" than its file now holds ({source}): a run resumes only on the meshes it started with; put the original file back, or point `--mesh {}=PATH` (Python: `meshes=`) at a copy of it",
             path.display(),
             w.name,
             w.name

@@ -18,10 +18,12 @@ pub fn parse_moved(arg: &str) -> Result<(String, PathBuf), Error> {
     }
 }
 
-/// The run directory's scenario text `text` (read from `spath`) with the
+/// The scenario text `text` of a run being resumed (read from `spath`: a
+/// run directory's `scenario.toml` or a checkpoint) with the
 /// `file` of each wall named in `moved` replaced by its new path (made
 /// absolute); refuses a name that is no mesh wall, and a mesh file that is
-/// not where the scenario says, naming the way out.
+/// not where the scenario says (a relative path taken from `spath`'s
+/// folder), naming the way out.
 pub fn relocate(spath: &Path, text: &str, moved: &[(String, PathBuf)]) -> Result<String, Error> {
     let mut table: toml::Table = toml::from_str(text)
         .map_err(|e| input(format!("{} is not valid TOML: {e}", spath.display())))?;
@@ -69,7 +71,7 @@ pub fn relocate(spath: &Path, text: &str, moved: &[(String, PathBuf)]) -> Result
         if !at.exists() {
             let name = name.as_deref().unwrap_or("?");
             return Err(input(format!(
-                "the mesh of wall `{name}` is not at {file}, where the run read it from ({}); if it has moved, resume with `--mesh {name}=NEW_PATH` (the checkpoint checks that it holds the same mesh)",
+                "the mesh of wall `{name}` is not at {file}, where the run read it from ({}); if it has moved, resume with `--mesh {name}=NEW_PATH` (from Python: `meshes={{\"{name}\": NEW_PATH}}`; the checkpoint checks that it holds the same mesh)",
                 spath.display()
             )));
         }

@@ -26,7 +26,7 @@ pub use control::{control_for, control_unsignalled, scenario_text};
 pub use job::{
     ResumeOptions, Resumed, Run, THREADS_PER_CORE, check_threads, pool, pool_for, restore,
 };
-pub use meshes::parse_moved;
+pub use meshes::{parse_moved, relocate};
 pub use run_loop::advance_with;
 
 use crate::scenario::Loaded;
