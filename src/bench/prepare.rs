@@ -9,7 +9,8 @@ use glam::DVec3;
 use std::path::{Path, PathBuf};
 
 /// Copies the bed of a prepared drum `copies` times along its axis into a
-/// drum `copies` times as long (ids renumbered; histories start afresh),
+/// drum `copies` times as long (ids renumbered, materials and pair tables
+/// kept; histories start afresh),
 /// stored in cell order, as a run keeps it (`neighbor.reorder_interval`),
 /// not copy by copy. The scenario's inflows and outflows (`loaded`) start
 /// afresh on the copies: an inflow of such a case starts at or after the
@@ -50,13 +51,13 @@ fn replicate(sim: Simulation, copies: usize, loaded: &Loaded) -> Simulation {
                 src.mass[k],
                 src.inertia[k],
             );
+            p.material[id as usize] = src.material[k];
         }
     }
-    let mut out = Simulation::new(
+    let mut out = Simulation::with_tables(
         sim.params,
         sim.law,
-        sim.pp,
-        sim.wp,
+        sim.tables.clone(),
         p,
         crate::walls::WallSet::new(walls),
     );
@@ -149,4 +150,88 @@ pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulatio
     }
     drop(snap);
     Ok(replicate(prep.sim, case.copies, &loaded))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A short drum of two materials, A (2500 kg/m^3) and B (4500 kg/m^3),
+    /// with an A-B pair of its own.
+    const TWO: &str = r#"[run]
+duration = 0.01
+dt = 1e-5
+
+[contact]
+kn = 16000.0
+ks = 6154.0
+
+[contact.pp]
+restitution = 0.5
+mu_s = 0.5
+
+[contact.wp]
+restitution = 0.5
+mu_s = 0.5
+
+[[materials]]
+name = "A"
+density = 2500.0
+
+[[materials]]
+name = "B"
+density = 4500.0
+
+[[contact.pairs]]
+materials = ["A", "B"]
+restitution = 0.3
+mu_s = 0.2
+
+[[particles]]
+count = 20
+material = "A"
+radius = { distribution = "fixed", value = 0.006 }
+region = { kind = "cylinder", center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], radius = 0.1, length = 0.18 }
+
+[[particles]]
+count = 20
+material = "B"
+radius = { distribution = "fixed", value = 0.006 }
+region = { kind = "cylinder", center = [0.0, 0.0, 0.0], axis = [0.0, 1.0, 0.0], radius = 0.1, length = 0.18 }
+
+[[walls]]
+name = "drum"
+kind = "cylinder"
+center = [0.0, 0.0, 0.0]
+axis = [0.0, 1.0, 0.0]
+radius = 0.1485
+length = 0.2
+caps = true
+"#;
+
+    #[test]
+    fn a_replicated_bed_keeps_its_materials_and_pair_tables() {
+        let loaded = Loaded::from_text("two.toml", TWO, &[]).unwrap();
+        let sim = loaded.prepare().unwrap().sim;
+        let count =
+            |s: &Simulation, m: u16| s.particles.material.iter().filter(|&&k| k == m).count();
+        assert_eq!((count(&sim, 0), count(&sim, 1)), (20, 20));
+        let tables = sim.tables.clone();
+        let mass = |s: &Simulation| s.particles.mass.iter().sum::<f64>();
+        let m1 = mass(&sim);
+        let out = replicate(sim, 3, &loaded);
+        assert_eq!(out.tables, tables);
+        assert_eq!(out.tables.materials(), 2);
+        assert_eq!((count(&out, 0), count(&out, 1)), (60, 60));
+        // each particle keeps the material of its mass (B is 1.8 times as dense)
+        for (m, &k) in out.particles.mass.iter().zip(&out.particles.material) {
+            let density = m / (4.0 / 3.0 * std::f64::consts::PI * 0.006f64.powi(3));
+            let want = if k == 0 { 2500.0 } else { 4500.0 };
+            assert!(
+                (density / want - 1.0).abs() < 1e-9,
+                "material {k}: {density} kg/m^3"
+            );
+        }
+        assert!((mass(&out) / (3.0 * m1) - 1.0).abs() < 1e-12);
+    }
 }
