@@ -126,9 +126,7 @@ mod tests {
     /// is read whole.
     #[test]
     fn only_regular_files_within_the_cap_are_read() {
-        let dir = std::env::temp_dir().join(format!("scree-files-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::output::test_dir("files");
         let fifo = dir.join("pipe");
         let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
         // SAFETY: a NUL-terminated path
@@ -148,6 +146,5 @@ mod tests {
         assert!(e.contains("holds 10 bytes, more than the 9 bytes"), "{e}");
         std::fs::write(&f, [0xff, 0xfe]).unwrap();
         assert!(read_text(&f, 10).is_err());
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

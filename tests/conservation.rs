@@ -211,7 +211,6 @@ fn elastic_sphere_in_a_meshed_box_keeps_its_energy_and_raises_no_alarm() {
     };
     let r = advance_with(&mut sim, plan, &mut out, &ctl, |_| {});
     assert!(r.is_ok(), "{r:?}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// The check's spring energy is the energy audit's stored energy at every

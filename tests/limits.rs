@@ -153,7 +153,6 @@ fn files_that_are_not_regular_are_refused_at_once() {
     mkfifo(&copy.join("series.csv"));
     let o = scree_bounded(&["analyze", arg(&copy)]);
     assert!(!o.status.success(), "{o:?}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -199,7 +198,6 @@ fn step_counts_that_do_not_fit_are_refused_with_the_keys() {
         ],
     );
     assert!(snapshot(&run) == before, "a refused resume changed {run:?}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -250,5 +248,4 @@ fn thread_counts_beyond_the_cap_are_refused_before_anything_is_written() {
         &["--jobs 100000: ", &cap],
     );
     assert!(!rep.exists(), "reproduce wrote {rep:?}");
-    let _ = std::fs::remove_dir_all(&d);
 }

@@ -414,7 +414,6 @@ file = "silo.stl"
         "{out}"
     );
     assert!(!out.contains("is scale right"), "{out}");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
