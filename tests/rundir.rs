@@ -51,6 +51,12 @@ fn tray_case(tag: &str) -> PathBuf {
     d
 }
 
+/// `scree run d/s.toml --out OUT -q EXTRA...`, asserting that it succeeds.
+fn run_tray(d: &Path, out: &Path, extra: &[&str]) {
+    let sc = d.join("s.toml");
+    scree_ok(&[&["run", arg(&sc), "--out", arg(out), "-q"][..], extra].concat());
+}
+
 /// `scree ARGS` run in `cwd`.
 fn scree_in(cwd: &Path, args: &[&str]) -> std::process::Output {
     Command::new(BIN)
@@ -71,15 +77,7 @@ fn bare_name_mesh_run_resumes_from_elsewhere_and_counts_all_steps() {
     let d = tray_case("bare");
     // the straight run to 0.03 s, for the bits
     let whole = d.join("whole");
-    scree_ok(&[
-        "run",
-        arg(&d.join("s.toml")),
-        "--out",
-        arg(&whole),
-        "-q",
-        "--set",
-        "run.duration=0.03",
-    ]);
+    run_tray(&d, &whole, &["--set", "run.duration=0.03"]);
     // started with a bare file name from the scenario's folder
     let o = scree_in(&d, &["run", "s.toml", "--out", "split", "-q"]);
     assert!(o.status.success(), "{}", support::binary::stderr(&o));
@@ -105,17 +103,8 @@ fn bare_name_mesh_run_resumes_from_elsewhere_and_counts_all_steps() {
 fn moved_mesh_is_named_and_resumes_with_mesh_override() {
     let d = tray_case("moved");
     let (whole, split) = (d.join("whole"), d.join("split"));
-    let sc = d.join("s.toml");
-    scree_ok(&[
-        "run",
-        arg(&sc),
-        "--out",
-        arg(&whole),
-        "-q",
-        "--set",
-        "run.duration=0.03",
-    ]);
-    scree_ok(&["run", arg(&sc), "--out", arg(&split), "-q"]);
+    run_tray(&d, &whole, &["--set", "run.duration=0.03"]);
+    run_tray(&d, &split, &[]);
     let moved = d.join("elsewhere");
     std::fs::create_dir_all(&moved).unwrap();
     std::fs::rename(d.join("meshes/tray.stl"), moved.join("tray.stl")).unwrap();
@@ -171,16 +160,8 @@ fn moved_mesh_is_named_and_resumes_with_mesh_override() {
 #[test]
 fn force_keeps_the_users_files_in_frames_and_checkpoints() {
     let d = tray_case("force");
-    let (sc, out) = (d.join("s.toml"), d.join("out"));
-    scree_ok(&[
-        "run",
-        arg(&sc),
-        "--out",
-        arg(&out),
-        "-q",
-        "--set",
-        "checkpoint.interval=0.005",
-    ]);
+    let out = d.join("out");
+    run_tray(&d, &out, &["--set", "checkpoint.interval=0.005"]);
     let frames = out.join("frames");
     let cks = out.join("checkpoints");
     assert!(frames.join("particles_000002.vtu").is_file());
@@ -201,18 +182,17 @@ fn force_keeps_the_users_files_in_frames_and_checkpoints() {
     };
     assert_eq!(n_ck(&cks), 2);
     // a shorter run, whose checkpoint rotation must pass the user's by too
-    scree_ok(&[
-        "run",
-        arg(&sc),
-        "--out",
-        arg(&out),
-        "-q",
-        "--force",
-        "--set",
-        "run.duration=0.004",
-        "--set",
-        "checkpoint.interval=0.001",
-    ]);
+    run_tray(
+        &d,
+        &out,
+        &[
+            "--force",
+            "--set",
+            "run.duration=0.004",
+            "--set",
+            "checkpoint.interval=0.001",
+        ],
+    );
     for (dir, f, text) in [
         (&frames, "view.pvsm", "my ParaView state"),
         (&frames, "particles_best.vtu", "my frame"),
@@ -233,7 +213,7 @@ fn force_keeps_the_users_files_in_frames_and_checkpoints() {
 fn force_refuses_to_replace_the_scenario_being_run() {
     let d = tray_case("input");
     let out = d.join("u3");
-    scree_ok(&["run", arg(&d.join("s.toml")), "--out", arg(&out), "-q"]);
+    run_tray(&d, &out, &[]);
     // the user edits the run's scenario.toml in place and runs it into its own folder
     let mine = format!("# my commented copy\n{}", tray_scenario())
         .replace("meshes/tray.stl", arg(&d.join("meshes/tray.stl")));
@@ -327,7 +307,7 @@ fn run_directory_with_a_non_utf8_name_runs_and_resumes() {
 fn from_and_until_messages_say_what_was_wrong() {
     let d = tray_case("msgs");
     let out = d.join("out");
-    scree_ok(&["run", arg(&d.join("s.toml")), "--out", arg(&out), "-q"]);
+    run_tray(&d, &out, &[]);
     let e = failed_with(&scree(&["resume", arg(&out), "--from", "nope.bin"]), 2);
     assert!(
         e.contains("--from nope.bin: no such checkpoint")
@@ -346,15 +326,7 @@ fn from_and_until_messages_say_what_was_wrong() {
 fn an_unreadable_series_refuses_resume_before_frames_are_cut() {
     let d = tray_case("fifo_series");
     let out = d.join("out");
-    scree_ok(&[
-        "run",
-        arg(&d.join("s.toml")),
-        "--out",
-        arg(&out),
-        "-q",
-        "--set",
-        "checkpoint.interval=0.005",
-    ]);
+    run_tray(&d, &out, &["--set", "checkpoint.interval=0.005"]);
     // the checkpoint at 0.015 s lists frames 0 and 1; frame 2 (0.02 s) would go
     let series = out.join("series.csv");
     std::fs::remove_file(&series).unwrap();

@@ -3,11 +3,11 @@
 //! A step is `kick(dt/2) + drift(dt) -> forces -> kick(dt/2)`. The force
 //! pass of step n+1 finds the positions `x(n+1)` and the half-step velocity
 //! `v(n+1/2)`; which velocity the contact law sees is [`VelocityAtForce`]
-//! (docs/model.md, "The velocity the contact law sees"). Each pass is one loop over all arrays of a particle
-//! (one dispatch to the step's [`Team`], not one per array); below
-//! [`PARALLEL_MIN`] particles, or without a team, it runs on the calling
-//! thread. Every
-//! particle's update is independent, so the split cannot change a bit.
+//! (docs/model.md, "The velocity the contact law sees"). Each pass is one
+//! loop over all arrays of a particle (one dispatch to the step's
+//! [`Team`], not one per array); below [`PARALLEL_MIN`] particles, or
+//! without a team, it runs on the calling thread. Every particle's update
+//! is independent, so the split cannot change a bit.
 //!
 //! The drift also measures how far the particles moved since the last
 //! neighbour-list build (the Verlet rebuild test) and since the last build

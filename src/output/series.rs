@@ -304,7 +304,7 @@ fn csv_field(s: &str) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::contact::{ContactLaw, PairCoeffs};
     use crate::output::test_dir;
@@ -363,7 +363,8 @@ mod tests {
         )
     }
 
-    fn layout(walls: &[&str], audit: bool) -> Layout {
+    /// A layout of `walls` (names), with the audit's columns or not.
+    pub(crate) fn layout(walls: &[&str], audit: bool) -> Layout {
         Layout {
             walls: walls.iter().map(|w| w.to_string()).collect(),
             audit,

@@ -72,14 +72,7 @@ pub fn collisions(layout: &Layout) -> Vec<(String, Owner, Owner)> {
 mod tests {
     use super::*;
     use crate::output::series::header;
-
-    fn layout(walls: &[&str], audit: bool) -> Layout {
-        Layout {
-            walls: walls.iter().map(|w| w.to_string()).collect(),
-            audit,
-            ..Default::default()
-        }
-    }
+    use crate::output::series::tests::layout;
 
     #[test]
     fn collisions_name_the_column_and_both_owners() {
