@@ -28,7 +28,7 @@ fn advance(py: Python<'_>, run: &mut Run, pool: &rayon::ThreadPool) -> PyResult<
         || flag.store(2, Ordering::Relaxed),
     );
     match (out, raised) {
-        // the stop asked for: the driver's message, on the handler's exception
+        // the stop asked for: the library's message, on the handler's exception
         (Err(e @ Error::Interrupted { .. }), Some(raised)) => {
             if raised.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) {
                 Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
@@ -71,7 +71,7 @@ pub fn run(
     }
     let prep = py
         .allow_threads(|| loaded.prepare())
-        .map_err(|e| scenario_error(&e, &loaded.text))?;
+        .map_err(|e| scenario_error(&e))?;
     let mut run = Run::create(loaded, prep.sim, &out, force).map_err(to_py)?;
     advance(py, &mut run, &pool)
 }

@@ -84,11 +84,7 @@ impl Scenario {
         let loaded = py.allow_threads(|| Loaded::from_file(&path, &sets));
         match loaded {
             Ok(loaded) => Ok(Scenario { loaded, sets }),
-            Err(e) => {
-                let text =
-                    scree::files::read_text(&path, scree::files::SCENARIO_CAP).unwrap_or_default();
-                Err(scenario_error(&e, &text))
-            }
+            Err(e) => Err(scenario_error(&e)),
         }
     }
 
@@ -138,10 +134,7 @@ impl Scenario {
             let prep = loaded.prepare()?;
             Ok(scree::cli::check::json(&prep, &e))
         });
-        let v = v.map_err(|e| match e {
-            scree::error::Error::Scenario(s) => scenario_error(&s, &loaded.text),
-            e => to_py(e),
-        })?;
+        let v = v.map_err(to_py)?;
         crate::json_to_py(py, &v)
     }
 

@@ -101,7 +101,7 @@ impl Simulation {
         let loaded = scenario.loaded.clone();
         let prep = py
             .allow_threads(|| loaded.prepare())
-            .map_err(|e| scenario_error(&e, &loaded.text))?;
+            .map_err(|e| scenario_error(&e))?;
         Self::of(loaded, prep.sim, threads)
     }
 

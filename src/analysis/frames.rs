@@ -4,6 +4,7 @@
 //! VTU from another program may use compression or base64 and is refused
 //! with a message.
 
+use super::AnalysisError;
 use glam::DVec3;
 use std::path::{Path, PathBuf};
 
@@ -34,17 +35,22 @@ impl Frame {
 }
 
 /// `(time in s, path)` of every frame listed in a `.pvd`, in file order.
-pub fn read_pvd(path: &Path) -> Result<Vec<(f64, PathBuf)>, String> {
-    let text = crate::files::read_text(path, crate::files::TABLE_CAP)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+pub fn read_pvd(path: &Path) -> Result<Vec<(f64, PathBuf)>, AnalysisError> {
+    let text = crate::files::read_text(path, crate::files::TABLE_CAP).map_err(|source| {
+        AnalysisError::Io {
+            action: "read",
+            path: path.to_path_buf(),
+            source,
+        }
+    })?;
     let base = path.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
     for line in text.lines().filter(|l| l.contains("<DataSet")) {
         let t = attr(line, "timestep")
             .and_then(|s| s.parse::<f64>().ok())
-            .ok_or_else(|| format!("{}: a DataSet without a timestep", path.display()))?;
+            .ok_or_else(|| AnalysisError::format("a DataSet without a timestep").in_file(path))?;
         let f = attr(line, "file")
-            .ok_or_else(|| format!("{}: a DataSet without a file", path.display()))?;
+            .ok_or_else(|| AnalysisError::format("a DataSet without a file").in_file(path))?;
         out.push((t, base.join(unescape(&f))));
     }
     Ok(out)
@@ -75,14 +81,23 @@ struct ArrayInfo {
 }
 
 /// Reads a particle frame written by [`crate::output::vtu::write_particles`].
-pub fn read_particles(path: &Path) -> Result<Frame, String> {
-    let bytes = crate::files::read(path, crate::files::FRAME_CAP)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    parse_particles(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+pub fn read_particles(path: &Path) -> Result<Frame, AnalysisError> {
+    let bytes =
+        crate::files::read(path, crate::files::FRAME_CAP).map_err(|source| AnalysisError::Io {
+            action: "read",
+            path: path.to_path_buf(),
+            source,
+        })?;
+    parse_particles(&bytes).map_err(|e| e.in_file(path))
 }
 
 /// Parses the bytes of a particle VTU (see [`read_particles`]).
-pub fn parse_particles(bytes: &[u8]) -> Result<Frame, String> {
+pub fn parse_particles(bytes: &[u8]) -> Result<Frame, AnalysisError> {
+    parse_vtu(bytes).map_err(AnalysisError::Format)
+}
+
+/// [`parse_particles`], failing with what is missing or wrong.
+fn parse_vtu(bytes: &[u8]) -> Result<Frame, String> {
     let marker = b"<AppendedData encoding=\"raw\">";
     let pos = bytes
         .windows(marker.len())
@@ -170,12 +185,12 @@ pub fn parse_particles(bytes: &[u8]) -> Result<Frame, String> {
 }
 
 /// Every particle frame of a run directory (from `particles.pvd`), with times.
-pub fn frame_index(dir: &Path) -> Result<Vec<(f64, PathBuf)>, String> {
+pub fn frame_index(dir: &Path) -> Result<Vec<(f64, PathBuf)>, AnalysisError> {
     read_pvd(&dir.join("particles.pvd"))
 }
 
 /// Reads the frame at `path` and stamps it with `time`.
-pub fn read_frame(time: f64, path: &Path) -> Result<Frame, String> {
+pub fn read_frame(time: f64, path: &Path) -> Result<Frame, AnalysisError> {
     let mut f = read_particles(path)?;
     f.time = time;
     Ok(f)
@@ -228,7 +243,9 @@ mod tests {
         let path = test_dir("frames_trunc").join("p.vtu");
         crate::output::vtu::write_particles(&path, &p).unwrap();
         let bytes = std::fs::read(&path).unwrap();
-        let err = parse_particles(&bytes[..bytes.len() - 80]).unwrap_err();
+        let err = parse_particles(&bytes[..bytes.len() - 80])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("end") || err.contains("offset"), "{err}");
     }
 }

@@ -26,6 +26,7 @@
 //!   `W = C rho_b sqrt(g) (D - k d)^(5/2)` with [`BEVERLOO_C`] and
 //!   [`BEVERLOO_K`].
 
+use super::AnalysisError;
 use super::frames::Frame;
 use super::series::Table;
 use super::stats::fit_line;
@@ -128,28 +129,28 @@ pub fn steady_discharge(
     in_system: &[f64],
     transient: f64,
     min_mass: f64,
-) -> Result<Discharge, String> {
+) -> Result<Discharge, AnalysisError> {
     let first = (0..t.len())
         .find(|&k| deleted[k] > 0.0)
-        .ok_or("nothing was deleted: the orifice never opened or the outflow is elsewhere")?;
+        .ok_or_else(|| AnalysisError::unfit("nothing was deleted: the orifice never opened or the outflow is elsewhere"))?;
     let start = t[first] + transient;
     let rows: Vec<usize> = (first..t.len())
         .filter(|&k| t[k] >= start)
         .take_while(|&k| in_system[k] >= min_mass)
         .collect();
     if rows.len() < 8 {
-        return Err(format!(
+        return Err(AnalysisError::Unfit(format!(
             "the steady window has {} series rows (at least 8 needed): the bed runs under the minimum head too soon after the transient, or series rows are too far apart",
             rows.len()
-        ));
+        )));
     }
     let end = t[*rows.last().expect("not empty")];
-    let fit = |ks: &[usize]| -> Result<f64, String> {
+    let fit = |ks: &[usize]| -> Result<f64, AnalysisError> {
         let x: Vec<f64> = ks.iter().map(|&k| t[k]).collect();
         let y: Vec<f64> = ks.iter().map(|&k| deleted[k]).collect();
         fit_line(&x, &y)
             .map(|f| f.slope)
-            .ok_or_else(|| "cannot fit the deleted mass".to_string())
+            .ok_or_else(|| AnalysisError::unfit("cannot fit the deleted mass"))
     };
     let mid = 0.5 * (start + end);
     let (a, b): (Vec<usize>, Vec<usize>) = rows.iter().partition(|&&k| t[k] < mid);
@@ -188,9 +189,9 @@ pub fn mass_mean_diameter(r: &[f64]) -> f64 {
 }
 
 /// Measures the bed of `f` (see the module's method), `up` against gravity.
-pub fn bed(f: &Frame, up: DVec3) -> Result<Bed, String> {
+pub fn bed(f: &Frame, up: DVec3) -> Result<Bed, AnalysisError> {
     if f.is_empty() {
-        return Err("the bed's frame has no particles".into());
+        return Err(AnalysisError::unfit("the bed's frame has no particles"));
     }
     let (u, v) = up.any_orthonormal_pair();
     let diameter = mass_mean_diameter(&f.radius);
@@ -228,9 +229,9 @@ pub fn bed(f: &Frame, up: DVec3) -> Result<Bed, String> {
     let (hu, hv) = (0.25 * (umax - umin), 0.25 * (vmax - vmin));
     let (z0, z1) = (2.0 * diameter, fill_height - 2.0 * diameter);
     if z1 <= z0 || hu <= 0.0 || hv <= 0.0 {
-        return Err(format!(
+        return Err(AnalysisError::Unfit(format!(
             "the bed ({fill_height} m high) is too small for a measuring box 2 d = {w} m inside it"
-        ));
+        )));
     }
     let inside: f64 = (0..f.len())
         .filter(|&k| {
@@ -268,10 +269,13 @@ pub struct Columns<'a> {
 }
 
 impl<'a> Columns<'a> {
-    pub fn of(s: &'a Table) -> Result<Self, String> {
+    pub fn of(s: &'a Table) -> Result<Self, AnalysisError> {
         let col = |n: &str| {
-            s.column(n)
-                .ok_or_else(|| format!("series.csv has no `{n}` column (a run without outflows?)"))
+            s.column(n).ok_or_else(|| {
+                AnalysisError::Format(format!(
+                    "series.csv has no `{n}` column (a run without outflows?)"
+                ))
+            })
         };
         Ok(Columns {
             t: col("time")?,
@@ -286,13 +290,13 @@ impl<'a> Columns<'a> {
 pub fn metrics(
     g: &HopperGeometry,
     s: &Table,
-    frame_at: impl Fn(f64) -> Result<Frame, String>,
+    frame_at: impl Fn(f64) -> Result<Frame, AnalysisError>,
     density: f64,
-) -> Result<HopperMetrics, String> {
+) -> Result<HopperMetrics, AnalysisError> {
     let c = Columns::of(s)?;
     let first = (0..c.t.len())
         .find(|&k| c.deleted[k] > 0.0)
-        .ok_or("nothing was deleted: the orifice never opened or the outflow is elsewhere")?;
+        .ok_or_else(|| AnalysisError::unfit("nothing was deleted: the orifice never opened or the outflow is elsewhere"))?;
     let t_open = discharge_start(&g.removals, c.t[first]);
     let f = frame_at(t_open)?;
     let b = bed(&f, g.up)?;
@@ -464,13 +468,15 @@ mod tests {
         assert!(steady_discharge(c.t, c.deleted, c.in_system, 0.3, 0.1).is_err());
         let s = series(0.2, |_, _| 1.0);
         let c = Columns::of(&s).unwrap();
-        let e = steady_discharge(c.t, c.deleted, c.in_system, 0.05, 0.1).unwrap_err();
+        let e = steady_discharge(c.t, c.deleted, c.in_system, 0.05, 0.1)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("window"), "{e}");
         let bare = Table {
             names: vec!["time".into()],
             columns: vec![vec![0.0]],
         };
-        let e = Columns::of(&bare).err().unwrap();
+        let e = Columns::of(&bare).err().unwrap().to_string();
         assert!(e.contains("mass_deleted"), "{e}");
     }
 

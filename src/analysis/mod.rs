@@ -9,6 +9,7 @@
 //! Definitions: docs/reproduce.md.
 
 pub mod drum;
+pub mod error;
 pub mod frames;
 pub mod hopper;
 pub mod ledge;
@@ -17,6 +18,7 @@ pub mod series;
 pub mod stats;
 
 pub use drum::{DrumGeometry, DrumMetrics};
+pub use error::AnalysisError;
 pub use frames::Frame;
 pub use hopper::{HopperGeometry, HopperMetrics};
 pub use ledge::{LedgeGeometry, LedgeMetrics};
@@ -65,24 +67,24 @@ pub struct RunDir {
 
 impl RunDir {
     /// Reads `summary.json`, `series.csv` and `particles.pvd` of `dir`.
-    pub fn open(dir: &Path) -> Result<Self, String> {
+    pub fn open(dir: &Path) -> Result<Self, AnalysisError> {
         let sp = dir.join("summary.json");
-        let text = crate::files::read_text(&sp, crate::files::SUMMARY_CAP).map_err(|e| {
-            format!(
-                "cannot read {}: {e} (is {} a finished scree run directory?)",
-                sp.display(),
-                dir.display()
-            )
+        let text = crate::files::read_text(&sp, crate::files::SUMMARY_CAP).map_err(|source| {
+            AnalysisError::NoRun {
+                dir: dir.to_path_buf(),
+                summary: sp.clone(),
+                source,
+            }
         })?;
         let summary: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", sp.display()))?;
+            serde_json::from_str(&text).map_err(|e| AnalysisError::Json(e).in_file(&sp))?;
         let table: toml::Table = serde_json::from_value(summary["scenario"].clone())
-            .map_err(|e| format!("{}: `scenario`: {e}", sp.display()))?;
-        let toml_text = toml::to_string(&table).map_err(|e| format!("{}: {e}", sp.display()))?;
-        // the problems one a line, without the `error:` the command adds
+            .map_err(|e| AnalysisError::Format(format!("`scenario`: {e}")).in_file(&sp))?;
+        let toml_text = toml::to_string(&table)
+            .map_err(|e| AnalysisError::Format(e.to_string()).in_file(&sp))?;
         let place = format!("{}, its `scenario` table", sp.display());
         let loaded = Loaded::from_text(&place, &toml_text, &[])
-            .map_err(|e| crate::error::Error::from(e.located_at(&place)).to_string())?;
+            .map_err(|e| AnalysisError::Scenario(e.located_at(&place)))?;
         Ok(RunDir {
             frames: frames::frame_index(dir)?,
             series: Table::read(&dir.join("series.csv"))?,
@@ -92,7 +94,7 @@ impl RunDir {
     }
 
     /// The case, from the walls.
-    pub fn case(&self) -> Result<Case, String> {
+    pub fn case(&self) -> Result<Case, AnalysisError> {
         case_of(&self.loaded)
     }
 
@@ -103,7 +105,7 @@ impl RunDir {
     }
 
     /// Reads the frame with index `k`.
-    pub fn frame(&self, k: usize) -> Result<Frame, String> {
+    pub fn frame(&self, k: usize) -> Result<Frame, AnalysisError> {
         let (t, p) = &self.frames[k];
         frames::read_frame(*t, p)
     }
@@ -118,9 +120,12 @@ impl RunDir {
     }
 
     /// The case's metrics.
-    pub fn metrics(&self) -> Result<Metrics, String> {
+    pub fn metrics(&self) -> Result<Metrics, AnalysisError> {
         if self.frames.is_empty() {
-            return Err(format!("{}: no particle frames", self.dir.display()));
+            return Err(AnalysisError::unfit(format!(
+                "{}: no particle frames",
+                self.dir.display()
+            )));
         }
         match self.case()? {
             Case::Drum { wall, geometry } => {
@@ -161,11 +166,13 @@ impl RunDir {
 /// `orifice_diameter` makes a hopper; otherwise, from the walls, the first
 /// spinning wall makes a drum, or the first horizontal plate that is never
 /// removed a ledge.
-pub fn case_of(loaded: &Loaded) -> Result<Case, String> {
+pub fn case_of(loaded: &Loaded) -> Result<Case, AnalysisError> {
     let g = loaded.setup.params.gravity;
     let down = g.normalize_or_zero();
     if down == glam::DVec3::ZERO {
-        return Err("the scenario has no gravity: cannot tell up from down".into());
+        return Err(AnalysisError::unfit(
+            "the scenario has no gravity: cannot tell up from down",
+        ));
     }
     let walls = &loaded.setup.walls;
     let outflows = &loaded.scenario.outflows;
@@ -212,5 +219,7 @@ pub fn case_of(loaded: &Loaded) -> Result<Case, String> {
             }
         }
     }
-    Err("not a drum (no rotating wall) nor a ledge (no fixed horizontal plate)".into())
+    Err(AnalysisError::unfit(
+        "not a drum (no rotating wall) nor a ledge (no fixed horizontal plate)",
+    ))
 }

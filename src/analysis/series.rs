@@ -1,5 +1,6 @@
 //! Reading `series.csv` back (see [`crate::output::series`]).
 
+use super::AnalysisError;
 use std::path::Path;
 
 /// The columns of a `series.csv`.
@@ -12,26 +13,33 @@ pub struct Table {
 
 impl Table {
     /// Parses CSV text with a header line; every cell must be a number.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    pub fn parse(text: &str) -> Result<Self, AnalysisError> {
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let header = lines.next().ok_or("empty series")?;
+        let header = lines
+            .next()
+            .ok_or_else(|| AnalysisError::format("empty series"))?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
         let mut columns = vec![Vec::new(); names.len()];
         for (k, line) in lines.enumerate() {
             let cells: Vec<&str> = line.split(',').collect();
             if cells.len() != names.len() {
-                return Err(format!(
+                return Err(AnalysisError::Format(format!(
                     "row {}: {} cells, the header has {}",
                     k + 1,
                     cells.len(),
                     names.len()
-                ));
+                )));
             }
             for (col, cell) in columns.iter_mut().zip(cells) {
                 col.push(
                     cell.trim()
                         .parse::<f64>()
-                        .map_err(|_| format!("row {}: `{cell}` is not a number", k + 1))?,
+                        .map_err(|_| {
+                            AnalysisError::Format(format!(
+                                "row {}: `{cell}` is not a number",
+                                k + 1
+                            ))
+                        })?,
                 );
             }
         }
@@ -39,10 +47,15 @@ impl Table {
     }
 
     /// Reads `path`.
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = crate::files::read_text(path, crate::files::TABLE_CAP)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    pub fn read(path: &Path) -> Result<Self, AnalysisError> {
+        let text = crate::files::read_text(path, crate::files::TABLE_CAP).map_err(|source| {
+            AnalysisError::Io {
+                action: "read",
+                path: path.to_path_buf(),
+                source,
+            }
+        })?;
+        Self::parse(&text).map_err(|e| e.in_file(path))
     }
 
     /// The column called `name`.

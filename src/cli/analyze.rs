@@ -4,7 +4,7 @@
 use super::AnalyzeArgs;
 use crate::analysis::{Metrics, RunDir};
 use crate::driver::lock;
-use crate::error::{Error, failed, input};
+use crate::error::Error;
 
 /// Human-readable lines of the metrics.
 pub fn text(m: &Metrics) -> String {
@@ -33,18 +33,18 @@ pub fn text(m: &Metrics) -> String {
 }
 
 pub fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
-    let run = RunDir::open(&a.dir).map_err(input)?;
+    let run = RunDir::open(&a.dir)?;
     if let Some(h) = lock::holder(&a.dir) {
         eprintln!(
             "note: the run in {} is still going ({h}); these metrics are of its outputs so far",
             a.dir.display()
         );
     }
-    let m = run.metrics().map_err(failed)?;
+    let m = run.metrics()?;
     if let Metrics::Hopper(h) = &m {
         // the flow-rate figure beside the run's own outputs
         let fig = a.dir.join("hopper-discharge.png");
-        crate::render::figures::hopper_discharge(&fig, &run.series, h).map_err(failed)?;
+        crate::render::figures::hopper_discharge(&fig, &run.series, h)?;
         eprintln!("figure: {}", fig.display());
     }
     if a.json {

@@ -211,8 +211,20 @@ pub fn main_with(cli: Cli) -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("{}", e.report());
+            eprintln!("{}", printed(&e));
             e.exit_code()
         }
     }
+}
+
+/// What the command line prints for `e`: its [`Error::report`], and how to
+/// go on where a command does that (a stopped run: `scree resume DIR`).
+///
+/// [`Error::report`]: crate::error::Error::report
+pub fn printed(e: &crate::error::Error) -> String {
+    let mut text = e.report();
+    if let crate::error::Error::Interrupted { dir, .. } = e {
+        text.push_str(&format!("; continue with: scree resume {}", dir.display()));
+    }
+    text
 }

@@ -52,8 +52,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
         .iter()
         .zip(walls)
         .map(|(job, wall)| Outcome::open(&job.combo, &job.dir, wall))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(failed)?;
+        .collect::<Result<Vec<_>, _>>()?;
     let report = Report {
         case: &a.case,
         out: &a.out,
@@ -61,7 +60,7 @@ pub fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
         overrides: &a.set,
         times: &a.times,
     };
-    paper::write_report(&report, &outcomes).map_err(failed)?;
+    paper::write_report(&report, &outcomes)?;
     if !a.quiet {
         eprintln!("report: {}", a.out.join("report.md").display());
     }
@@ -79,7 +78,13 @@ fn load_jobs(a: &ReproduceArgs) -> Result<(Loaded, Vec<Job>), Error> {
     let (name, text) = match &a.scenario {
         Some(p) => match crate::files::read_text(p, crate::files::SCENARIO_CAP) {
             Ok(t) => (p.display().to_string(), t),
-            Err(e) => return Err(input(format!("cannot read {}: {e}", p.display()))),
+            Err(source) => {
+                return Err(Error::Io {
+                    action: "read",
+                    path: p.clone(),
+                    source,
+                });
+            }
         },
         None => (
             format!("scenarios/{}.toml (built in)", builtin.0),
@@ -106,11 +111,8 @@ fn load_jobs(a: &ReproduceArgs) -> Result<(Loaded, Vec<Job>), Error> {
 }
 
 /// The scenario errors of one combination, each located with its name.
-fn named(name: &str, mut e: ScenarioErrors) -> Error {
-    for x in &mut e.0 {
-        x.location = format!("{name}: {}", x.location);
-    }
-    Error::Scenario(e)
+fn named(name: &str, e: ScenarioErrors) -> Error {
+    Error::Scenario(e.in_job(name))
 }
 
 /// Runs the jobs, `--jobs` at once; returns the wall seconds of each.

@@ -28,8 +28,11 @@ impl RunLock {
     /// Refused, with exit status 2, while another process holds it;
     /// `--force` does not change that.
     pub fn acquire(dir: &Path, command: &str) -> Result<RunLock, Error> {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| input(format!("cannot create directory {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            action: "create directory",
+            path: dir.to_path_buf(),
+            source,
+        })?;
         let path = dir.join(LOCK_FILE);
         let mut file = OpenOptions::new()
             .read(true)
@@ -37,7 +40,11 @@ impl RunLock {
             .create(true)
             .truncate(false)
             .open(&path)
-            .map_err(|e| input(format!("cannot open {}: {e}", path.display())))?;
+            .map_err(|source| Error::Io {
+                action: "open",
+                path: path.clone(),
+                source,
+            })?;
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
@@ -52,7 +59,11 @@ impl RunLock {
                 )));
             }
             Err(TryLockError::Error(e)) => {
-                return Err(input(format!("cannot lock {}: {e}", path.display())));
+                return Err(Error::Io {
+                    action: "lock",
+                    path,
+                    source: e,
+                });
             }
         }
         if let Some(h) = read_holder(&mut file) {
@@ -74,7 +85,11 @@ impl RunLock {
             .and_then(|_| file.seek(SeekFrom::Start(0)))
             .and_then(|_| file.write_all(record.to_text().as_bytes()))
             .and_then(|_| file.sync_data());
-        written.map_err(|e| input(format!("cannot write {}: {e}", path.display())))?;
+        written.map_err(|source| Error::Io {
+            action: "write",
+            path: path.clone(),
+            source,
+        })?;
         Ok(RunLock { file, path })
     }
 

@@ -4,7 +4,7 @@
 
 use super::{Bounds, Curve, Hist, PictureOptions, View};
 use crate::analysis::paper::Outcome;
-use crate::analysis::{Case, stats};
+use crate::analysis::{AnalysisError, Case, stats};
 use crate::walls::WallSet;
 use std::path::Path;
 
@@ -15,7 +15,7 @@ type Figures = Vec<(String, String)>;
 type HistData = (usize, String, Vec<usize>, f64, f64);
 
 /// Draws the plots into `plots`; returns `(path relative to DIR, caption)` of each.
-pub fn figures(case: &str, outcomes: &[Outcome], plots: &Path) -> Result<Figures, String> {
+pub fn figures(case: &str, outcomes: &[Outcome], plots: &Path) -> Result<Figures, AnalysisError> {
     let mut figs = Vec::new();
     ke_figures(case, outcomes, plots, &mut figs)?;
     histograms(case, outcomes, plots, &mut figs)?;
@@ -58,7 +58,7 @@ fn ke_figures(
     outcomes: &[Outcome],
     plots: &Path,
     figs: &mut Figures,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     let speed = speed(case);
     let (fig_all, fig_pair) = match case {
         "drum-60" => ("Fig. 10", ["Fig. 11", "Fig. 12", "Fig. 13"]),
@@ -66,7 +66,7 @@ fn ke_figures(
         _ => ("", ["", "", ""]),
     };
     let mut plot =
-        |file: &str, title: String, names: &[&str], caption: String| -> Result<(), String> {
+        |file: &str, title: String, names: &[&str], caption: String| -> Result<(), AnalysisError> {
             let curves = ke_curves(outcomes, names);
             super::line_plot(
                 &plots.join(file),
@@ -120,7 +120,7 @@ fn histograms(
     outcomes: &[Outcome],
     plots: &Path,
     figs: &mut Figures,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     let speed = speed(case);
     let pick = ["nrd-ssr-twist", "nrd-rsr-twist"];
     let mut w_sets = Vec::new();
@@ -178,7 +178,7 @@ fn bin(sets: &[(usize, &String, Vec<f64>)], symmetric: bool) -> Vec<HistData> {
         .collect()
 }
 
-fn draw_histogram(path: &Path, title: &str, x: &str, hs: Vec<HistData>) -> Result<(), String> {
+fn draw_histogram(path: &Path, title: &str, x: &str, hs: Vec<HistData>) -> Result<(), AnalysisError> {
     let h: Vec<Hist> = hs
         .iter()
         .map(|h| Hist {
@@ -193,7 +193,7 @@ fn draw_histogram(path: &Path, title: &str, x: &str, hs: Vec<HistData>) -> Resul
 }
 
 /// The binned top-surface profiles of every ledge combination.
-fn ledge_profiles(outcomes: &[Outcome], plots: &Path, figs: &mut Figures) -> Result<(), String> {
+fn ledge_profiles(outcomes: &[Outcome], plots: &Path, figs: &mut Figures) -> Result<(), AnalysisError> {
     let mut curves = Vec::new();
     for (k, o) in outcomes.iter().enumerate() {
         if let Ok(Case::Ledge { geometry }) = o.run.case() {
@@ -229,7 +229,7 @@ pub fn draw_pictures(
     outcomes: &[Outcome],
     times: &[f64],
     dir: &Path,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, AnalysisError> {
     let view = View::front();
     // frames to draw: (outcome, frame index, suffix)
     let mut todo = Vec::new();
@@ -292,7 +292,7 @@ pub fn hopper_discharge(
     path: &Path,
     series: &crate::analysis::Table,
     m: &crate::analysis::HopperMetrics,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     use crate::analysis::hopper;
     let c = hopper::Columns::of(series)?;
     let end = c.t.last().cloned().unwrap_or(0.0);

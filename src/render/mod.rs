@@ -13,7 +13,7 @@ pub mod figures;
 mod plots;
 pub use plots::{Curve, Hist, histogram_plot, line_plot, line_plot_at, palette};
 
-use crate::analysis::Frame;
+use crate::analysis::{AnalysisError, Frame};
 use crate::walls::WallSet;
 use glam::DVec3;
 use plotters::prelude::*;
@@ -35,8 +35,11 @@ pub fn ensure_font() {
     });
 }
 
-fn err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> String + '_ {
-    move |e| format!("cannot draw {}: {e:?}", path.display())
+fn err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> AnalysisError + '_ {
+    move |e| AnalysisError::Draw {
+        path: path.to_path_buf(),
+        message: format!("{e:?}"),
+    }
 }
 
 /// A jet-like colour map: blue (0) - cyan - green - yellow - red (1).
@@ -190,7 +193,7 @@ pub fn picture(
     frame: &Frame,
     walls: &WallSet,
     o: &PictureOptions,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     ensure_font();
     let b = o.bounds;
     let (bw, bh) = (b.x[1] - b.x[0], b.y[1] - b.y[0]);

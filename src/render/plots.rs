@@ -1,6 +1,7 @@
 //! Plots against time and histograms ([`line_plot`], [`histogram_plot`]).
 
 use super::{FONT, ensure_font, err};
+use crate::analysis::AnalysisError;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -52,7 +53,7 @@ pub fn line_plot(
     x_label: &str,
     y_label: &str,
     curves: &[Curve],
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     line_plot_at(
         path,
         title,
@@ -71,7 +72,7 @@ pub fn line_plot_at(
     y_label: &str,
     curves: &[Curve],
     legend: SeriesLabelPosition,
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     ensure_font();
     let (x0, x1) = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)));
     let (y0, y1) = range(curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)));
@@ -131,7 +132,7 @@ pub fn histogram_plot(
     title: &str,
     x_label: &str,
     hists: &[Hist],
-) -> Result<(), String> {
+) -> Result<(), AnalysisError> {
     let curves: Vec<Curve> = hists
         .iter()
         .map(|h| {

@@ -74,25 +74,99 @@ pub fn parse_path(s: &str) -> Result<Vec<Seg>, String> {
     Ok(out)
 }
 
-/// An error in a scenario, with where it is.
+/// Where in the user's input a scenario problem is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Location {
+    /// In the scenario named `file` (its path, or how scree names a text
+    /// it read from elsewhere), at `line` and `column` (1-based) where the
+    /// problem has a place in the text.
+    File {
+        file: String,
+        line: Option<usize>,
+        column: Option<usize>,
+    },
+    /// In the `--set KEY=VALUE` override `raw`, as given.
+    Override { raw: String },
+    /// In the scenario of the job `job` of a model matrix (`scree
+    /// reproduce`), at `within`.
+    Job { job: String, within: Box<Location> },
+    /// Nowhere in particular.
+    None,
+}
+
+impl Location {
+    /// A file without a position in it.
+    pub fn file(file: impl Into<String>) -> Self {
+        Location::File {
+            file: file.into(),
+            line: None,
+            column: None,
+        }
+    }
+
+    /// The file location this one is, or is inside (a job's), if any.
+    pub fn in_file(&self) -> Option<(&str, Option<usize>, Option<usize>)> {
+        match self {
+            Location::File { file, line, column } => Some((file, *line, *column)),
+            Location::Job { within, .. } => within.in_file(),
+            Location::Override { .. } | Location::None => None,
+        }
+    }
+}
+
+/// `file.toml:12:5`, `file.toml`, `--set KEY=VALUE`, `JOB: ...`; nothing
+/// for [`Location::None`].
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Location::File {
+                file,
+                line: Some(l),
+                column: Some(c),
+            } => write!(f, "{file}:{l}:{c}"),
+            Location::File {
+                file,
+                line: Some(l),
+                column: None,
+            } => write!(f, "{file}:{l}"),
+            Location::File { file, .. } => f.write_str(file),
+            Location::Override { raw } => write!(f, "--set {raw}"),
+            Location::Job { job, within } => write!(f, "{job}: {within}"),
+            Location::None => Ok(()),
+        }
+    }
+}
+
+/// An error in a scenario: where it is, which key, the value found there
+/// and what is wrong with it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScenarioError {
-    /// `file.toml:12:5`, `--set KEY=VALUE`, or the file name alone.
-    pub location: String,
-    /// The key path, e.g. `contact.pp.restitution`.
+    /// Where the problem is: the file position of the key, or the override
+    /// that set it.
+    pub location: Location,
+    /// The key path, e.g. `contact.pp.restitution` (empty for a problem of
+    /// the whole text).
     pub key: String,
+    /// The value at `key` after overrides, where the scenario has one.
+    pub value: Option<Value>,
+    /// What is wrong, and what is allowed.
     pub message: String,
 }
 
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.location != Location::None {
+            write!(f, "{}: ", self.location)?;
+        }
         if self.key.is_empty() {
-            write!(f, "{}: {}", self.location, self.message)
+            write!(f, "{}", self.message)
         } else {
-            write!(f, "{}: `{}`: {}", self.location, self.key, self.message)
+            write!(f, "`{}`: {}", self.key, self.message)
         }
     }
 }
+
+impl std::error::Error for ScenarioError {}
 
 /// All errors found in a scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -113,16 +187,61 @@ impl fmt::Display for ScenarioErrors {
 impl std::error::Error for ScenarioErrors {}
 
 impl ScenarioErrors {
+    /// The problems one a line, without the `error: ` prefix that
+    /// [`Display`](fmt::Display) gives each.
+    pub fn lines(&self) -> String {
+        let lines: Vec<String> = self.0.iter().map(ToString::to_string).collect();
+        lines.join("\n")
+    }
+
     /// The errors of a scenario text that scree rebuilt or stored (the
     /// `scenario` of a `summary.json`, the text in a checkpoint), located
     /// at `place` by key alone: a line:column in a text the user never
     /// sees would point nowhere.
     pub fn located_at(mut self, place: &str) -> Self {
         for e in &mut self.0 {
-            e.location = place.to_string();
+            e.location = Location::file(place);
         }
         self
     }
+
+    /// The errors of the scenario of job `job` of a model matrix, each
+    /// located in that job.
+    pub fn in_job(mut self, job: &str) -> Self {
+        for e in &mut self.0 {
+            let within = std::mem::replace(&mut e.location, Location::None);
+            e.location = Location::Job {
+                job: job.to_string(),
+                within: Box::new(within),
+            };
+        }
+        self
+    }
+}
+
+/// The value at `path` below `v`; a key segment on a list selects the
+/// element whose `name` is that key.
+pub fn value_at<'a>(v: &'a Value, path: &[Seg]) -> Option<&'a Value> {
+    let Some((seg, rest)) = path.split_first() else {
+        return Some(v);
+    };
+    let next = match (seg, v) {
+        (Seg::Key(k), Value::Table(t)) => t.get(k),
+        (Seg::Key(k), Value::Array(a)) => a
+            .iter()
+            .find(|e| e.get("name").and_then(Value::as_str) == Some(k.as_str())),
+        (Seg::Index(i), Value::Array(a)) => a.get(*i),
+        _ => None,
+    }?;
+    value_at(next, rest)
+}
+
+/// [`value_at`] in a table, cloned; none for the empty path (the whole
+/// scenario is no value of a key).
+pub fn table_value(t: &toml::Table, path: &[Seg]) -> Option<Value> {
+    let (first, rest) = path.split_first()?;
+    let Seg::Key(k) = first else { return None };
+    value_at(t.get(k)?, rest).cloned()
 }
 
 /// A `--set KEY=VALUE` override.
@@ -138,8 +257,11 @@ impl Override {
     /// `"text"`) and otherwise taken as a bare string (`rd`).
     pub fn parse(raw: &str) -> Result<Self, ScenarioError> {
         let err = |m: &str| ScenarioError {
-            location: format!("--set {raw}"),
+            location: Location::Override {
+                raw: raw.to_string(),
+            },
             key: String::new(),
+            value: None,
             message: m.to_string(),
         };
         let (k, v) = raw
@@ -162,8 +284,12 @@ impl Override {
             Err(e) if too_large(e.message()) && super::build::integer_range(&path).is_some() => {
                 let allowed = super::build::integer_range(&path).map(|r| r.describe());
                 return Err(ScenarioError {
-                    location: format!("--set {raw}"),
+                    location: Location::Override {
+                        raw: raw.to_string(),
+                    },
                     key: path_string(&path),
+                    // past TOML's integers: no value a scenario can hold
+                    value: None,
                     message: format!(
                         "value {v} is out of range; allowed: {}",
                         allowed.unwrap_or_default()
@@ -186,8 +312,11 @@ impl Override {
             *root = t;
         }
         result.map_err(|message| ScenarioError {
-            location: format!("--set {}", self.raw),
+            location: Location::Override {
+                raw: self.raw.clone(),
+            },
             key: path_string(&self.path),
+            value: Some(self.value.clone()),
             message,
         })
     }
@@ -300,25 +429,51 @@ pub fn find_span(text: &str, path: &[Seg], key: bool) -> Option<std::ops::Range<
     span
 }
 
-/// Where a key's value is: `file:line:col` in the file, or the `--set` that set it.
-pub fn locate(name: &str, text: &str, overrides: &[Override], path: &[Seg]) -> String {
+/// Where a key's value is: its line and column in the file `name` (or the
+/// nearest enclosing table's), or the `--set` that set it.
+pub fn locate(name: &str, text: &str, overrides: &[Override], path: &[Seg]) -> Location {
     locate_at(name, text, overrides, path, false)
 }
 
-fn locate_at(name: &str, text: &str, overrides: &[Override], path: &[Seg], key: bool) -> String {
+fn locate_at(name: &str, text: &str, overrides: &[Override], path: &[Seg], key: bool) -> Location {
     if let Some(o) = overrides
         .iter()
         .rev()
         .find(|o| path.starts_with(&o.path) || o.path.starts_with(path))
     {
-        return format!("--set {}", o.raw);
+        return Location::Override { raw: o.raw.clone() };
     }
     match find_span(text, path, key) {
-        Some(sp) => {
-            let (l, c) = line_col(text, sp.start);
-            format!("{name}:{l}:{c}")
-        }
-        None => name.to_string(),
+        Some(sp) => at_offset(name, text, sp.start),
+        None => Location::file(name),
+    }
+}
+
+/// The file location of byte `offset` of `text`.
+fn at_offset(name: &str, text: &str, offset: usize) -> Location {
+    let (l, c) = line_col(text, offset);
+    Location::File {
+        file: name.to_string(),
+        line: Some(l),
+        column: Some(c),
+    }
+}
+
+/// The error `message` about the key at `path` of the scenario `name`
+/// (`text` with `overrides`, giving the table `resolved`).
+pub fn error_at(
+    name: &str,
+    text: &str,
+    overrides: &[Override],
+    resolved: &toml::Table,
+    path: &[Seg],
+    message: String,
+) -> ScenarioError {
+    ScenarioError {
+        location: locate(name, text, overrides, path),
+        key: path_string(path),
+        value: table_value(resolved, path),
+        message,
     }
 }
 
@@ -369,11 +524,8 @@ pub fn parse(
     let one = |e: ScenarioError| ScenarioErrors(vec![e]);
     let mut table: toml::Table = toml::from_str(text).map_err(|e| {
         let location = match e.span() {
-            Some(sp) => {
-                let (l, c) = line_col(text, sp.start);
-                format!("{name}:{l}:{c}")
-            }
-            None => name.to_string(),
+            Some(sp) => at_offset(name, text, sp.start),
+            None => Location::file(name),
         };
         let mut message = format!("invalid TOML: {}", e.message().trim_end());
         if too_large(e.message()) {
@@ -382,6 +534,7 @@ pub fn parse(
         one(ScenarioError {
             location,
             key: String::new(),
+            value: None,
             message,
         })
     })?;
@@ -429,6 +582,7 @@ pub fn parse(
             one(ScenarioError {
                 location: locate_at(name, text, overrides, &path, at_key),
                 key: path_string(&path),
+                value: table_value(&resolved, &path),
                 message,
             })
         })?;

@@ -10,13 +10,13 @@ pub mod warnings;
 
 pub use build::Setup;
 pub use derived::Derived;
-pub use load::{Override, ScenarioError, ScenarioErrors};
+pub use load::{Location, Override, ScenarioError, ScenarioErrors};
 pub use schema::Scenario;
 
 use crate::insert::{self, GroupReport};
 use crate::sim::Simulation;
 use crate::walls::WallSet;
-use load::{Seg, locate, path_string};
+use load::Seg;
 
 /// A scenario read from a file, with its overrides applied and checked.
 #[derive(Clone, Debug)]
@@ -102,27 +102,24 @@ impl Loaded {
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| ScenarioErrors(vec![e]))?;
         let (mut scenario, mut resolved) = load::parse(name, text, &overrides)?;
+        // the values as the user gave them, before mesh paths are made absolute
+        let given = resolved.clone();
+        let error_at = |path: &[Seg], message| {
+            load::error_at(name, text, &overrides, &given, path, message)
+        };
         if let Err((k, message)) = absolute_files(dir, &mut scenario, &mut resolved) {
             let path = [
                 Seg::Key("walls".into()),
                 Seg::Index(k),
                 Seg::Key("file".into()),
             ];
-            return Err(ScenarioErrors(vec![ScenarioError {
-                location: locate(name, text, &overrides, &path),
-                key: path_string(&path),
-                message,
-            }]));
+            return Err(ScenarioErrors(vec![error_at(&path, message)]));
         }
         let setup = build::build(&scenario).map_err(|issues| {
             ScenarioErrors(
                 issues
                     .into_iter()
-                    .map(|(path, message)| ScenarioError {
-                        location: locate(name, text, &overrides, &path),
-                        key: path_string(&path),
-                        message,
-                    })
+                    .map(|(path, message)| error_at(&path, message))
                     .collect(),
             )
         })?;
@@ -143,8 +140,9 @@ impl Loaded {
         let name = path.display().to_string();
         let text = crate::files::read_text(path, crate::files::SCENARIO_CAP).map_err(|e| {
             ScenarioErrors(vec![ScenarioError {
-                location: name.clone(),
+                location: Location::file(&name),
                 key: String::new(),
+                value: None,
                 message: format!("cannot read the scenario file: {e}"),
             }])
         })?;
@@ -168,11 +166,14 @@ impl Loaded {
     }
 
     fn error_at(&self, path: &[Seg], message: String) -> ScenarioErrors {
-        ScenarioErrors(vec![ScenarioError {
-            location: locate(&self.name, &self.text, &self.overrides, path),
-            key: path_string(path),
+        ScenarioErrors(vec![load::error_at(
+            &self.name,
+            &self.text,
+            &self.overrides,
+            &self.resolved,
+            path,
             message,
-        }])
+        )])
     }
 
     /// Places the particles and derives the checked quantities; refuses a
@@ -274,5 +275,7 @@ pub struct Prepared {
     pub dt_warning: Option<String>,
 }
 
+#[cfg(test)]
+mod located;
 #[cfg(test)]
 mod tests;

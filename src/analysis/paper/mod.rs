@@ -105,9 +105,18 @@ pub struct Outcome {
 impl Outcome {
     /// Reads and analyses the run of `combo` in `dir`; `wall_seconds` NaN:
     /// the wall seconds its `summary.json` records.
-    pub fn open(combo: &Combo, dir: &Path, wall_seconds: f64) -> Result<Outcome, String> {
+    pub fn open(
+        combo: &Combo,
+        dir: &Path,
+        wall_seconds: f64,
+    ) -> Result<Outcome, crate::analysis::AnalysisError> {
         let run = RunDir::open(dir)?;
-        let metrics = run.metrics().map_err(|e| format!("{}: {e}", combo.name))?;
+        let metrics = run
+            .metrics()
+            .map_err(|e| crate::analysis::AnalysisError::Job {
+                job: combo.name.clone(),
+                source: Box::new(e),
+            })?;
         Ok(Outcome {
             combo: combo.clone(),
             run,

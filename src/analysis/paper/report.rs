@@ -4,6 +4,7 @@
 //! `pictures/`.
 
 use super::{Finding, Outcome, columns, findings, metric};
+use crate::analysis::AnalysisError;
 use crate::output::atomic::write_atomic;
 use crate::render::figures::{draw_pictures, figures};
 use serde_json::{Value, json};
@@ -25,25 +26,33 @@ pub struct Report<'a> {
 }
 
 /// Draws the figures and pictures and writes `report.json` and `report.md`.
-pub fn write_report(r: &Report, outcomes: &[Outcome]) -> Result<(), String> {
+pub fn write_report(r: &Report, outcomes: &[Outcome]) -> Result<(), AnalysisError> {
     let plots = r.out.join("plots");
     let pictures = r.out.join("pictures");
     for d in [&plots, &pictures] {
-        std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+        std::fs::create_dir_all(d).map_err(|source| AnalysisError::Io {
+            action: "create",
+            path: d.clone(),
+            source,
+        })?;
     }
     let figs = figures(r.case, outcomes, &plots)?;
     let pics = draw_pictures(outcomes, r.times, &pictures)?;
     let fs = findings(r.case, outcomes);
     let mut text = serde_json::to_vec_pretty(&json_report(r, outcomes, &fs, &figs, &pics))
-        .map_err(|e| e.to_string())?;
+        .map_err(AnalysisError::Json)?;
     text.push(b'\n');
     write(&r.out.join("report.json"), &text)?;
     let md = markdown(r, outcomes, &fs, &figs, &pics);
     write(&r.out.join("report.md"), md.as_bytes())
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    write_atomic(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+fn write(path: &Path, bytes: &[u8]) -> Result<(), AnalysisError> {
+    write_atomic(path, bytes).map_err(|source| AnalysisError::Io {
+        action: "write",
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// The metrics of a combination with its name, switches and run time.
