@@ -25,10 +25,22 @@ pub enum Error {
     /// locked or written (`action` says which, as in "cannot {action}").
     #[error("cannot {action} {}: {source}", path.display())]
     Io {
+        /// What was tried: "read", "create directory", "open", "lock", "write".
         action: &'static str,
+        /// The file or folder.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
+    },
+    /// A file the command reads is not valid TOML.
+    #[error("{} is not valid TOML: {source}", path.display())]
+    Toml {
+        /// The file (a run directory's `scenario.toml`, a checkpoint).
+        path: PathBuf,
+        /// The parser's error, with its position.
+        #[source]
+        source: toml::de::Error,
     },
     /// The command line or a file it names cannot be used.
     #[error("{0}")]
@@ -67,7 +79,12 @@ pub enum Error {
     },
     /// A set-up stopped by a signal before anything was written.
     #[error("stopped by {} {what}; nothing was written", signal_name(*.signal))]
-    Stopped { signal: i32, what: String },
+    Stopped {
+        /// The signal's number.
+        signal: i32,
+        /// What was stopped, as in "while placing the particles".
+        what: String,
+    },
     /// One or more named jobs failed (a combination of `scree reproduce`).
     #[error("{}", jobs_lines(.0))]
     Jobs(Vec<(String, Error)>),
@@ -102,7 +119,9 @@ impl Error {
     /// The process exit status for this failure.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Scenario(_) | Error::Io { .. } | Error::Input(_) => EXIT_INPUT,
+            Error::Scenario(_) | Error::Io { .. } | Error::Toml { .. } | Error::Input(_) => {
+                EXIT_INPUT
+            }
             Error::Analysis(e) if e.is_input() => EXIT_INPUT,
             Error::Analysis(_) | Error::Failed(_) | Error::Jobs(_) => EXIT_FAILED,
             Error::BlowUp(_) => EXIT_BLOW_UP,

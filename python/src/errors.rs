@@ -52,7 +52,7 @@ pub(crate) fn input(m: impl std::fmt::Display) -> PyErr {
 pub(crate) fn to_py(e: Error) -> PyErr {
     match e {
         Error::Scenario(s) => scenario_error(&s),
-        Error::Io { .. } | Error::Input(_) => input(e),
+        Error::Io { .. } | Error::Toml { .. } | Error::Input(_) => input(e),
         Error::Analysis(a) if a.is_input() => input(a),
         Error::BlowUp(m) => BlowUpError::new_err(m),
         // the library's message: the facts, without the command line's advice

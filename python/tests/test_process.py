@@ -64,7 +64,9 @@ def test_ctrl_c_stops_a_run_with_a_checkpoint(tmp_path):
     out, err, dt = interrupt_when_ready(p)
     assert p.returncode == 0, err
     assert "interrupted: stopped by SIGINT at step" in out, (out, err)
-    assert "continue with: scree resume" in out
+    # the facts, without the command line's advice on what to type next
+    assert f"checkpoint written to {out_dir / 'checkpoints'}" in out, out
+    assert "scree resume" not in out, out
     assert list((out_dir / "checkpoints").glob("checkpoint-*.bin"))
     assert dt < 5.0, dt
 

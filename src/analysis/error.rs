@@ -13,8 +13,11 @@ pub enum AnalysisError {
     /// which, as in "cannot {action}").
     #[error("cannot {action} {}: {source}", path.display())]
     Io {
+        /// What was tried: "read", "create", "write".
         action: &'static str,
+        /// The file or folder.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
@@ -25,8 +28,11 @@ pub enum AnalysisError {
         dir.display()
     )]
     NoRun {
+        /// The directory named as a run.
         dir: PathBuf,
+        /// Its `summary.json`.
         summary: PathBuf,
+        /// Why it cannot be read.
         #[source]
         source: std::io::Error,
     },
@@ -34,7 +40,9 @@ pub enum AnalysisError {
     /// `AnalysisError` saying what).
     #[error("{}: {source}", path.display())]
     In {
+        /// The file.
         path: PathBuf,
+        /// What is wrong in it.
         #[source]
         source: Box<AnalysisError>,
     },
@@ -56,13 +64,20 @@ pub enum AnalysisError {
     /// A failure of the combination `job` of a model matrix.
     #[error("{job}: {source}")]
     Job {
+        /// The combination's name.
         job: String,
+        /// Its failure.
         #[source]
         source: Box<AnalysisError>,
     },
     /// A figure cannot be drawn into `path` (the plotting library's words).
     #[error("cannot draw {}: {message}", path.display())]
-    Draw { path: PathBuf, message: String },
+    Draw {
+        /// The image file.
+        path: PathBuf,
+        /// The plotting library's error.
+        message: String,
+    },
 }
 
 impl AnalysisError {

@@ -25,8 +25,10 @@ pub fn parse_moved(arg: &str) -> Result<(String, PathBuf), Error> {
 /// not where the scenario says (a relative path taken from `spath`'s
 /// folder), naming the way out.
 pub fn relocate(spath: &Path, text: &str, moved: &[(String, PathBuf)]) -> Result<String, Error> {
-    let mut table: toml::Table = toml::from_str(text)
-        .map_err(|e| input(format!("{} is not valid TOML: {e}", spath.display())))?;
+    let mut table: toml::Table = toml::from_str(text).map_err(|source| Error::Toml {
+        path: spath.to_path_buf(),
+        source,
+    })?;
     let walls: Vec<&mut toml::Table> = table
         .get_mut("walls")
         .and_then(|w| w.as_array_mut())

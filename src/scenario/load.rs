@@ -81,15 +81,26 @@ pub enum Location {
     /// it read from elsewhere), at `line` and `column` (1-based) where the
     /// problem has a place in the text.
     File {
+        /// The scenario's name in messages.
         file: String,
+        /// 1-based line.
         line: Option<usize>,
+        /// 1-based column (characters from the line's start).
         column: Option<usize>,
     },
     /// In the `--set KEY=VALUE` override `raw`, as given.
-    Override { raw: String },
+    Override {
+        /// The override's text, `KEY=VALUE`.
+        raw: String,
+    },
     /// In the scenario of the job `job` of a model matrix (`scree
     /// reproduce`), at `within`.
-    Job { job: String, within: Box<Location> },
+    Job {
+        /// The job's (combination's) name.
+        job: String,
+        /// Where in that job's scenario.
+        within: Box<Location>,
+    },
     /// Nowhere in particular.
     None,
 }
