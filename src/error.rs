@@ -225,12 +225,20 @@ mod tests {
         let Error::Io { action, path, .. } = &e else {
             panic!("{e:?}")
         };
-        assert_eq!((*action, path.as_path()), ("create directory", file.join("run").as_path()));
+        assert_eq!(
+            (*action, path.as_path()),
+            ("create directory", file.join("run").as_path())
+        );
         let source = e.source().expect("the I/O error");
-        assert!(source.downcast_ref::<std::io::Error>().is_some(), "{source:?}");
         assert!(
-            e.to_string()
-                .starts_with(&format!("cannot create directory {}: ", file.join("run").display())),
+            source.downcast_ref::<std::io::Error>().is_some(),
+            "{source:?}"
+        );
+        assert!(
+            e.to_string().starts_with(&format!(
+                "cannot create directory {}: ",
+                file.join("run").display()
+            )),
             "{e}"
         );
         assert_eq!(e.exit_code(), EXIT_INPUT);
@@ -241,15 +249,24 @@ mod tests {
         use std::error::Error as _;
         let d = crate::output::test_dir("error_analysis");
         // no summary.json: not a run, an input error, the I/O error kept
-        let e = crate::analysis::RunDir::open(&d).err().expect("no run there");
+        let e = crate::analysis::RunDir::open(&d)
+            .err()
+            .expect("no run there");
         assert!(matches!(e, AnalysisError::NoRun { .. }), "{e:?}");
-        assert!(e.source().and_then(|s| s.downcast_ref::<std::io::Error>()).is_some());
+        assert!(
+            e.source()
+                .and_then(|s| s.downcast_ref::<std::io::Error>())
+                .is_some()
+        );
         assert_eq!(Error::from(e).exit_code(), EXIT_INPUT);
         // a ragged series: the file, then what is wrong in it
         let p = d.join("series.csv");
         std::fs::write(&p, "a,b\n1\n").unwrap();
         let e = crate::analysis::Table::read(&p).unwrap_err();
-        assert_eq!(e.to_string(), format!("{}: row 1: 1 cells, the header has 2", p.display()));
+        assert_eq!(
+            e.to_string(),
+            format!("{}: row 1: 1 cells, the header has 2", p.display())
+        );
         let inner = e.source().expect("what is wrong inside");
         assert_eq!(inner.to_string(), "row 1: 1 cells, the header has 2");
         let inner = inner.downcast_ref::<Box<AnalysisError>>().map(|b| &**b);

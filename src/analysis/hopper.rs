@@ -130,9 +130,11 @@ pub fn steady_discharge(
     transient: f64,
     min_mass: f64,
 ) -> Result<Discharge, AnalysisError> {
-    let first = (0..t.len())
-        .find(|&k| deleted[k] > 0.0)
-        .ok_or_else(|| AnalysisError::unfit("nothing was deleted: the orifice never opened or the outflow is elsewhere"))?;
+    let first = (0..t.len()).find(|&k| deleted[k] > 0.0).ok_or_else(|| {
+        AnalysisError::unfit(
+            "nothing was deleted: the orifice never opened or the outflow is elsewhere",
+        )
+    })?;
     let start = t[first] + transient;
     let rows: Vec<usize> = (first..t.len())
         .filter(|&k| t[k] >= start)
@@ -296,7 +298,11 @@ pub fn metrics(
     let c = Columns::of(s)?;
     let first = (0..c.t.len())
         .find(|&k| c.deleted[k] > 0.0)
-        .ok_or_else(|| AnalysisError::unfit("nothing was deleted: the orifice never opened or the outflow is elsewhere"))?;
+        .ok_or_else(|| {
+            AnalysisError::unfit(
+                "nothing was deleted: the orifice never opened or the outflow is elsewhere",
+            )
+        })?;
     let t_open = discharge_start(&g.removals, c.t[first]);
     let f = frame_at(t_open)?;
     let b = bed(&f, g.up)?;

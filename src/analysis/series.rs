@@ -31,16 +31,9 @@ impl Table {
                 )));
             }
             for (col, cell) in columns.iter_mut().zip(cells) {
-                col.push(
-                    cell.trim()
-                        .parse::<f64>()
-                        .map_err(|_| {
-                            AnalysisError::Format(format!(
-                                "row {}: `{cell}` is not a number",
-                                k + 1
-                            ))
-                        })?,
-                );
+                col.push(cell.trim().parse::<f64>().map_err(|_| {
+                    AnalysisError::Format(format!("row {}: `{cell}` is not a number", k + 1))
+                })?);
             }
         }
         Ok(Table { names, columns })

@@ -178,7 +178,12 @@ fn bin(sets: &[(usize, &String, Vec<f64>)], symmetric: bool) -> Vec<HistData> {
         .collect()
 }
 
-fn draw_histogram(path: &Path, title: &str, x: &str, hs: Vec<HistData>) -> Result<(), AnalysisError> {
+fn draw_histogram(
+    path: &Path,
+    title: &str,
+    x: &str,
+    hs: Vec<HistData>,
+) -> Result<(), AnalysisError> {
     let h: Vec<Hist> = hs
         .iter()
         .map(|h| Hist {
@@ -193,7 +198,11 @@ fn draw_histogram(path: &Path, title: &str, x: &str, hs: Vec<HistData>) -> Resul
 }
 
 /// The binned top-surface profiles of every ledge combination.
-fn ledge_profiles(outcomes: &[Outcome], plots: &Path, figs: &mut Figures) -> Result<(), AnalysisError> {
+fn ledge_profiles(
+    outcomes: &[Outcome],
+    plots: &Path,
+    figs: &mut Figures,
+) -> Result<(), AnalysisError> {
     let mut curves = Vec::new();
     for (k, o) in outcomes.iter().enumerate() {
         if let Ok(Case::Ledge { geometry }) = o.run.case() {

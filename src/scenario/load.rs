@@ -85,7 +85,7 @@ pub enum Location {
         file: String,
         /// 1-based line.
         line: Option<usize>,
-        /// 1-based column (characters from the line's start).
+        /// 1-based column, in bytes from the line's start.
         column: Option<usize>,
     },
     /// In the `--set KEY=VALUE` override `raw`, as given.
@@ -266,6 +266,8 @@ pub struct Override {
 impl Override {
     /// Parses `KEY=VALUE`; VALUE is read as TOML (`0.5`, `true`, `[0, 0, -9.81]`,
     /// `"text"`) and otherwise taken as a bare string (`rd`).
+    // a refused override is the cold path: its error carries location and value whole
+    #[allow(clippy::result_large_err)]
     pub fn parse(raw: &str) -> Result<Self, ScenarioError> {
         let err = |m: &str| ScenarioError {
             location: Location::Override {
@@ -316,6 +318,7 @@ impl Override {
         })
     }
 
+    #[allow(clippy::result_large_err)]
     fn apply(&self, root: &mut toml::Table) -> Result<(), ScenarioError> {
         let mut tree = Value::Table(std::mem::take(root));
         let result = set_path(&mut tree, &self.path, &self.value);

@@ -66,7 +66,10 @@ fn a_bad_value_in_the_file_has_its_line_column_and_value() {
     );
     assert_eq!(x.key, "contact.pp.mu_s");
     assert_eq!(x.value, Some(Value::Float(-0.5)));
-    assert_eq!(x.location.in_file(), Some(("s.toml", Some(line), Some(column))));
+    assert_eq!(
+        x.location.in_file(),
+        Some(("s.toml", Some(line), Some(column)))
+    );
     assert!(
         x.to_string()
             .starts_with(&format!("s.toml:{line}:{column}: `contact.pp.mu_s`: ")),
@@ -150,7 +153,10 @@ fn a_job_wraps_the_location_and_a_stored_text_drops_the_position() {
             column: Some(column),
         }
     );
-    assert_eq!(x.location.in_file(), Some(("s.toml", Some(line), Some(column))));
+    assert_eq!(
+        x.location.in_file(),
+        Some(("s.toml", Some(line), Some(column)))
+    );
     assert!(
         x.to_string()
             .starts_with(&format!("nrd-ssr: s.toml:{line}:{column}: `run.dt`: ")),
@@ -160,5 +166,9 @@ fn a_job_wraps_the_location_and_a_stored_text_drops_the_position() {
     let e = refused(&text, &[]).located_at("run/summary.json");
     assert_eq!(e.0[0].location, Location::file("run/summary.json"));
     assert_eq!(e.0[0].value, Some(Value::Float(-1.0)));
-    assert!(e.0[0].to_string().starts_with("run/summary.json: `run.dt`: "));
+    assert!(
+        e.0[0]
+            .to_string()
+            .starts_with("run/summary.json: `run.dt`: ")
+    );
 }

@@ -90,6 +90,7 @@ impl Loaded {
     }
 
     /// [`Self::from_text`] with relative mesh paths taken from `dir`.
+    #[allow(clippy::result_large_err)]
     fn from_text_in(
         name: &str,
         dir: Option<&std::path::Path>,
@@ -104,9 +105,8 @@ impl Loaded {
         let (mut scenario, mut resolved) = load::parse(name, text, &overrides)?;
         // the values as the user gave them, before mesh paths are made absolute
         let given = resolved.clone();
-        let error_at = |path: &[Seg], message| {
-            load::error_at(name, text, &overrides, &given, path, message)
-        };
+        let error_at =
+            |path: &[Seg], message| load::error_at(name, text, &overrides, &given, path, message);
         if let Err((k, message)) = absolute_files(dir, &mut scenario, &mut resolved) {
             let path = [
                 Seg::Key("walls".into()),
