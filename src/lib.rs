@@ -34,13 +34,15 @@
 //! - [`analysis`]: metrics of finished runs (drum, ledge);
 //! - [`render`]: pictures of particle frames and plots;
 //! - [`bench`](mod@bench): the fixed benchmark cases and their timing;
+//! - [`machine`]: worker thread pools and the clock probe;
 //! - [`files`]: reading the files a user names: regular files only, capped;
 //! - [`error`]: what commands fail with, their messages and exit statuses;
-//! - [`cli`]: the `scree` command line.
+//! - `cli`: the `scree` command line (the default cargo feature `cli`).
 
 pub mod analysis;
 pub mod bench;
 pub mod checkpoint;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod contact;
 pub mod contact_list;
@@ -53,6 +55,7 @@ pub mod forces;
 pub mod insert;
 pub mod integrate;
 pub mod isa;
+pub mod machine;
 pub mod neighbor;
 pub mod output;
 pub mod render;

@@ -8,9 +8,12 @@ The same library as the ``scree`` command line, without a process between:
 - :class:`Simulation` -- ``Simulation(scenario, threads=2)``; ``step(n)``,
   ``run(until=t)``; the state as read-only numpy views (``positions``,
   ``velocities``, ``angular_velocities``, ``radii``, ``ids``, ...);
-  ``contacts()``; ``checkpoint(path)`` and ``Simulation.resume(path)``.
+  ``contacts()``; ``checkpoint(path)`` and ``Simulation.resume(path)``;
+  ``step(n, checked=True)`` runs the blow-up checks of ``scree run``.
 - :func:`run` and :func:`resume` -- a run directory as ``scree run`` and
   ``scree resume`` write it (the same bits).
+- :func:`reproduce` -- the paper's model matrix of a case with its
+  report, as ``scree reproduce`` writes it (the same bits).
 - :func:`open_run` -- a run directory read back: ``series``, ``frames``,
   ``summary``, ``analyze()`` (``scree analyze --json``).
 
@@ -51,6 +54,7 @@ __all__ = [
     "Simulation",
     "__version__",
     "open_run",
+    "reproduce",
     "resume",
     "run",
 ]
@@ -232,3 +236,46 @@ def resume(
         None if meshes is None else {k: os.fspath(v) for k, v in meshes.items()},
     )
     return RunDir(dir)
+
+
+def reproduce(
+    case: str,
+    out: PathLike,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+    set: Any = None,
+    scenario: Optional[PathLike] = None,
+    times: Optional[Sequence[float]] = None,
+    report_only: bool = False,
+    force: bool = False,
+    quiet: bool = True,
+) -> Dict[str, Any]:
+    """Runs the paper's model matrix of ``case`` (``"drum-60"``,
+    ``"drum-100"`` or ``"ledge"``) into ``out``, one run directory per
+    combination, and writes its report (``report.md``, ``report.json``,
+    ``plots/``, ``pictures/``), as ``scree reproduce CASE --out OUT`` does
+    (the same files, the same bits); returns ``report.json`` as a dict.
+    ``duration``: simulated seconds per combination (default: the
+    scenario's); ``jobs``: combinations run at once, each on one thread
+    (default 1; results do not depend on it); ``set``: overrides for every
+    combination, as for :meth:`Scenario.load`; ``scenario``: a scenario
+    file instead of the built-in one; ``times``: also draw pictures at
+    these times (s); ``report_only``: run nothing, redo the report from the
+    run directories in ``out``; ``force``: replace scree's files in
+    existing run directories; ``quiet=False``: progress on stderr. Ctrl-C
+    stops every combination after a checkpoint and raises
+    ``KeyboardInterrupt``."""
+    _scree.reproduce(
+        case,
+        os.fspath(out),
+        duration,
+        jobs,
+        set,
+        None if scenario is None else os.fspath(scenario),
+        None if times is None else [float(t) for t in times],
+        report_only,
+        force,
+        quiet,
+    )
+    with open(Path(out) / "report.json", encoding="utf-8") as f:
+        return json.load(f)

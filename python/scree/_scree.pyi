@@ -24,7 +24,14 @@ class ScenarioError(ValueError):
     errors: List[Dict[str, Any]]
 
 class RunError(RuntimeError): ...
-class BlowUpError(RunError): ...
+class BlowUpError(RunError):
+    """A state became unphysical. Raised by checked stepping with the
+    failed check's name (`max_overlap_ratio`, `non_finite`,
+    `energy_growth`) and the step and time (s) it failed at."""
+
+    check: str
+    step: int
+    time: float
 
 class Scenario:
     @staticmethod
@@ -48,8 +55,8 @@ class Simulation:
         threads: Optional[int] = None,
         meshes: Optional[Dict[str, _Path]] = None,
     ) -> "Simulation": ...
-    def step(self, n: int = 1) -> int: ...
-    def run(self, until: Optional[float] = None) -> int: ...
+    def step(self, n: int = 1, checked: bool = False) -> int: ...
+    def run(self, until: Optional[float] = None, checked: bool = False) -> int: ...
     def checkpoint(self, path: _Path) -> None: ...
     @property
     def scenario(self) -> Scenario: ...
@@ -103,6 +110,18 @@ def resume(
     threads: Optional[int] = None,
     allow_large: bool = False,
     meshes: Optional[Dict[str, _Path]] = None,
+) -> None: ...
+def reproduce(
+    case: str,
+    out: _Path,
+    duration: Optional[float] = None,
+    jobs: Optional[int] = None,
+    set: Optional[Union[Mapping[str, _Value], Sequence[str], str]] = None,
+    scenario: Optional[_Path] = None,
+    times: Optional[Sequence[float]] = None,
+    report_only: bool = False,
+    force: bool = False,
+    quiet: bool = True,
 ) -> None: ...
 def read_series(dir: _Path) -> Tuple[List[str], Dict[str, npt.NDArray[np.float64]]]: ...
 def frame_index(dir: _Path) -> List[Tuple[float, "os.PathLike[str]"]]: ...

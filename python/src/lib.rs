@@ -11,10 +11,12 @@
 //! - `simulation`: `Simulation` (step, state, contacts, checkpoints);
 //! - `views`: the state as numpy arrays without copies, and their safety;
 //! - `blocking`: stepping with the GIL released and Ctrl-C honoured;
-//! - `rundir`: `run`, `resume` and reading run directories.
+//! - `rundir`: `run`, `resume` and reading run directories;
+//! - `reproduce`: the paper's model matrix with its report.
 
 mod blocking;
 mod errors;
+mod reproduce;
 mod rundir;
 mod scenario;
 mod simulation;
@@ -47,5 +49,6 @@ fn _scree(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rundir::frame_index, m)?)?;
     m.add_function(wrap_pyfunction!(rundir::read_frame, m)?)?;
     m.add_function(wrap_pyfunction!(rundir::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(reproduce::reproduce, m)?)?;
     Ok(())
 }

@@ -63,12 +63,7 @@ pub fn run(
     let pool = driver::pool(threads).map_err(to_py)?;
     let loaded = scenario.loaded.clone();
     let e = estimate::estimate(&loaded);
-    if !allow_large {
-        let why = estimate::refusals(&loaded, &e, Some(&out));
-        if !why.is_empty() {
-            return Err(input(why.join("\n")));
-        }
-    }
+    driver::admit(&loaded, &e, Some(&out), allow_large).map_err(to_py)?;
     let prep = py
         .allow_threads(|| loaded.prepare())
         .map_err(|e| scenario_error(&e, &loaded.text))?;

@@ -4,7 +4,7 @@
 use crate::errors::{input, scenario_error, to_py};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
-use scree::driver::estimate;
+use scree::driver::{self, estimate};
 use scree::scenario::Loaded;
 use std::path::PathBuf;
 
@@ -57,6 +57,27 @@ fn literal(v: &Bound<'_, PyAny>) -> PyResult<String> {
     )))
 }
 
+/// Overrides as `KEY=VALUE` strings from a dict `{"KEY": value}`, a list
+/// of `"KEY=VALUE"` strings or one such string (as `--set KEY=VALUE`).
+pub(crate) fn sets_of(set: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
+    let mut sets = Vec::new();
+    if let Some(set) = set {
+        if let Ok(one) = set.downcast::<PyString>() {
+            // one "KEY=VALUE", not a sequence of one-letter overrides
+            sets.push(one.extract::<String>()?);
+        } else if let Ok(d) = set.downcast::<PyDict>() {
+            for (k, v) in d.iter() {
+                sets.push(format!("{}={}", k.extract::<String>()?, set_value(&v)?));
+            }
+        } else {
+            for s in set.try_iter()? {
+                sets.push(s?.extract::<String>()?);
+            }
+        }
+    }
+    Ok(sets)
+}
+
 #[pymethods]
 impl Scenario {
     /// Reads the scenario file `path` with overrides `set` (a dict
@@ -66,21 +87,7 @@ impl Scenario {
     #[staticmethod]
     #[pyo3(signature = (path, set=None))]
     fn load(py: Python<'_>, path: PathBuf, set: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
-        let mut sets = Vec::new();
-        if let Some(set) = set {
-            if let Ok(one) = set.downcast::<PyString>() {
-                // one "KEY=VALUE", not a sequence of one-letter overrides
-                sets.push(one.extract::<String>()?);
-            } else if let Ok(d) = set.downcast::<PyDict>() {
-                for (k, v) in d.iter() {
-                    sets.push(format!("{}={}", k.extract::<String>()?, set_value(&v)?));
-                }
-            } else {
-                for s in set.try_iter()? {
-                    sets.push(s?.extract::<String>()?);
-                }
-            }
-        }
+        let sets = sets_of(set)?;
         let loaded = py.allow_threads(|| Loaded::from_file(&path, &sets));
         match loaded {
             Ok(loaded) => Ok(Scenario { loaded, sets }),
@@ -126,17 +133,9 @@ impl Scenario {
         let loaded = &self.loaded;
         let v = py.allow_threads(|| {
             let e = estimate::estimate(loaded);
-            if !allow_large {
-                let why = estimate::refusals(loaded, &e, None);
-                if !why.is_empty() {
-                    return Err(scree::error::Error::Input(format!(
-                        "{} (nothing placed)",
-                        why.join("\n")
-                    )));
-                }
-            }
+            driver::admit(loaded, &e, None, allow_large)?;
             let prep = loaded.prepare()?;
-            Ok(scree::cli::check::json(&prep, &e))
+            Ok::<_, scree::error::Error>(scree::scenario::report::json(&prep, &e))
         });
         let v = v.map_err(|e| match e {
             scree::error::Error::Scenario(s) => scenario_error(&s, &loaded.text),

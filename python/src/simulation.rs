@@ -2,14 +2,14 @@
 //! numpy arrays, its contacts, and checkpoints.
 
 use crate::blocking::run_blocking;
-use crate::errors::{failed, input, scenario_error, to_py};
+use crate::errors::{BlowUpError, failed, input, scenario_error, to_py};
 use crate::scenario::Scenario;
 use crate::views::{self, Field, View};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::ThreadPool;
-use scree::checkpoint::{self, Checkpoint, OutputState};
+use scree::checkpoint::{self, OutputState};
 use scree::driver;
 use scree::scenario::Loaded;
 use scree::sim::Simulation as Sim;
@@ -30,8 +30,10 @@ use std::sync::{Mutex, MutexGuard};
 /// its memory, the simulation goes on with a copy), so take the attribute
 /// again after stepping, and use `.copy()` for an array you will write to.
 ///
-/// Stepping here writes no outputs and runs no blow-up checks: for a run
-/// directory as `scree run` writes it, use `scree.run`.
+/// Stepping here writes no outputs; `step(n, checked=True)` and
+/// `run(until, checked=True)` run the blow-up checks of `scree run` and
+/// raise `BlowUpError` at the first that fails. For a run directory as
+/// `scree run` writes it, use `scree.run`.
 #[pyclass(module = "scree._scree")]
 pub struct Simulation {
     /// Behind a lock only because a Python object must be `Sync`, which
@@ -42,6 +44,8 @@ pub struct Simulation {
     text: String,
     pool: ThreadPool,
     views: Vec<View>,
+    /// The blow-up checks of checked stepping, made at its first use.
+    checks: Option<(driver::Monitor, driver::Control)>,
 }
 
 impl Drop for Simulation {
@@ -52,18 +56,92 @@ impl Drop for Simulation {
 }
 
 /// Steps `sim` `max` steps on `pool`, fewer when Ctrl-C stops it after a
-/// step (then the handler's exception); returns the steps done.
-fn advance(py: Python<'_>, sim: &mut Sim, pool: &ThreadPool, max: u64) -> PyResult<u64> {
+/// step (then the handler's exception) or, with `checks`, when a blow-up
+/// check fails (then a `BlowUpError` naming the check and the step);
+/// returns the steps done.
+fn advance(
+    py: Python<'_>,
+    sim: &mut Sim,
+    pool: &ThreadPool,
+    max: u64,
+    checks: Option<&mut (driver::Monitor, driver::Control)>,
+) -> PyResult<u64> {
     let stop = AtomicBool::new(false);
+    let end = sim.step.saturating_add(max);
+    let mut tripped = None;
     let (done, raised) = run_blocking(
         py,
-        || pool.install(|| sim.steps_while(max, |_| !stop.load(Ordering::Relaxed))),
+        || {
+            pool.install(|| match checks {
+                None => sim.steps_while(max, |_| !stop.load(Ordering::Relaxed)),
+                Some((mon, ctl)) => sim.steps_while(max, |sim| {
+                    if let Err(t) = mon.after_step(sim, ctl, sim.step == end) {
+                        tripped = Some(BlowUp::of(sim, ctl, mon, t));
+                        return false;
+                    }
+                    !stop.load(Ordering::Relaxed)
+                }),
+            })
+        },
         || stop.store(true, Ordering::Relaxed),
     );
-    match raised {
-        Some(e) => Err(e),
-        None => Ok(done),
+    match (raised, tripped) {
+        (Some(e), _) => Err(e),
+        (None, Some(b)) => Err(b.into_py_err(py)),
+        (None, None) => Ok(done),
     }
+}
+
+/// A failed check of checked stepping, as the `BlowUpError` will tell it.
+struct BlowUp {
+    message: String,
+    check: &'static str,
+    step: u64,
+    time: f64,
+}
+
+impl BlowUp {
+    /// The failure `t` in `sim`: the run driver's message, with the step
+    /// of the last state that passed every check.
+    fn of(sim: &Sim, ctl: &driver::Control, mon: &driver::Monitor, t: driver::Tripped) -> Self {
+        let note = format!(
+            "the last state that passed every check was at step {}",
+            mon.good_step()
+        );
+        BlowUp {
+            message: t.message(sim, ctl, &[note]),
+            check: t.check.name(),
+            step: sim.step,
+            time: sim.time(),
+        }
+    }
+
+    /// The `BlowUpError`, with the attributes `check` (the check's name:
+    /// `max_overlap_ratio`, `non_finite` or `energy_growth`), `step` and
+    /// `time` (s) of the step it failed at.
+    fn into_py_err(self, py: Python<'_>) -> PyErr {
+        let err = BlowUpError::new_err(self.message);
+        let v = err.value(py);
+        // attributes are a convenience: a failure to set them leaves the message
+        let _ = v.setattr("check", self.check);
+        let _ = v.setattr("step", self.step);
+        let _ = v.setattr("time", self.time);
+        err
+    }
+}
+
+/// The checks of checked stepping (made at the first checked call, so
+/// that the energy baseline carries over between calls), or `None`.
+fn checks<'a>(
+    slot: &'a mut Option<(driver::Monitor, driver::Control)>,
+    loaded: &Loaded,
+    sim: &Sim,
+    checked: bool,
+) -> Option<&'a mut (driver::Monitor, driver::Control)> {
+    if !checked {
+        return None;
+    }
+    Some(slot.get_or_insert_with(|| (driver::Monitor::new(sim), driver::checks_only(loaded, sim))))
 }
 
 impl Simulation {
@@ -75,6 +153,7 @@ impl Simulation {
             loaded,
             pool,
             views: Vec::new(),
+            checks: None,
         })
     }
 
@@ -120,39 +199,34 @@ impl Simulation {
     ) -> PyResult<Self> {
         let moved: Vec<(String, PathBuf)> = meshes.unwrap_or_default().into_iter().collect();
         let (loaded, sim) = py
-            .allow_threads(|| {
-                let mut ck = Checkpoint::read(&path).map_err(|e| {
-                    scree::error::input(format!(
-                        "checkpoint {} cannot be used: {e}",
-                        path.display()
-                    ))
-                })?;
-                let text = driver::relocate(&path, &ck.body.scenario, &moved)?;
-                let name = format!("{}, the scenario it holds", path.display());
-                let loaded =
-                    Loaded::from_text(&name, &text, &[]).map_err(|e| e.located_at(&name))?;
-                let sim = driver::restore(&loaded, &path, &mut ck)?;
-                Ok::<_, scree::error::Error>((loaded, sim))
-            })
+            .allow_threads(|| driver::open_checkpoint(&path, &moved))
             .map_err(to_py)?;
         Self::of(loaded, sim, threads)
     }
 
     /// Advances `n` steps; returns the steps done (`n` unless interrupted).
-    #[pyo3(signature = (n=1))]
-    fn step(slf: &Bound<'_, Self>, n: u64) -> PyResult<u64> {
+    /// `checked`: run the blow-up checks of `scree run` after every step
+    /// (see `run`).
+    #[pyo3(signature = (n=1, checked=false))]
+    fn step(slf: &Bound<'_, Self>, n: u64, checked: bool) -> PyResult<u64> {
         let py = slf.py();
         let mut me = slf.borrow_mut();
         let me = &mut *me;
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
         views::detach(py, &mut me.views, &mut sim.particles, false);
-        advance(py, sim, &me.pool, n)
+        let checks = checks(&mut me.checks, &me.loaded, sim, checked);
+        advance(py, sim, &me.pool, n, checks)
     }
 
     /// Steps until the simulated time is `until` (s; rounded to a whole
     /// step, default: the scenario's `run.duration`); returns the steps done.
-    #[pyo3(signature = (until=None))]
-    fn run(slf: &Bound<'_, Self>, until: Option<f64>) -> PyResult<u64> {
+    /// `checked`: run the blow-up checks of `scree run` after every step
+    /// (the overlap every step, non-finite positions and velocities every
+    /// `checks.scan_interval` steps and at the end, the energy of an
+    /// undamped run at the end), stopping at the first that fails with
+    /// `BlowUpError`, whose `check`, `step` and `time` name it.
+    #[pyo3(signature = (until=None, checked=false))]
+    fn run(slf: &Bound<'_, Self>, until: Option<f64>, checked: bool) -> PyResult<u64> {
         let py = slf.py();
         let mut me = slf.borrow_mut();
         let me = &mut *me;
@@ -172,7 +246,8 @@ impl Simulation {
             })?;
         views::detach(py, &mut me.views, &mut sim.particles, false);
         let n = target.saturating_sub(sim.step);
-        advance(py, sim, &me.pool, n)
+        let checks = checks(&mut me.checks, &me.loaded, sim, checked);
+        advance(py, sim, &me.pool, n, checks)
     }
 
     /// Writes a checkpoint of the complete state to `path` (atomically);

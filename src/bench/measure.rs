@@ -1,6 +1,7 @@
 //! Timing a prepared case, with the machine's state around the window.
 
 use crate::error::Error;
+use crate::machine::clock_probe;
 use crate::sim::Simulation;
 use serde::Serialize;
 use std::time::Instant;
@@ -69,26 +70,6 @@ pub fn peak_rss_bytes() -> u64 {
         .map_or(0, |kb| kb * 1024)
 }
 
-/// How fast this core runs right now on a chain of dependent 64-bit
-/// shift-xor-multiply steps, in billions of steps per second (each step
-/// needs the one before, and two cannot be folded into one as affine
-/// steps can; on x86 a step is 5 cycles of latency, so 5x this is the
-/// clock the chain saw, in GHz). It catches a core clocked down or
-/// time-sliced away; it barely sees other tenants sharing the core's
-/// caches and execution units, which slow the bench's memory-bound
-/// stepping far more. Rows are only comparable at similar probes, and even
-/// then only roughly.
-pub fn clock_probe() -> f64 {
-    let n = 4_000_000u64;
-    let t0 = Instant::now();
-    let mut x = std::hint::black_box(0x2545_F491_4F6C_DD1Du64);
-    for _ in 0..n {
-        x = (x ^ (x >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    }
-    std::hint::black_box(x);
-    n as f64 / t0.elapsed().as_secs_f64() / 1e9
-}
-
 /// Times `steps` steps of `sim` on `threads` threads.
 pub fn measure(
     case: &str,
@@ -96,7 +77,7 @@ pub fn measure(
     threads: usize,
     steps: u64,
 ) -> Result<BenchRow, Error> {
-    let pool = crate::driver::pool(Some(threads))?;
+    let pool = crate::machine::pool(Some(threads))?;
     // one warm-up step outside the timed window (lists built, pages touched)
     pool.install(|| sim.step());
     let probe0 = clock_probe();

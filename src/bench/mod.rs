@@ -9,7 +9,8 @@
 mod measure;
 mod prepare;
 
-pub use measure::{BenchRow, clock_probe, cpu_seconds, measure, peak_rss_bytes, reset_peak_rss};
+pub use crate::machine::clock_probe;
+pub use measure::{BenchRow, cpu_seconds, measure, peak_rss_bytes, reset_peak_rss};
 pub use prepare::prepare;
 
 /// One benchmark case.

@@ -63,13 +63,7 @@ pub struct Meta {
 }
 
 /// What the output files held when the checkpoint was taken.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct OutputState {
-    /// Data rows in `series.csv`.
-    pub series_rows: u64,
-    /// Time (s) of every frame written, in order (frame k is `frames/*_k.vtu`).
-    pub frame_times: Vec<f64>,
-}
+pub use crate::output::OutputState;
 
 /// The complete state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -3,8 +3,8 @@
 
 use crate::bench::{BenchRow, CASES, Case, DEFAULT_CASES, measure, prepare, reset_peak_rss};
 use crate::error::{Error, failed, input};
+use crate::output::lammps;
 use crate::sim::Simulation;
-use glam::DVec3;
 use std::path::Path;
 
 /// Writes the prepared starting state of `case` as `dir/CASE.data`, a
@@ -16,23 +16,10 @@ fn export_lammps(
     threads: usize,
     sets: &[String],
 ) -> Result<String, Error> {
-    use crate::output::{atomic::AtomicFile, lammps};
     let path = dir.join(format!("{}.data", case.name));
-    if path.exists() {
-        return Err(failed(format!(
-            "{} exists; it is kept: remove it or name another directory",
-            path.display()
-        )));
-    }
+    // before the case is prepared
+    lammps::refuse_existing(&path)?;
     let sim = prepare(case, threads, sets)?;
-    let p = &sim.particles;
-    // the box takes in the walls (as drawn for ParaView) and a margin of two
-    // diameters, so that no sphere touching a wall is outside it
-    let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
-    let (plo, phi) = lammps::bounds(p.x.iter().copied(), 0.0);
-    let meshes = sim.walls.meshes((phi - plo).max_element().max(1e-3));
-    let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
-    let (lo, hi) = lammps::bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
     let title = format!(
         "scree bench case {}: {} prepared to t = {} s (step {}), SI units; LAMMPS id = scree id + 1",
         case.name,
@@ -40,32 +27,7 @@ fn export_lammps(
         sim.time(),
         sim.step
     );
-    std::fs::create_dir_all(dir).map_err(failed)?;
-    let write = || -> std::io::Result<()> {
-        let f = AtomicFile::create(&path)?;
-        lammps::write_data(f, p, &title, lo, hi)?.commit()
-    };
-    write().map_err(|e| failed(format!("{}: {e}", path.display())))?;
-    let mut msg = format!(
-        "wrote {} ({} particles at t = {} s)",
-        path.display(),
-        p.len(),
-        sim.time()
-    );
-    // bench/lammps/drum.in: a drum on the y axis through the origin
-    let first = sim.walls.walls.first().and_then(|w| w.shapes.first());
-    if let Some(crate::walls::Shape::Cylinder(c)) = first
-        && c.center == DVec3::ZERO
-        && c.axis.y.abs() == 1.0
-    {
-        msg += &format!(
-            "\n  LAMMPS: lmp -in bench/lammps/drum.in -var data {} -var radius {} -var halflen {}",
-            path.display(),
-            c.radius,
-            c.half_length
-        );
-    }
-    Ok(msg)
+    lammps::export(&sim, &path, &title)
 }
 
 pub fn bench(a: &super::BenchArgs) -> Result<(), Error> {

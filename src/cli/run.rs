@@ -16,12 +16,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
     let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
     // before anything is placed or written
     let e = estimate::estimate(&loaded);
-    if !a.allow_large {
-        let why = estimate::refusals(&loaded, &e, Some(&a.out));
-        if !why.is_empty() {
-            return Err(Error::Input(why.join("\n")));
-        }
-    }
+    driver::admit(&loaded, &e, Some(&a.out), a.allow_large)?;
     if !a.quiet {
         for l in estimate::lines(&e) {
             eprintln!("{l}");

@@ -1,4 +1,9 @@
 //! The blow-up checks of a run and the messages that name what went wrong.
+//!
+//! The run loop checks on its own cadence (`run_loop`); a caller that
+//! steps a [`Simulation`] itself keeps a [`Monitor`] and calls
+//! [`Monitor::after_step`] after every step, with the checks of
+//! [`checks_only`].
 
 use super::Control;
 use crate::checkpoint;
@@ -8,10 +13,76 @@ use crate::scenario::Loaded;
 use crate::sim::{Between, ContactView, Simulation};
 use crate::state::Particles;
 use crate::walls::WallSet;
+use std::path::Path;
+
+/// One of the blow-up checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// An overlap deeper than `checks.max_overlap_ratio` of the smaller
+    /// radius (or not a number), every step.
+    Overlap,
+    /// A position or velocity that is not finite, every
+    /// `checks.scan_interval` steps.
+    NonFinite,
+    /// The mechanical energy of an undamped run grown by more than
+    /// `checks.energy_growth`.
+    EnergyGrowth,
+}
+
+impl Check {
+    /// Its name: the scenario key under `[checks]` that sets its limit
+    /// (`max_overlap_ratio`, `energy_growth`), or `non_finite`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Check::Overlap => "max_overlap_ratio",
+            Check::NonFinite => "non_finite",
+            Check::EnergyGrowth => "energy_growth",
+        }
+    }
+}
+
+/// A failed check: which one, and what it found (ids, positions, numbers).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tripped {
+    /// The check that failed.
+    pub check: Check,
+    /// What it found, in words.
+    pub what: String,
+}
+
+impl Tripped {
+    /// The blow-up message of this failure in `sim` under `ctl`: step,
+    /// time, what was found, the likely cause, then `notes` (where the
+    /// inspection files are).
+    pub fn message(&self, sim: &Simulation, ctl: &Control, notes: &[String]) -> String {
+        let deep = sim.max_overlap_ratio > ctl.max_overlap_ratio;
+        let impact = (deep && ctl.dt_resolved)
+            .then(|| impact_note(sim, ctl.max_overlap_ratio))
+            .flatten();
+        let mut m = format!(
+            "blow-up at step {} (t = {} s): {}. Likely cause: {}.",
+            sim.step,
+            sim.time(),
+            self.what,
+            match impact {
+                Some(why) => why,
+                None if ctl.dt_note.is_empty() => {
+                    "dt too large for the stiffness and the smallest mass".to_string()
+                }
+                None => ctl.dt_note.clone(),
+            },
+        );
+        if !notes.is_empty() {
+            m.push(' ');
+            m.push_str(&notes.join("; "));
+        }
+        m
+    }
+}
 
 /// The state kept for blow-up detection: energy baseline and the last
 /// scanned-good particles.
-pub(super) struct Monitor {
+pub struct Monitor {
     e0: Option<f64>,
     scale: f64,
     good: Particles,
@@ -21,7 +92,7 @@ pub(super) struct Monitor {
 
 impl Monitor {
     /// A monitor whose last good state is `sim`'s present one.
-    pub(super) fn new(sim: &Simulation) -> Self {
+    pub fn new(sim: &Simulation) -> Self {
         Monitor {
             e0: None,
             scale: 0.0,
@@ -29,6 +100,39 @@ impl Monitor {
             good_step: sim.step,
             last_frame_step: None,
         }
+    }
+
+    /// The step of the last state that passed the energy check (or of
+    /// the start): the state a blow-up is inspected from.
+    pub fn good_step(&self) -> u64 {
+        self.good_step
+    }
+
+    /// The checks of a caller stepping `sim` itself, after every step:
+    /// the overlap every step, the scan of positions and velocities every
+    /// `ctl.scan_interval` steps and at `end` (the last step of the
+    /// caller's stretch), and the energy balance of an undamped run at
+    /// `end`.
+    pub fn after_step(
+        &mut self,
+        sim: &Simulation,
+        ctl: &Control,
+        end: bool,
+    ) -> Result<(), Tripped> {
+        let full = end || sim.step.is_multiple_of(ctl.scan_interval.max(1));
+        check(sim, ctl, self, full, end)
+    }
+}
+
+/// The checks of `loaded`'s run for a caller that steps `sim` itself,
+/// without outputs: no checkpoints and no stop flag.
+pub fn checks_only(loaded: &Loaded, sim: &Simulation) -> Control {
+    Control {
+        checkpoint_dir: None,
+        checkpoint_every: 0,
+        checkpoint_wall: 0.0,
+        scenario: String::new(),
+        ..super::control_unsignalled(loaded, Path::new("."), "", sim)
     }
 }
 
@@ -39,14 +143,17 @@ pub(super) fn check(
     mon: &mut Monitor,
     full: bool,
     energy: bool,
-) -> Result<(), String> {
+) -> Result<(), Tripped> {
     let r = sim.max_overlap_ratio;
     if r.is_nan() || r > ctl.max_overlap_ratio {
-        return Err(format!(
-            "overlap of {r:.4} times the smaller radius (limit checks.max_overlap_ratio = {}): {}",
-            ctl.max_overlap_ratio,
-            worst_overlap(sim)
-        ));
+        return Err(Tripped {
+            check: Check::Overlap,
+            what: format!(
+                "overlap of {r:.4} times the smaller radius (limit checks.max_overlap_ratio = {}): {}",
+                ctl.max_overlap_ratio,
+                worst_overlap(sim)
+            ),
+        });
     }
     if !full {
         return Ok(());
@@ -68,11 +175,14 @@ pub(super) fn check(
                 )
             })
             .collect();
-        return Err(format!(
-            "non-finite position or velocity of {} particle(s): {}",
-            bad.len(),
-            list.join("; ")
-        ));
+        return Err(Tripped {
+            check: Check::NonFinite,
+            what: format!(
+                "non-finite position or velocity of {} particle(s): {}",
+                bad.len(),
+                list.join("; ")
+            ),
+        });
     }
     if energy && let Some(limit) = ctl.energy_growth {
         let kin = p.kinetic_translational() + p.kinetic_rotational();
@@ -83,11 +193,14 @@ pub(super) fn check(
         mon.scale = mon.scale.max(kin + spring);
         let e0 = *mon.e0.get_or_insert(e);
         if e - e0 > limit * mon.scale && mon.scale > 0.0 {
-            return Err(format!(
-                "the energy of this undamped run grew by {:.4e} J from {e0:.4e} J, more than checks.energy_growth = {limit} of the largest kinetic + spring energy {:.4e} J",
-                e - e0,
-                mon.scale
-            ));
+            return Err(Tripped {
+                check: Check::EnergyGrowth,
+                what: format!(
+                    "the energy of this undamped run grew by {:.4e} J from {e0:.4e} J, more than checks.energy_growth = {limit} of the largest kinetic + spring energy {:.4e} J",
+                    e - e0,
+                    mon.scale
+                ),
+            });
         }
     }
     // the inspection snapshot is kept at series rows only: a copy of every
@@ -203,7 +316,7 @@ pub(super) fn blow_up(
     out: &mut OutputDir,
     ctl: &Control,
     mon: &Monitor,
-    what: String,
+    tripped: Tripped,
 ) -> super::Failure {
     let mut notes = Vec::new();
     if mon.last_frame_step != Some(mon.good_step) {
@@ -231,23 +344,7 @@ pub(super) fn blow_up(
             Err(e) => notes.push(format!("could not write {}: {e}", path.display())),
         }
     }
-    let deep = sim.max_overlap_ratio > ctl.max_overlap_ratio;
-    let impact = (deep && ctl.dt_resolved)
-        .then(|| impact_note(sim, ctl.max_overlap_ratio))
-        .flatten();
-    super::Failure::BlowUp(format!(
-        "blow-up at step {} (t = {} s): {what}. Likely cause: {}. {}",
-        sim.step,
-        sim.time(),
-        match impact {
-            Some(why) => why,
-            None if ctl.dt_note.is_empty() => {
-                "dt too large for the stiffness and the smallest mass".to_string()
-            }
-            None => ctl.dt_note.clone(),
-        },
-        notes.join("; ")
-    ))
+    super::Failure::BlowUp(tripped.message(sim, ctl, &notes))
 }
 
 /// True where dt is within `run.max_dt_fraction` of the critical time
@@ -338,7 +435,8 @@ normal = [0.0, 0.0, 1.0]
             *v *= 1.2;
         }
         let e = check(&sim, &ctl, &mut mon, true, true).unwrap_err();
-        assert!(e.contains("energy of this undamped run grew"), "{e}");
+        assert_eq!(e.check, Check::EnergyGrowth);
+        assert!(e.what.contains("energy of this undamped run grew"), "{e:?}");
         assert_eq!(mon.good_step, 4000, "the last good state is kept");
     }
 }

@@ -218,7 +218,7 @@ fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
 }
 
 /// Particle-steps per second of one thread per unit of the clock probe
-/// ([`crate::bench::clock_probe`], G/s): the drum and long drum benches
+/// ([`crate::machine::clock_probe`], G/s): the drum and long drum benches
 /// give 8.1e6 and 9.4e6 (Zen 2); the lower is taken.
 const RATE_PER_PROBE: f64 = 8.0e6;
 
@@ -226,7 +226,7 @@ const RATE_PER_PROBE: f64 = 8.0e6;
 /// clock probe (a few milliseconds); two threads take 0.6-0.7 of it on
 /// the drum.
 pub fn projected_seconds(e: &Estimate) -> f64 {
-    let probe = crate::bench::clock_probe();
+    let probe = crate::machine::clock_probe();
     e.particles as f64 * e.steps as f64 / (RATE_PER_PROBE * probe)
 }
 

@@ -62,41 +62,6 @@ pub struct Resumed {
     pub time: f64,
 }
 
-/// Most worker threads a run takes per core of the machine.
-pub const THREADS_PER_CORE: usize = 4;
-
-/// Refuses a count of worker threads (given as `name`, e.g. `--threads`)
-/// below 1 or above [`THREADS_PER_CORE`] times this machine's cores: more
-/// only queue on the cores (the results do not depend on the count).
-pub fn check_threads(n: usize, name: &str) -> Result<(), Error> {
-    let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
-    let most = THREADS_PER_CORE * cores;
-    if n == 0 || n > most {
-        return Err(input(format!(
-            "{name} {n}: allowed 1 to {most} ({THREADS_PER_CORE} per core of the {cores} cores this machine has); leave it out for one per core"
-        )));
-    }
-    Ok(())
-}
-
-/// A rayon pool of `threads` workers (`None`: one per core), checked by
-/// [`check_threads`] as the argument `threads`.
-pub fn pool(threads: Option<usize>) -> Result<ThreadPool, Error> {
-    pool_for(threads, "threads")
-}
-
-/// [`pool`], naming the count `name` in a refusal (`--threads`).
-pub fn pool_for(threads: Option<usize>, name: &str) -> Result<ThreadPool, Error> {
-    if let Some(n) = threads {
-        check_threads(n, name)?;
-    }
-    let n = threads.unwrap_or(0);
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
-        .build()
-        .map_err(|e| failed(format!("cannot start {n} threads: {e}")))
-}
-
 impl Run {
     /// A fresh run of `sim` (prepared from `loaded`) into `dir`: creates the
     /// output directory and writes `scenario.toml`.
@@ -311,6 +276,23 @@ pub fn restore(
         .restore(std::mem::take(&mut ck.body.flow))
         .map_err(|e| input(format!("checkpoint {}: {e}", path.display())))?;
     Ok(sim)
+}
+
+/// The simulation saved in the checkpoint file `path`, with the scenario
+/// it holds, outside any run directory (Python's `Simulation.resume`):
+/// read and verified, its mesh files found where `moved` (`(wall name,
+/// new path)`) says they are now, then restored by [`restore`].
+pub fn open_checkpoint(
+    path: &Path,
+    moved: &[(String, PathBuf)],
+) -> Result<(Loaded, Simulation), Error> {
+    let mut ck = checkpoint::Checkpoint::read(path)
+        .map_err(|e| input(format!("checkpoint {} cannot be used: {e}", path.display())))?;
+    let text = super::meshes::relocate(path, &ck.body.scenario, moved)?;
+    let name = format!("{}, the scenario it holds", path.display());
+    let loaded = Loaded::from_text(&name, &text, &[]).map_err(|e| e.located_at(&name))?;
+    let sim = restore(&loaded, path, &mut ck)?;
+    Ok((loaded, sim))
 }
 
 /// The plan of a resumed run in `dir`: to `until` if given, never behind

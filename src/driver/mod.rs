@@ -3,14 +3,16 @@
 //! `scree resume` and `scree reproduce` share (see docs/checkpoints.md).
 //!
 //! - [`advance_with`] (in `run_loop`): the loop itself;
-//! - `checks`: the blow-up checks and their messages;
+//! - [`checks`]: the blow-up checks and their messages, and the [`Monitor`]
+//!   of a caller stepping a simulation itself;
 //! - `control`: a run's [`Control`] from its scenario, and the signal handlers;
 //! - `checkpoints`: choosing the checkpoint to resume from;
 //! - `meshes`: where a resumed run finds its mesh files;
-//! - [`Run`] (in `job`): a run directory with its simulation, started or resumed.
+//! - [`Run`] (in `job`): a run directory with its simulation, started or resumed;
+//! - [`admit`]: the estimate's gate before anything is placed or written.
 
 mod checkpoints;
-mod checks;
+pub mod checks;
 mod control;
 pub mod estimate;
 mod job;
@@ -19,23 +21,52 @@ mod meshes;
 mod run_loop;
 mod signals;
 
+#[cfg(feature = "cli")]
 pub(crate) use signals::install_signals;
 
+pub use crate::machine::{THREADS_PER_CORE, check_threads, pool, pool_for};
 pub use checkpoints::pick_checkpoint;
+pub use checks::{Check, Monitor, Tripped, checks_only};
 pub use control::{control_for, control_unsignalled, scenario_text};
-pub use job::{
-    ResumeOptions, Resumed, Run, THREADS_PER_CORE, check_threads, pool, pool_for, restore,
-};
+pub use job::{ResumeOptions, Resumed, Run, open_checkpoint, restore};
 pub use meshes::{parse_moved, relocate};
 pub use run_loop::advance_with;
 
+use crate::error::Error;
 use crate::scenario::Loaded;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::AtomicUsize;
 
 #[cfg(doc)]
 use crate::sim::Simulation;
+
+/// The gate every start of a run passes before anything is placed or
+/// written (`scree run`, `scree check`, Python's `run` and
+/// `Scenario.check`): refuses `loaded` when its estimate `e`
+/// ([`estimate::estimate`]) needs more memory than this machine has
+/// available or, for a run writing into `out`, more disk than there is
+/// free, unless `allow_large`. A check (`out` `None`) says that nothing
+/// was placed.
+pub fn admit(
+    loaded: &Loaded,
+    e: &estimate::Estimate,
+    out: Option<&Path>,
+    allow_large: bool,
+) -> Result<(), Error> {
+    if allow_large {
+        return Ok(());
+    }
+    let why = estimate::refusals(loaded, e, out);
+    if why.is_empty() {
+        return Ok(());
+    }
+    let why = why.join("\n");
+    Err(Error::Input(match out {
+        Some(_) => why,
+        None => format!("{why} (nothing placed)"),
+    }))
+}
 
 /// Output cadence in steps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

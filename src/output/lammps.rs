@@ -3,9 +3,71 @@
 //! (`scree bench --lammps-data DIR`, `bench/lammps/drum.in`,
 //! `scripts/compare-lammps.sh`).
 
+use super::atomic::AtomicFile;
+use crate::error::{Error, failed};
+use crate::sim::Simulation;
 use crate::state::Particles;
 use glam::DVec3;
 use std::io::{self, Write};
+use std::path::Path;
+
+/// Refuses a data file `path` that exists: an export never replaces one.
+pub fn refuse_existing(path: &Path) -> Result<(), Error> {
+    if path.exists() {
+        return Err(failed(format!(
+            "{} exists; it is kept: remove it or name another directory",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Writes the particles of `sim` as the LAMMPS data file `path` with the
+/// title line `title` (never replacing a file there; its folder is
+/// created), in a box that takes in the walls (as drawn for ParaView) and
+/// a margin of two diameters, so that no sphere touching a wall is
+/// outside it. Returns what was written, in words, and for a drum on the
+/// y axis through the origin the command that runs `bench/lammps/drum.in`
+/// on it.
+pub fn export(sim: &Simulation, path: &Path, title: &str) -> Result<String, Error> {
+    refuse_existing(path)?;
+    let p = &sim.particles;
+    let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
+    let (plo, phi) = bounds(p.x.iter().copied(), 0.0);
+    let meshes = sim.walls.meshes((phi - plo).max_element().max(1e-3));
+    let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
+    let (lo, hi) = bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).map_err(failed)?;
+    }
+    let write = || -> io::Result<()> {
+        let f = AtomicFile::create(path)?;
+        write_data(f, p, title, lo, hi)?.commit()
+    };
+    write().map_err(|e| failed(format!("{}: {e}", path.display())))?;
+    let mut msg = format!(
+        "wrote {} ({} particles at t = {} s)",
+        path.display(),
+        p.len(),
+        sim.time()
+    );
+    // bench/lammps/drum.in: a drum on the y axis through the origin
+    let first = sim.walls.walls.first().and_then(|w| w.shapes.first());
+    if let Some(crate::walls::Shape::Cylinder(c)) = first
+        && c.center == DVec3::ZERO
+        && c.axis.y.abs() == 1.0
+    {
+        msg += &format!(
+            "\n  LAMMPS: lmp -in bench/lammps/drum.in -var data {} -var radius {} -var halflen {}",
+            path.display(),
+            c.radius,
+            c.half_length
+        );
+    }
+    Ok(msg)
+}
 
 /// Writes `p` as a LAMMPS data file: a title line, the counts, a fixed box
 /// from `lo` to `hi` (m), `Atoms # sphere` (id, type 1, diameter m,

@@ -33,6 +33,16 @@ use std::path::{Path, PathBuf};
 /// never removed, ignored when a directory is tested for being empty.
 pub const LOCK_FILE: &str = ".scree.lock";
 
+/// What the output files held when a checkpoint was taken: what a resumed
+/// run cuts its directory back to ([`OutputDir::resume`]).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OutputState {
+    /// Data rows in `series.csv`.
+    pub series_rows: u64,
+    /// Time (s) of every frame written, in order (frame k is `frames/*_k.vtu`).
+    pub frame_times: Vec<f64>,
+}
+
 /// Why the output could not be written; every message names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -210,7 +220,7 @@ impl OutputDir {
     pub fn resume(
         dir: &Path,
         plane_half: f64,
-        state: &crate::checkpoint::OutputState,
+        state: &OutputState,
         layout: &series::Layout,
     ) -> Result<Self, OutputError> {
         // a series.csv that cannot be read refuses the resume before any
@@ -252,8 +262,8 @@ impl OutputDir {
     }
 
     /// What the files hold now, for a checkpoint.
-    pub fn state(&self) -> crate::checkpoint::OutputState {
-        crate::checkpoint::OutputState {
+    pub fn state(&self) -> OutputState {
+        OutputState {
             series_rows: self.series.as_ref().map_or(0, |s| s.rows()),
             frame_times: self.particles_pvd.entries().iter().map(|e| e.0).collect(),
         }

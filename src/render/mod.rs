@@ -7,11 +7,14 @@
 //!   velocity| with a colour bar, the walls outlined;
 //! - [`line_plot`]: curves against time (the kinetic-energy figures);
 //! - [`histogram_plot`]: step histograms overlaid;
-//! - [`figures`]: the plots and pictures of a reproduced case.
+//! - [`figures`]: the plots and pictures of a reproduced case;
+//! - [`write_report`]: a reproduced case's report with its figures.
 
 pub mod figures;
 mod plots;
+mod report;
 pub use plots::{Curve, Hist, histogram_plot, line_plot, line_plot_at, palette};
+pub use report::write_report;
 
 use crate::analysis::Frame;
 use crate::walls::WallSet;

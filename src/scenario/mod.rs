@@ -5,6 +5,7 @@ pub mod build;
 pub mod derived;
 pub mod load;
 pub mod names;
+pub mod report;
 pub mod schema;
 pub mod warnings;
 

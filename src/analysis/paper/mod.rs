@@ -1,13 +1,17 @@
 //! The paper's model matrix (Holmes et al.): its cases with their built-in
 //! scenarios, the combinations of damping, bending and twisting, and the
 //! analysed outcome of each; the findings checked on them (`findings`) and
-//! the report written from them (`report`). Figures: [`crate::render::figures`].
+//! the report's text written from them (`report`), and the runs of the
+//! matrix (`matrix`). The figures, and the whole report with them, are
+//! the `render` module's.
 
 mod findings;
+mod matrix;
 mod report;
 
 pub use findings::{Finding, findings};
-pub use report::{Report, write_report};
+pub use matrix::{Job, Matrix, MatrixOptions, run_matrix};
+pub use report::{Report, write_text};
 
 use super::{Metrics, RunDir};
 use crate::scenario::Loaded;

@@ -5,7 +5,6 @@
 
 use super::{Finding, Outcome, columns, findings, metric};
 use crate::output::atomic::write_atomic;
-use crate::render::figures::{draw_pictures, figures};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -24,21 +23,21 @@ pub struct Report<'a> {
     pub times: &'a [f64],
 }
 
-/// Draws the figures and pictures and writes `report.json` and `report.md`.
-pub fn write_report(r: &Report, outcomes: &[Outcome]) -> Result<(), String> {
-    let plots = r.out.join("plots");
-    let pictures = r.out.join("pictures");
-    for d in [&plots, &pictures] {
-        std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
-    }
-    let figs = figures(r.case, outcomes, &plots)?;
-    let pics = draw_pictures(outcomes, r.times, &pictures)?;
+/// Writes `report.json` and `report.md` into `r.out`, listing the figures
+/// `figs` (`(path relative to r.out, caption)`) and pictures `pics`
+/// (paths relative to `r.out`) already drawn there.
+pub fn write_text(
+    r: &Report,
+    outcomes: &[Outcome],
+    figs: &[(String, String)],
+    pics: &[String],
+) -> Result<(), String> {
     let fs = findings(r.case, outcomes);
-    let mut text = serde_json::to_vec_pretty(&json_report(r, outcomes, &fs, &figs, &pics))
+    let mut text = serde_json::to_vec_pretty(&json_report(r, outcomes, &fs, figs, pics))
         .map_err(|e| e.to_string())?;
     text.push(b'\n');
     write(&r.out.join("report.json"), &text)?;
-    let md = markdown(r, outcomes, &fs, &figs, &pics);
+    let md = markdown(r, outcomes, &fs, figs, pics);
     write(&r.out.join("report.md"), md.as_bytes())
 }
 

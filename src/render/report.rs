@@ -1,0 +1,18 @@
+//! The whole report of a reproduced case: the figures and pictures drawn
+//! into `plots/` and `pictures/`, then `report.json` and `report.md`
+//! listing them ([`crate::analysis::paper::write_text`]).
+
+use super::figures::{draw_pictures, figures};
+use crate::analysis::paper::{Outcome, Report, write_text};
+
+/// Draws the figures and pictures and writes `report.json` and `report.md`.
+pub fn write_report(r: &Report, outcomes: &[Outcome]) -> Result<(), String> {
+    let plots = r.out.join("plots");
+    let pictures = r.out.join("pictures");
+    for d in [&plots, &pictures] {
+        std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+    }
+    let figs = figures(r.case, outcomes, &plots)?;
+    let pics = draw_pictures(outcomes, r.times, &pictures)?;
+    write_text(r, outcomes, &figs, &pics)
+}
