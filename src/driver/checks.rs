@@ -388,6 +388,39 @@ pub(super) fn dt_note(loaded: &Loaded, sim: &Simulation) -> String {
 mod tests {
     use super::*;
 
+    /// A stepping caller's monitor scans positions and velocities only at
+    /// the scan interval and at the end of its stretch, and names the
+    /// check, the step and the cause.
+    #[test]
+    fn a_stepping_caller_scans_at_the_interval_and_at_the_end() {
+        let text = "[run]\nduration = 0.1\ndt = 1e-5\n[checks]\nscan_interval = 4\n\
+            [[particles]]\ncount = 10\ndensity = 2500.0\n\
+            radius = { distribution = \"fixed\", value = 0.005 }\n\
+            region = { kind = \"box\", min = [0.0, 0.0, 0.0], max = [0.06, 0.06, 0.06] }\n";
+        let loaded = Loaded::from_text("s.toml", text, &[]).unwrap();
+        let mut sim = loaded.prepare().unwrap().sim;
+        let ctl = checks_only(&loaded, &sim);
+        assert_eq!((ctl.checkpoint_dir.as_ref(), ctl.scan_interval), (None, 4));
+        let mut mon = Monitor::new(&sim);
+        sim.step();
+        sim.particles.v[3].x = f64::NAN;
+        mon.after_step(&sim, &ctl, false).expect("step 1: no scan");
+        let t = mon.after_step(&sim, &ctl, true).unwrap_err();
+        assert_eq!((t.check, t.check.name()), (Check::NonFinite, "non_finite"));
+        sim.particles.v[3].x = 0.0;
+        for _ in 0..3 {
+            sim.step();
+        }
+        mon.after_step(&sim, &ctl, false).expect("step 4, all finite");
+        sim.particles.v[3].x = f64::NAN;
+        let t = mon.after_step(&sim, &ctl, false).unwrap_err();
+        assert_eq!(t.check, Check::NonFinite, "step 4 is scanned");
+        let m = t.message(&sim, &ctl, &["a note".into()]);
+        assert!(m.starts_with("blow-up at step 4 (t = "), "{m}");
+        assert!(m.contains("Likely cause: ") && m.ends_with(". a note"), "{m}");
+        assert_eq!(mon.good_step(), 0, "no energy check passed since the start");
+    }
+
     /// An undamped, frictionless box: the energy check accepts the run as it
     /// is and stops it once its mechanical energy grows by more than the limit.
     #[test]
