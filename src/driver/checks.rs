@@ -393,10 +393,24 @@ mod tests {
     /// check, the step and the cause.
     #[test]
     fn a_stepping_caller_scans_at_the_interval_and_at_the_end() {
-        let text = "[run]\nduration = 0.1\ndt = 1e-5\n[checks]\nscan_interval = 4\n\
-            [[particles]]\ncount = 10\ndensity = 2500.0\n\
-            radius = { distribution = \"fixed\", value = 0.005 }\n\
-            region = { kind = \"box\", min = [0.0, 0.0, 0.0], max = [0.06, 0.06, 0.06] }\n";
+        let text = r#"[run]
+duration = 0.1
+dt = 1e-5
+[checks]
+scan_interval = 4
+[contact]
+kn = 1e4
+ks = 3e3
+[contact.pp]
+restitution = 0.5
+[contact.wp]
+restitution = 0.5
+[[particles]]
+count = 10
+density = 2500.0
+radius = { distribution = "fixed", value = 0.005 }
+region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.06, 0.06, 0.06] }
+"#;
         let loaded = Loaded::from_text("s.toml", text, &[]).unwrap();
         let mut sim = loaded.prepare().unwrap().sim;
         let ctl = checks_only(&loaded, &sim);
@@ -411,13 +425,17 @@ mod tests {
         for _ in 0..3 {
             sim.step();
         }
-        mon.after_step(&sim, &ctl, false).expect("step 4, all finite");
+        mon.after_step(&sim, &ctl, false)
+            .expect("step 4, all finite");
         sim.particles.v[3].x = f64::NAN;
         let t = mon.after_step(&sim, &ctl, false).unwrap_err();
         assert_eq!(t.check, Check::NonFinite, "step 4 is scanned");
         let m = t.message(&sim, &ctl, &["a note".into()]);
         assert!(m.starts_with("blow-up at step 4 (t = "), "{m}");
-        assert!(m.contains("Likely cause: ") && m.ends_with(". a note"), "{m}");
+        assert!(
+            m.contains("Likely cause: ") && m.ends_with(". a note"),
+            "{m}"
+        );
         assert_eq!(mon.good_step(), 0, "no energy check passed since the start");
     }
 
