@@ -248,12 +248,7 @@ fn run_job(
             run.advance_under(&pool, &ctl, progress)
         }
     };
-    match done {
-        Ok(f) => Ok(f.wall_seconds),
-        Err(Error::Interrupted { .. }) => Err(failed(format!(
-            "interrupted; continue this combination with: scree resume {}",
-            job.dir.display()
-        ))),
-        Err(e) => Err(e),
-    }
+    // an interruption names this combination's directory, which the
+    // caller says how to continue
+    done.map(|f| f.wall_seconds)
 }
