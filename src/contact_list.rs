@@ -31,9 +31,9 @@ impl Simulation {
     /// The listed particle pairs that overlap at the current positions,
     /// by their ids (the lower first, then the higher).
     pub fn pair_contacts(&self) -> Vec<PairContact> {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let mut out = Vec::new();
-        for (pr, &slot) in self.nl.pairs.iter().zip(&self.nl.slot) {
+        for (pr, &slot) in self.state.nl.pairs.iter().zip(&self.state.nl.slot) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             // the pair's own materials' coefficients
             let c = self.tables.pp(p.material[a], p.material[b]);
@@ -55,7 +55,7 @@ impl Simulation {
             let s = if slot == NO_SLOT {
                 DVec3::ZERO
             } else {
-                self.nl.store.hist[slot as usize].s
+                self.state.nl.store.hist[slot as usize].s
             };
             out.push(PairContact {
                 ids: [p.id[a], p.id[b]],
@@ -112,8 +112,8 @@ mod tests {
         assert!((c.force - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-9);
         // what the force pass put on the particle at rest (no dashpot
         // force), to rounding
-        let k1 = sim.particles.id.iter().position(|&i| i == 1).unwrap();
-        assert!((sim.particles.f[k1] - c.force).length() < 1e-12);
+        let k1 = sim.state.particles.id.iter().position(|&i| i == 1).unwrap();
+        assert!((sim.state.particles.f[k1] - c.force).length() < 1e-12);
 
         // a sliding contact stretches the tangential spring against its motion
         sim = row(0.01);

@@ -29,7 +29,7 @@ fn sphere_on_floor(mu_s: f64, gravity: DVec3, v0: f64) -> Simulation {
 
 /// Slip speed of the contact point along x: `v_x - R w_y` (zero when rolling).
 fn slip(sim: &Simulation) -> f64 {
-    sim.particles.v[0].x - RADIUS * sim.particles.w[0].y
+    sim.state.particles.v[0].x - RADIUS * sim.state.particles.w[0].y
 }
 
 /// A sphere launched at `v0` without spin slides with deceleration `mu_s g`
@@ -49,7 +49,7 @@ fn sliding_turns_into_rolling_at_five_sevenths() {
         }
     }
     let t_roll = t_roll.expect("never started rolling");
-    let v = sim.particles.v[0].x;
+    let v = sim.state.particles.v[0].x;
     let (et, ev) = (rel_err(t_roll, t_star), rel_err(v, 5.0 / 7.0 * v0));
     println!(
         "slide->roll at {t_roll:.5} s vs {t_star:.5} s (err {et:.2e}); v = {v:.5} vs {:.5} (err {ev:.2e}); slip {:.2e}",
@@ -71,12 +71,12 @@ fn incline(mu_s: f64, theta: f64, t_end: f64) -> (f64, f64) {
     while sim.time() < t_end {
         sim.step();
         if v_half.is_none() && sim.time() >= 0.5 * t_end {
-            v_half = Some((sim.time(), sim.particles.v[0].x));
+            v_half = Some((sim.time(), sim.state.particles.v[0].x));
         }
     }
     let (t1, v1) = v_half.unwrap();
-    let a = (sim.particles.v[0].x - v1) / (sim.time() - t1);
-    (a, slip(&sim) / sim.particles.v[0].x)
+    let a = (sim.state.particles.v[0].x - v1) / (sim.time() - t1);
+    (a, slip(&sim) / sim.state.particles.v[0].x)
 }
 
 /// Below the slip limit (`tan theta < 7/2 mu_s`, static friction

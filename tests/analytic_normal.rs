@@ -202,11 +202,11 @@ fn sphere_rests_at_weight_overlap() {
     while sim.time() < 0.05 {
         sim.step();
     }
-    let d = RADIUS - sim.particles.x[0].z;
+    let d = RADIUS - sim.state.particles.x[0].z;
     let d_eq = m * G / KN;
     let err = rel_err(d, d_eq);
     println!("rest overlap {d:e} vs m g/k_n = {d_eq:e} (err {err:.2e})");
     assert!(err < 0.005, "rest overlap {d} vs {d_eq}");
     // the wall carries the weight
-    assert!(rel_err(sim.wall_force[0].z, -m * G) < 0.005);
+    assert!(rel_err(sim.last.wall_force[0].z, -m * G) < 0.005);
 }

@@ -343,7 +343,7 @@ fn test7_opposite_spins_rsr_vs_ssr() {
             let mut touched = false;
             for _ in 0..20_000 {
                 sim.step();
-                let p = &sim.particles;
+                let p = &sim.state.particles;
                 let d = 2.0 * r - (p.x[1] - p.x[0]).length();
                 if d > 0.0 {
                     touched = true;
@@ -352,7 +352,7 @@ fn test7_opposite_spins_rsr_vs_ssr() {
                     break;
                 }
             }
-            let p = &sim.particles;
+            let p = &sim.state.particles;
             let (wi, wj) = (p.w[0], p.w[1]);
             let dw = w0 - wi.z;
             let want = mu_r * 0.5 * r * j / p.inertia[0];

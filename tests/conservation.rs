@@ -23,7 +23,9 @@ const KN: f64 = 1.0e4;
 /// Total mechanical energy: kinetic (translation + rotation) plus the elastic
 /// energy stored in the contact springs.
 fn energy(sim: &Simulation) -> f64 {
-    sim.particles.kinetic_translational() + sim.particles.kinetic_rotational() + sim.spring_energy()
+    sim.state.particles.kinetic_translational()
+        + sim.state.particles.kinetic_rotational()
+        + sim.spring_energy()
 }
 
 /// With `e = 1` (`beta = 0`), `mu_s = 0` and no gravity the only force is the
@@ -54,7 +56,7 @@ fn elastic_frictionless_box_conserves_energy() {
     let (mut worst, mut contact_steps) = (0.0f64, 0u64);
     for _ in 0..100_000 {
         sim.step();
-        if sim.contacts > 0 {
+        if sim.last.contacts > 0 {
             contact_steps += 1;
         }
         worst = worst.max((energy(&sim) - e0).abs() / e0);
@@ -91,17 +93,17 @@ fn pair_collisions_conserve_linear_momentum() {
         .coeffs(PairCoeffs::hooke(KN, 0.4 * KN, 0.5).friction(0.5, 0.1, 0.1, 0.5))
         .particles(p)
         .build();
-    let p0 = sim.particles.momentum();
+    let p0 = sim.state.particles.momentum();
     let (mut worst, mut contact_steps) = (0.0f64, 0u64);
     for _ in 0..20_000 {
         sim.step();
-        if sim.contacts > 0 {
+        if sim.last.contacts > 0 {
             contact_steps += 1;
         }
-        let scale: f64 = (0..sim.particles.len())
-            .map(|k| sim.particles.mass[k] * sim.particles.v[k].length())
+        let scale: f64 = (0..sim.state.particles.len())
+            .map(|k| sim.state.particles.mass[k] * sim.state.particles.v[k].length())
             .sum();
-        worst = worst.max((sim.particles.momentum() - p0).length() / scale);
+        worst = worst.max((sim.state.particles.momentum() - p0).length() / scale);
     }
     println!("momentum: max rel change {worst:.2e}, steps in contact {contact_steps}");
     assert!(contact_steps > 500, "only {contact_steps} steps in contact");
@@ -171,8 +173,8 @@ fn elastic_sphere_in_a_meshed_box_keeps_its_energy_and_raises_no_alarm() {
         "the compressed mesh contact holds k_n d0^2 / 2 = {spring0:.6e} J, counted {held:.6e} J"
     );
     let total = |s: &Simulation| {
-        s.particles.kinetic_translational()
-            + s.particles.kinetic_rotational()
+        s.state.particles.kinetic_translational()
+            + s.state.particles.kinetic_rotational()
             + s.potential_energy()
             + s.spring_energy()
     };
@@ -181,13 +183,14 @@ fn elastic_sphere_in_a_meshed_box_keeps_its_energy_and_raises_no_alarm() {
     let steps = 40_000;
     for _ in 0..steps {
         sim.step();
-        let kin = sim.particles.kinetic_translational() + sim.particles.kinetic_rotational();
+        let kin =
+            sim.state.particles.kinetic_translational() + sim.state.particles.kinetic_rotational();
         scale = scale.max(kin + sim.spring_energy());
         worst = worst.max((total(&sim) - e0).abs());
-        if sim.contacts > 0 && !touching {
+        if sim.last.contacts > 0 && !touching {
             bounces += 1;
         }
-        touching = sim.contacts > 0;
+        touching = sim.last.contacts > 0;
     }
     println!("meshed box: {bounces} bounces, max |E - E0| = {worst:.3e} J of {scale:.3e} J");
     assert!(bounces >= 20, "{bounces} bounces");
@@ -257,17 +260,17 @@ fn spring_energy_is_the_audits_stored_energy_with_meshes() {
         let (mut compared, mut tangential) = (0, 0.0f64);
         for _ in 0..steps {
             sim.step();
-            let stored = sim.energy.as_ref().unwrap().stored;
+            let stored = sim.last.energy.as_ref().unwrap().stored;
             let held = sim.spring_energy();
             assert!(
                 (held - stored).abs() <= 1e-12 * stored.abs().max(1e-30),
                 "{what}: check {held:e} J, audit {stored:e} J at step {}",
-                sim.step
+                sim.state.step
             );
             if stored > 0.0 {
                 compared += 1;
             }
-            if let Some(c) = sim.nl.mesh_slots.first() {
+            if let Some(c) = sim.state.nl.mesh_slots.first() {
                 tangential = tangential.max(c.0[0].hist.s.length());
             }
         }

@@ -6,7 +6,9 @@
 //! Facts checked, all to the bit (state, contacts, list builds, wall
 //! loads): 1 against 2 and 3 threads, ranges handed out dynamically, the
 //! packed against the scalar pair kernel for three laws, near lists on
-//! against off (and in use), spans of steps against single steps.
+//! against off (and in use), spans of steps against single steps, the
+//! stepper's workspace dropped against kept, and the tuned thread count
+//! against the pool's.
 
 mod support;
 
@@ -29,14 +31,14 @@ fn run_in(threads: usize, chunk: usize) -> Outcome {
     run_with(threads, law, true, 5000, usize::MAX, NEAR, chunk).0
 }
 
-/// The default near fraction (`Simulation::near_fraction`), tuned as by
-/// default (`Simulation::near_tuned`).
+/// The default near fraction (`Tuning::near_fraction`), tuned as by
+/// default (`Tuning::near_tuned`).
 const NEAR: (f64, bool) = (scree::forces::NEAR_FRACTION, true);
 
 /// The bits of the total force and both torques on each wall.
 fn wall_bits(sim: &Simulation) -> Vec<[u64; 9]> {
-    (sim.wall_force.iter().zip(&sim.wall_torque))
-        .zip(&sim.wall_torque_model)
+    (sim.last.wall_force.iter().zip(&sim.last.wall_torque))
+        .zip(&sim.last.wall_torque_model)
         .map(|((f, t), m)| {
             let b = |v: f64| v.to_bits();
             [
@@ -70,17 +72,17 @@ fn run_with(
     pool.install(|| {
         let mut sim = falling_box().law(law).build();
         // the force pass split over the threads whenever there is more than one
-        sim.parallel_min_pairs = 0;
-        sim.batch_pairs = batch;
-        sim.share_min = share_min;
-        sim.near_fraction = near;
-        sim.near_tuned = tuned;
+        sim.tuning.parallel_min_pairs = 0;
+        sim.tuning.batch_pairs = batch;
+        sim.tuning.share_min = share_min;
+        sim.tuning.near_fraction = near;
+        sim.tuning.near_tuned = tuned;
         let (mut tested, mut listed) = (0, 0);
         if chunk == 0 {
             for _ in 0..steps {
                 sim.step();
                 tested += sim.pairs_tested();
-                listed += sim.nl.pairs.len();
+                listed += sim.state.nl.pairs.len();
             }
         } else {
             // spans of `chunk` steps, each also stopped early by its callback
@@ -90,15 +92,15 @@ fn run_with(
                 let span = (steps - done).min(chunk) as u64;
                 done += sim.steps_while(span, |s| {
                     tested += s.pairs_tested();
-                    listed += s.nl.pairs.len();
-                    !s.step.is_multiple_of(97)
+                    listed += s.state.nl.pairs.len();
+                    !s.state.step.is_multiple_of(97)
                 }) as usize;
             }
         }
         let outcome = (
             state_bits(&sim),
-            sim.contacts,
-            sim.nl.builds,
+            sim.last.contacts,
+            sim.state.nl.builds,
             wall_bits(&sim),
         );
         (outcome, tested as f64 / listed as f64)
@@ -115,15 +117,15 @@ fn run_synchronized(threads: usize) -> Outcome {
         .unwrap();
     pool.install(|| {
         let mut sim = falling_box().build();
-        sim.parallel_min_pairs = 0;
+        sim.tuning.parallel_min_pairs = 0;
         sim.params.velocity_at_force = scree::integrate::VelocityAtForce::Synchronized;
         for _ in 0..3000 {
             sim.step();
         }
         (
             state_bits(&sim),
-            sim.contacts,
-            sim.nl.builds,
+            sim.last.contacts,
+            sim.state.nl.builds,
             wall_bits(&sim),
         )
     })
@@ -250,4 +252,67 @@ fn spans_of_steps_agree_with_single_steps_bit_for_bit() {
         assert!(s == s1, "state bits differ, {threads} threads in spans");
         assert!(w == w1, "wall load bits differ, {threads} threads in spans");
     }
+}
+
+/// Dropping the stepper's workspace (`Simulation::drop_workspace`: the
+/// force pass's partition, near lists and scratch, and the worker
+/// threads) every 250 steps of a span-stepped run on 2 threads: the same
+/// bits as the run that keeps it.
+#[test]
+fn dropping_the_workspace_changes_no_bit() {
+    let (s1, c1, b1, w1) = run(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let (s, c, b, w) = pool.install(|| {
+        let mut sim = falling_box().build();
+        sim.tuning.parallel_min_pairs = 0;
+        for _ in 0..20 {
+            sim.steps_while(250, |_| true);
+            sim.drop_workspace();
+        }
+        (
+            state_bits(&sim),
+            sim.last.contacts,
+            sim.state.nl.builds,
+            wall_bits(&sim),
+        )
+    });
+    assert_eq!((c, b), (c1, b1), "contacts, list builds");
+    assert!(w == w1, "wall load bits differ");
+    assert_same_bits(&s1, &s, "workspace dropped every 250 steps");
+}
+
+/// The step's thread count is `Tuning::threads`, not the pool's: in a
+/// one-thread pool, two asked for split the force pass (a pair across the
+/// two ranges is tested by both, so more tests than listed pairs), none
+/// asked for take the pool's one (every listed pair tested once); the
+/// same bits either way.
+#[test]
+fn the_tuned_thread_count_is_the_one_used() {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let run = |threads: Option<usize>| {
+        pool.install(|| {
+            let mut sim = falling_box().build();
+            sim.tuning.parallel_min_pairs = 0;
+            sim.tuning.near_fraction = 0.0;
+            sim.tuning.threads = threads;
+            let (mut tested, mut listed) = (0, 0);
+            sim.steps_while(2000, |s| {
+                tested += s.pairs_tested();
+                listed += s.state.nl.pairs.len();
+                true
+            });
+            (state_bits(&sim), tested, listed)
+        })
+    };
+    let (s0, tested0, listed0) = run(None);
+    let (s2, tested2, listed2) = run(Some(2));
+    assert_eq!(tested0, listed0, "one thread: each listed pair tested once");
+    assert!(tested2 > listed2, "two threads: cross-range pairs tested twice");
+    assert_same_bits(&s0, &s2, "1 vs 2 tuned threads");
 }

@@ -14,12 +14,12 @@ use support::binary::{arg, scree_ok, tmpdir, write};
 use support::*;
 
 fn audit(sim: &Simulation) -> &EnergyAudit {
-    sim.energy.as_ref().expect("the audit is on")
+    sim.last.energy.as_ref().expect("the audit is on")
 }
 
 /// Closure (J) of the audit now.
 fn closure(sim: &Simulation) -> f64 {
-    audit(sim).closure(ke(&sim.particles), sim.potential_energy())
+    audit(sim).closure(ke(&sim.state.particles), sim.potential_energy())
 }
 
 /// Energy turned over (J): dissipated plus the magnitudes of the work done.
@@ -142,7 +142,7 @@ fn sliding_dissipates_mu_m_g_d() {
         "{} J vs {want} J",
         a.dissipated[1]
     );
-    let vx = sim.particles.v[0].x;
+    let vx = sim.state.particles.v[0].x;
     assert!(rel_err(vx, 5.0 / 7.0 * v0) < 0.01, "rolls at {vx} m/s");
     assert!(
         closure(&sim).abs() < 1e-3 * want,
@@ -173,12 +173,12 @@ fn rolling_resistance_dissipates_the_kinetic_energy() {
             .dt(1e-6)
             .audit()
             .build();
-        let ke0 = ke(&sim.particles);
+        let ke0 = ke(&sim.state.particles);
         for _ in 0..200_000 {
             sim.step();
         }
         let a = audit(&sim);
-        assert!(ke(&sim.particles) < 1e-3 * ke0, "stopped");
+        assert!(ke(&sim.state.particles) < 1e-3 * ke0, "stopped");
         assert!(
             rel_err(a.dissipated[2], ke0) < 1e-3,
             "{bending:?}: {} J of {ke0} J",
@@ -223,7 +223,7 @@ fn twisting_dissipates_the_spin() {
         sim.step();
     }
     let a = audit(&sim);
-    assert!(sim.particles.w[0].length() < 1e-3 * w0, "stopped");
+    assert!(sim.state.particles.w[0].length() < 1e-3 * w0, "stopped");
     assert!(
         rel_err(a.dissipated[3], spin) < 1e-3,
         "{} J vs {spin} J",
@@ -258,7 +258,7 @@ fn small_drum(bending: &str, rolling: &str, velocity: &str, end: f64) -> Simulat
 /// Angular momentum of the bed about the drum axis (kg m^2/s) and the
 /// torque of gravity on it (N m).
 fn bed_about_axis(sim: &Simulation, c: DVec3, axis: DVec3) -> (f64, f64) {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let (mut l, mut tg) = (0.0, 0.0);
     for k in 0..p.len() {
         let d = p.x[k] - c;
@@ -280,7 +280,7 @@ fn bed_about_axis(sim: &Simulation, c: DVec3, axis: DVec3) -> (f64, f64) {
 fn balanced_drum_torque_matches_the_bed_angular_momentum() {
     for bending in ["objective", "ssr", "rsr"] {
         let mut sim = small_drum(bending, "epsd", "half-step", 1.0);
-        let rot = sim.walls.walls[0].spin().unwrap();
+        let rot = sim.state.walls.walls[0].spin().unwrap();
         let (c, axis) = (rot.point, rot.axis);
         let dt = sim.params.dt;
         let n0 = (0.6 / dt).round() as u64;
@@ -289,8 +289,8 @@ fn balanced_drum_torque_matches_the_bed_angular_momentum() {
         let (mut tw, mut tm, mut tg, mut k) = (0.0, 0.0, 0.0, 0);
         let steps = (0.4 / dt).round() as u64;
         sim.steps_while(steps, |s| {
-            tw += s.wall_torque[0].dot(axis);
-            tm += s.wall_torque_model[0].dot(axis);
+            tw += s.last.wall_torque[0].dot(axis);
+            tm += s.last.wall_torque_model[0].dot(axis);
             tg += bed_about_axis(s, c, axis).1;
             k += 1;
             true
@@ -379,8 +379,8 @@ fn audit_leaves_the_trajectory_and_ignores_the_thread_count() {
                 b = b.audit();
             }
             let mut sim = b.build();
-            sim.parallel_min_pairs = 0;
-            sim.share_min = 64;
+            sim.tuning.parallel_min_pairs = 0;
+            sim.tuning.share_min = 64;
             sim.steps_while(3000, |_| true);
             sim
         })

@@ -32,29 +32,29 @@ fn m_max() -> f64 {
 #[test]
 fn ledger_balances_and_inflow_follows_its_rate_at_every_step() {
     let mut sim = prepared(FEED, &["run.duration=0.4"]);
-    assert_eq!(sim.particles.len(), 0, "the scenario starts empty");
+    assert_eq!(sim.state.particles.len(), 0, "the scenario starts empty");
     let steps = (0.4 / sim.params.dt).round() as u64;
     let mut seen: HashSet<u32> = HashSet::new();
     let mut last_next = 0;
     let (mut deleted_seen, mut worst_lag) = (0u64, 0.0f64);
     for _ in 0..steps {
-        let known: HashSet<u32> = sim.particles.id.iter().copied().collect();
+        let known: HashSet<u32> = sim.state.particles.id.iter().copied().collect();
         sim.step();
-        let l = &sim.flow.ledger;
+        let l = &sim.state.flow.ledger;
         assert_eq!(
             l.inserted,
-            sim.particles.len() as u64 + l.deleted,
+            sim.state.particles.len() as u64 + l.deleted,
             "count balance at step {}",
-            sim.step
+            sim.state.step
         );
         let (in_system, _) = sim.mass_in_system();
         let balance = l.mass_inserted - in_system - l.mass_deleted;
         assert!(
             balance.abs() <= 1e-12 * l.mass_inserted.max(1e-30),
             "mass balance off by {balance} kg at step {}",
-            sim.step
+            sim.state.step
         );
-        let f = &sim.flow.inflows[0];
+        let f = &sim.state.flow.inflows[0];
         let lag = f.target(sim.time()) - l.mass_inserted;
         worst_lag = worst_lag.max(lag.abs());
         assert!(
@@ -67,7 +67,7 @@ fn ledger_balances_and_inflow_follows_its_rate_at_every_step() {
         assert!(l.next_id >= last_next);
         last_next = l.next_id;
         // the new particles: fresh ids, clear of everything
-        let p = &sim.particles;
+        let p = &sim.state.particles;
         for k in (0..p.len()).filter(|&k| !known.contains(&p.id[k])) {
             assert!(seen.insert(p.id[k]), "id {} reused", p.id[k]);
             assert!(p.x[k].z - p.radius[k] >= -1e-9, "new particle in the floor");
@@ -84,7 +84,7 @@ fn ledger_balances_and_inflow_follows_its_rate_at_every_step() {
         deleted_seen = l.deleted;
     }
     // at 0.4 s the inflow has stopped at 0.3 s: 0.15 kg put in
-    let l = &sim.flow.ledger;
+    let l = &sim.state.flow.ledger;
     assert!(
         (l.mass_inserted - 0.15).abs() < m_max(),
         "{}",
@@ -102,26 +102,32 @@ fn new_particles_fall_freely_from_their_first_step() {
     let mut sim = prepared(FEED, &[]);
     let g = sim.params.gravity;
     let dt = sim.params.dt;
-    while sim.particles.is_empty() {
+    while sim.state.particles.is_empty() {
         sim.step();
     }
-    let id = sim.particles.id[0];
+    let id = sim.state.particles.id[0];
     let v0 = DVec3::new(0.0, 0.0, -1.0);
     assert!(
-        (sim.particles.v[0] - v0).length() < 1e-12,
+        (sim.state.particles.v[0] - v0).length() < 1e-12,
         "{}",
-        sim.particles.v[0]
+        sim.state.particles.v[0]
     );
-    let x0 = sim.particles.x[0];
+    let x0 = sim.state.particles.x[0];
     for k in 1..=20u32 {
         sim.step();
-        let i = sim.particles.id.iter().position(|&i| i == id).unwrap();
+        let i = sim
+            .state
+            .particles
+            .id
+            .iter()
+            .position(|&i| i == id)
+            .unwrap();
         let v = v0 + g * (k as f64 * dt);
-        assert!((sim.particles.v[i] - v).length() < 1e-12, "step {k}");
+        assert!((sim.state.particles.v[i] - v).length() < 1e-12, "step {k}");
         // velocity Verlet in free fall is exact: x0 + v0 t + g t^2 / 2
         let t = k as f64 * dt;
         let x = x0 + v0 * t + g * (0.5 * t * t);
-        assert!((sim.particles.x[i] - x).length() < 1e-12, "step {k}");
+        assert!((sim.state.particles.x[i] - x).length() < 1e-12, "step {k}");
     }
 }
 
@@ -135,10 +141,10 @@ fn inflow_and_outflow_bits_do_not_depend_on_threads() {
             .unwrap();
         pool.install(|| {
             let mut sim = prepared(FEED, &["run.duration=0.35", "inflows.0.mass_rate=2.0"]);
-            sim.parallel_min_pairs = 0;
+            sim.tuning.parallel_min_pairs = 0;
             let steps = (0.35 / sim.params.dt).round() as u64;
             sim.steps_while(steps, |_| true);
-            (sim.particles, sim.flow.ledger)
+            (sim.state.particles, sim.state.flow.ledger)
         })
     };
     let (a, la) = run(1);
@@ -171,9 +177,9 @@ fn deletion_leaves_survivors_untouched() {
     let steps = (0.3 / a.params.dt).round() as u64;
     a.steps_while(steps, |_| true);
     b.steps_while(steps, |_| true);
-    assert!(b.flow.ledger.deleted > 0, "the outflow took some");
+    assert!(b.state.flow.ledger.deleted > 0, "the outflow took some");
     let of = |s: &Simulation| -> HashMap<u32, (DVec3, DVec3, DVec3)> {
-        let p = &s.particles;
+        let p = &s.state.particles;
         (0..p.len())
             .filter(|&k| p.x[k].x < 1.0)
             .map(|k| (p.id[k], (p.x[k], p.v[k], p.w[k])))
@@ -183,7 +189,7 @@ fn deletion_leaves_survivors_untouched() {
     assert_eq!(sa.len(), 200);
     assert_eq!(sa, sb, "the bed's state differs");
     let hist = |s: &Simulation| {
-        let h = s.nl.histories();
+        let h = s.state.nl.histories();
         let ids: HashSet<u32> = of(s).keys().copied().collect();
         let mut pairs: Vec<_> = h
             .pairs
@@ -347,9 +353,10 @@ fn energy_audit_closes_with_inflow_and_outflow() {
     let mut sim = prepared(FEED, &["output.energy_audit=true", "run.duration=0.4"]);
     let steps = (0.4 / sim.params.dt).round() as u64;
     sim.steps_while(steps, |_| true);
-    assert!(sim.flow.ledger.deleted > 0);
-    let a = sim.energy.as_ref().unwrap();
-    let kinetic = sim.particles.kinetic_translational() + sim.particles.kinetic_rotational();
+    assert!(sim.state.flow.ledger.deleted > 0);
+    let a = sim.last.energy.as_ref().unwrap();
+    let kinetic =
+        sim.state.particles.kinetic_translational() + sim.state.particles.kinetic_rotational();
     let closure = a.closure(kinetic, sim.potential_energy());
     let turned = a.dissipated_total() + a.flow.abs();
     assert!(
@@ -375,7 +382,7 @@ fn inflow_of_a_named_material_is_accounted_per_material() {
     let mut sim = prepared(&text, &["run.duration=0.1"]);
     let steps = (0.1 / sim.params.dt).round() as u64;
     sim.steps_while(steps, |_| true);
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     assert!(p.len() > 50);
     assert!(
         p.material.iter().all(|&m| m == 1),
@@ -387,7 +394,7 @@ fn inflow_of_a_named_material_is_accounted_per_material() {
     let (total, by) = sim.mass_in_system();
     assert_eq!(by[0], 0.0);
     assert_eq!(by[1], total);
-    let l = &sim.flow.ledger;
+    let l = &sim.state.flow.ledger;
     assert!((l.material_inserted[1] - l.mass_inserted).abs() < 1e-15);
     // the series names the materials' columns
     let dir = tmpdir("flow", "materials");

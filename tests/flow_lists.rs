@@ -69,8 +69,8 @@ fn run(text: &str, threads: usize, append: bool) -> Simulation {
     pool.install(|| {
         let loaded = Loaded::from_text("feed.toml", text, &[]).expect("the scenario is valid");
         let mut sim = loaded.prepare().expect("it prepares").sim;
-        sim.append_lists = append;
-        sim.parallel_min_pairs = 0;
+        sim.tuning.append_lists = append;
+        sim.tuning.parallel_min_pairs = 0;
         let steps = (loaded.scenario.run.duration / sim.params.dt).round() as u64;
         sim.steps_while(steps, |_| true);
         sim
@@ -83,17 +83,21 @@ fn run(text: &str, threads: usize, append: bool) -> Simulation {
 /// least `fewer` times.
 fn appended_lists_keep_the_bits(text: &str, threads: usize, contacts: usize, fewer: u64) {
     let (a, b) = (run(text, threads, true), run(text, threads, false));
-    assert!(a.flow.ledger.inserted > 200, "{:?}", a.flow.ledger);
-    assert_eq!(a.flow.ledger, b.flow.ledger);
-    assert_eq!(a.particles, b.particles);
-    let (ha, hb) = (a.nl.histories(), b.nl.histories());
+    assert!(
+        a.state.flow.ledger.inserted > 200,
+        "{:?}",
+        a.state.flow.ledger
+    );
+    assert_eq!(a.state.flow.ledger, b.state.flow.ledger);
+    assert_eq!(a.state.particles, b.state.particles);
+    let (ha, hb) = (a.state.nl.histories(), b.state.nl.histories());
     assert!(ha.pairs.len() >= contacts, "{} contacts", ha.pairs.len());
     assert_eq!(ha, hb, "contact histories differ");
     assert!(
-        fewer * a.nl.builds < b.nl.builds,
+        fewer * a.state.nl.builds < b.state.nl.builds,
         "{} builds appending, {} building",
-        a.nl.builds,
-        b.nl.builds
+        a.state.nl.builds,
+        b.state.nl.builds
     );
 }
 
@@ -110,6 +114,6 @@ fn appending_to_the_lists_keeps_the_bits_in_a_turning_mesh_drum() {
     let text = drum();
     appended_lists_keep_the_bits(&text, 2, 100, 2);
     let a = run(&text, 1, true);
-    let meshes = a.nl.histories().meshes.len();
+    let meshes = a.state.nl.histories().meshes.len();
     assert!(meshes > 50, "{meshes} mesh contacts");
 }

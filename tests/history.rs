@@ -58,16 +58,16 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
         a.step();
         b.step();
         if step % 13 == 0 {
-            let mut order: Vec<usize> = (0..a.particles.len()).collect();
+            let mut order: Vec<usize> = (0..a.state.particles.len()).collect();
             order.shuffle(&mut rng);
             a.apply_order(&order);
         }
-        if b.contacts > 0 {
+        if b.last.contacts > 0 {
             contact_steps += 1;
         }
         if step % CHECK_EVERY == 0 || step == STEPS {
             assert_eq!(
-                a.contacts, b.contacts,
+                a.last.contacts, b.last.contacts,
                 "contact counts differ at step {step}"
             );
             assert_same_bits(
@@ -79,14 +79,18 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
     }
     println!(
         "history: builds (a) {} vs (b) {}, final contacts {}, steps with contacts {contact_steps}",
-        a.nl.builds, b.nl.builds, b.contacts
+        a.state.nl.builds, b.state.nl.builds, b.last.contacts
     );
-    assert_eq!(b.nl.builds, 1, "the large skin must never rebuild");
-    assert!(a.nl.builds > 1000, "only {} rebuilds in (a)", a.nl.builds);
+    assert_eq!(b.state.nl.builds, 1, "the large skin must never rebuild");
     assert!(
-        b.contacts > 100,
+        a.state.nl.builds > 1000,
+        "only {} rebuilds in (a)",
+        a.state.nl.builds
+    );
+    assert!(
+        b.last.contacts > 100,
         "too few contacts ({}) to test histories",
-        b.contacts
+        b.last.contacts
     );
 }
 
@@ -95,7 +99,7 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
 /// order given is kept (the lattice's, which re-ordering changes).
 #[test]
 fn new_simulation_starts_in_cell_order_when_reordering_is_on() {
-    let ids = |s: &Simulation| s.particles.id.clone();
+    let ids = |s: &Simulation| s.state.particles.id.clone();
     let mut on = frictional_run(1e-3, 1000);
     let before = ids(&on);
     on.reorder();

@@ -34,7 +34,7 @@ fn run(mut sim: Simulation, steps: usize, isa: Isa) -> Outcome {
     }
     assert_eq!(isa::chosen(), isa);
     let bytes = Checkpoint::capture(&sim, OutputState::default(), "").encode();
-    (state_bits(&sim), sim.contacts, bytes)
+    (state_bits(&sim), sim.last.contacts, bytes)
 }
 
 /// `scenarios/drum-60-mesh.toml` (1,606 spheres in a meshed drum) under a

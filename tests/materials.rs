@@ -323,7 +323,7 @@ fn one_material_gives_the_bits_of_no_materials() {
         // 0.16 s: the box falls onto the floor and piles up
         for _ in 0..8000 {
             sim.step();
-            touched += sim.contacts;
+            touched += sim.last.contacts;
         }
         assert!(touched > 1000, "{touched} contacts");
         state_bits(&sim)
@@ -470,11 +470,11 @@ fn two_materials_of_equal_coefficients_give_the_bits_of_one() {
             .unwrap();
         pool.install(|| {
             let mut sim = loaded(text).prepare().expect("placed").sim;
-            sim.parallel_min_pairs = 0;
+            sim.tuning.parallel_min_pairs = 0;
             let mut touched = 0;
             for _ in 0..8000 {
                 sim.step();
-                touched += sim.contacts;
+                touched += sim.last.contacts;
             }
             assert!(touched > 1000, "{touched} contacts");
             (sim.tables.single_pp(), state_bits(&sim))
@@ -495,7 +495,7 @@ fn through_contact(sim: &mut Simulation) {
     let mut touched = false;
     for _ in 0..1_000_000 {
         sim.step();
-        if sim.contacts > 0 {
+        if sim.last.contacts > 0 {
             touched = true;
         } else if touched {
             return;
@@ -523,7 +523,7 @@ fn a_batch_of_different_pairs_keeps_each_pairs_restitution() {
     }
     let mut sim = sim_of(&l, &spheres, dt);
     through_contact(&mut sim);
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     for (k, &(a, b, e)) in pairs.iter().enumerate() {
         let got = -(p.v[2 * k] - p.v[2 * k + 1]).x / V_APPROACH;
         assert!(rel_err(got, e) < 0.01, "{a}-{b}: {got}, expected {e}");
@@ -544,7 +544,7 @@ fn a_batch_of_different_pairs_keeps_each_pairs_restitution() {
     let mut sim = sim_of(&l, &spheres, t_contact(m, 0.3) / 5000.0);
     through_contact(&mut sim);
     for (k, &(mat, e)) in on_floor.iter().enumerate() {
-        let got = sim.particles.v[k].z / V_APPROACH;
+        let got = sim.state.particles.v[k].z / V_APPROACH;
         assert!(
             rel_err(got, e) < 0.01,
             "material {mat} on W: {got}, expected {e}"

@@ -53,7 +53,7 @@ fn two_triangles() -> Vec<[DVec3; 3]> {
 fn run_with_contacts(sim: &mut Simulation, n: usize, contacts: usize, what: &str) {
     for k in 0..n {
         sim.step();
-        assert_eq!(sim.contacts, contacts, "{what}: step {k}");
+        assert_eq!(sim.last.contacts, contacts, "{what}: step {k}");
     }
 }
 
@@ -95,7 +95,7 @@ fn sphere_rests_on_any_tessellation_at_the_plane_overlap() {
     )
     .build();
     run_with_contacts(&mut plane, 5000, 1, "plane");
-    let z_plane = plane.particles.x[0].z;
+    let z_plane = plane.state.particles.x[0].z;
     assert!(
         (RADIUS - z_plane - d_eq).abs() < 1e-6 * d_eq,
         "plane: {}",
@@ -111,7 +111,7 @@ fn sphere_rests_on_any_tessellation_at_the_plane_overlap() {
         )
         .build();
         run_with_contacts(&mut sim, 5000, 1, what);
-        let p = sim.particles.x[0];
+        let p = sim.state.particles.x[0];
         assert!(
             (p.z - z_plane).abs() < 1e-15,
             "{what}: z {} against the plane's {z_plane}",
@@ -123,9 +123,9 @@ fn sphere_rests_on_any_tessellation_at_the_plane_overlap() {
         );
         // the wall's load is the sphere's weight
         assert!(
-            (sim.wall_force[0].z + m * G).abs() < 1e-9 * m * G,
+            (sim.last.wall_force[0].z + m * G).abs() < 1e-9 * m * G,
             "{what}: {}",
-            sim.wall_force[0]
+            sim.last.wall_force[0]
         );
     }
 }
@@ -155,10 +155,10 @@ fn sphere_rolls_across_a_fine_irregular_floor_as_on_a_plane() {
     for k in 0..70_000 {
         plane.step();
         mesh.step();
-        assert_eq!(mesh.contacts, 1, "step {k}");
-        let d = (mesh.particles.x[0] - plane.particles.x[0]).length();
+        assert_eq!(mesh.last.contacts, 1, "step {k}");
+        let d = (mesh.state.particles.x[0] - plane.state.particles.x[0]).length();
         assert!(d < 1e-6, "step {k}: {d} m from the plane's path");
-        let (v, w) = (mesh.particles.v[0].x, mesh.particles.w[0].y);
+        let (v, w) = (mesh.state.particles.v[0].x, mesh.state.particles.w[0].y);
         if !rolled && (v - w * RADIUS).abs() < 1e-4 {
             // friction spins it up against the rolling torque mu_r R F_n:
             // slip ends when v0 - mu g t = 5/2 (mu - mu_r) g t, at
@@ -173,12 +173,12 @@ fn sphere_rolls_across_a_fine_irregular_floor_as_on_a_plane() {
         }
     }
     assert!(rolled);
-    let v = mesh.particles.v[0].length();
+    let v = mesh.state.particles.v[0].length();
     assert!(v < 1e-3, "still moving at {v} m/s");
     assert!(
-        mesh.particles.x[0].x > -0.05,
+        mesh.state.particles.x[0].x > -0.05,
         "it did roll: {}",
-        mesh.particles.x[0]
+        mesh.state.particles.x[0]
     );
 }
 
@@ -191,13 +191,13 @@ fn restitution(walls: Vec<Wall>, towards: DVec3, feature: DVec3) -> f64 {
     let mut touched = false;
     for _ in 0..20_000 {
         sim.step();
-        touched |= sim.contacts > 0;
-        if touched && sim.contacts == 0 {
+        touched |= sim.last.contacts > 0;
+        if touched && sim.last.contacts == 0 {
             break;
         }
     }
-    assert!(touched && sim.contacts == 0, "the impact did not end");
-    -sim.particles.v[0].dot(towards) / 0.5
+    assert!(touched && sim.last.contacts == 0, "the impact did not end");
+    -sim.state.particles.v[0].dot(towards) / 0.5
 }
 
 #[test]
@@ -258,12 +258,12 @@ fn sphere_slides_down_a_meshed_incline_at_the_closed_form_rate() {
     let x0 = -0.25 * down_slope + (RADIUS - d_eq) * normal;
     let tris = tessellate::plate(&incline, 30, 1);
     let mut sim = one(x0, DVec3::ZERO, vec![mesh_wall("incline", &tris)], 0.3, 0.1).build();
-    let along = |sim: &Simulation| (sim.particles.x[0] - x0).dot(down_slope);
+    let along = |sim: &Simulation| (sim.state.particles.x[0] - x0).dot(down_slope);
     run_with_contacts(&mut sim, 5000, 1, "incline");
     let s1 = along(&sim);
     run_with_contacts(&mut sim, 10_000, 1, "incline");
     let s2 = along(&sim);
-    let v1 = sim.particles.v[0].dot(down_slope);
+    let v1 = sim.state.particles.v[0].dot(down_slope);
     let a = 2.0 * (s2 - s1 - 0.0) / (0.15f64.powi(2) - 0.05f64.powi(2));
     let expected = G * (t.sin() - 0.1 * t.cos());
     assert!(rel_err(a, expected) < 1e-3, "a = {a} against {expected}");
@@ -289,17 +289,17 @@ fn moving_mesh_floors_lift_and_carry_a_sphere() {
     let x0 = DVec3::new(0.01, 0.0, RADIUS - d_eq);
     let mut lift = one(x0, DVec3::ZERO, vec![moving(0.05 * DVec3::Z)], 0.1, 0.0).build();
     run_with_contacts(&mut lift, 20_000, 1, "lift");
-    let (z, vz) = (lift.particles.x[0].z, lift.particles.v[0].z);
+    let (z, vz) = (lift.state.particles.x[0].z, lift.state.particles.v[0].z);
     assert!((vz - 0.05).abs() < 1e-6, "lifted at {vz}");
     assert!((z - (x0.z + 0.05 * 0.2)).abs() < 1e-6, "at {z}");
     // the drive lifts the weight: power m g V
-    assert!(rel_err(-lift.wall_force[0].z, m * G) < 1e-6);
+    assert!(rel_err(-lift.last.wall_force[0].z, m * G) < 1e-6);
 
     let mut belt = one(x0, DVec3::ZERO, vec![moving(0.1 * DVec3::X)], 0.1, 0.5).build();
     run_with_contacts(&mut belt, 20_000, 1, "belt");
-    let v = belt.particles.v[0].x;
+    let v = belt.state.particles.v[0].x;
     assert!(rel_err(v, 0.2 / 7.0) < 1e-3, "carried at {v}");
-    let slip = v - belt.particles.w[0].y * RADIUS - 0.1;
+    let slip = v - belt.state.particles.w[0].y * RADIUS - 0.1;
     assert!(slip.abs() < 1e-4, "slips at {slip} m/s");
 }
 
@@ -337,7 +337,7 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             sim.step();
         }
         at = steps;
-        let Shape::Mesh(m) = sim.walls.surfaces[0].shape else {
+        let Shape::Mesh(m) = sim.state.walls.surfaces[0].shape else {
             panic!("a mesh surface")
         };
         let q = DQuat::from_axis_angle(DVec3::X, f64::to_radians(angle));
@@ -348,7 +348,7 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             "t = {t} s: {d} m off the programmed {angle} degrees"
         );
         // walls.pvd draws the triangles where they are
-        let drawn = sim.walls.meshes(0.1);
+        let drawn = sim.state.walls.meshes(0.1);
         assert_eq!((drawn.len(), drawn[0].1.polys.len()), (1, 2));
         let off = (drawn[0].1.points.iter())
             .map(|p| (*p - q * corner).length())

@@ -49,14 +49,14 @@ fn roll(rolling: Rolling, v0: f64, t_end: f64) -> (f64, f64, Simulation, Vec<f64
     let n = (t_end / DT).round() as usize;
     for _ in 0..n {
         sim.step();
-        let v = sim.particles.v[0].x;
+        let v = sim.state.particles.v[0].x;
         speeds.push(v);
-        spins.push(sim.particles.w[0].length());
+        spins.push(sim.state.particles.w[0].length());
         if stop.is_none() && v <= 0.0 {
-            stop = Some((sim.particles.x[0].x, sim.time()));
+            stop = Some((sim.state.particles.x[0].x, sim.time()));
         }
     }
-    let (x, t) = stop.unwrap_or((sim.particles.x[0].x, sim.time()));
+    let (x, t) = stop.unwrap_or((sim.state.particles.x[0].x, sim.time()));
     (x, t, sim, speeds, spins)
 }
 
@@ -104,7 +104,7 @@ fn epsd_rolling_stops_and_stays() {
     let wmax = w[i0..].iter().cloned().fold(0.0, f64::max);
     eprintln!(
         "epsd: max |w| after t_stop + 0.05 s: {wmax:.3e}; final x {}",
-        sim.particles.x[0].x
+        sim.state.particles.x[0].x
     );
     assert!(wmax < 1e-6, "{wmax}");
 }
@@ -115,7 +115,7 @@ fn epsd_rolling_stops_and_stays() {
 fn no_rolling_resistance_keeps_rolling() {
     let v0 = 0.1;
     let (_, _, sim, _, _) = roll(Rolling::None, v0, 0.2);
-    let v = sim.particles.v[0].x;
+    let v = sim.state.particles.v[0].x;
     eprintln!("none: v {v:.9} ({:.2e})", rel_err(v, v0));
     assert!(rel_err(v, v0) < 1e-6);
 }
@@ -142,10 +142,10 @@ fn slope_holds_below_mu_r_rolls_above() {
             while sim.time() < 0.3 - 0.5 * DT {
                 sim.step();
                 if (sim.time() - 0.1).abs() < 0.5 * DT {
-                    v_half = sim.particles.v[0].x;
+                    v_half = sim.state.particles.v[0].x;
                 }
             }
-            let (x, v) = (sim.particles.x[0].x, sim.particles.v[0].x);
+            let (x, v) = (sim.state.particles.x[0].x, sim.state.particles.v[0].x);
             eprintln!("{rolling:?} tan {tan}: x {x:.3e} v {v:.3e}");
             if holds {
                 let lim = if rolling == Rolling::Epsd { 1e-6 } else { 1e-5 };
@@ -305,10 +305,10 @@ fn angular_momentum_pp() {
                 RHO,
             )
             .build();
-        let l0 = sim.particles.angular_momentum();
-        let w0 = sim.particles.w[0];
+        let l0 = sim.state.particles.angular_momentum();
+        let w0 = sim.state.particles.w[0];
         let imp = run_impact(sim, 100_000);
-        let p = &imp.sim.particles;
+        let p = &imp.sim.state.particles;
         let dl = (p.angular_momentum() - l0).length();
         let dspin = (p.w[0] - w0).length() * p.inertia[0];
         (dl, dspin, imp.steps)

@@ -47,47 +47,53 @@ fn settled_bed_stays_at_rest_over_rebuilds() {
         .build();
     // settle: until every particle is below V_MAX/10 (checked every 1000 steps), at most 0.8 s
     while sim.time() < 0.8
-        && (!sim.step.is_multiple_of(1000) || max_speed(&sim.particles) > 0.1 * V_MAX)
+        && (!sim.state.step.is_multiple_of(1000) || max_speed(&sim.state.particles) > 0.1 * V_MAX)
     {
         sim.step();
     }
-    let v_settled = max_speed(&sim.particles);
-    let ke = sim.particles.kinetic_translational();
-    let top = sim.particles.x.iter().map(|x| x.z).fold(0.0, f64::max);
+    let v_settled = max_speed(&sim.state.particles);
+    let ke = sim.state.particles.kinetic_translational();
+    let top = sim
+        .state
+        .particles
+        .x
+        .iter()
+        .map(|x| x.z)
+        .fold(0.0, f64::max);
     println!(
         "settled at t = {:.2} s: max speed {v_settled:.2e} m/s, KE {ke:.2e} J, top {top:.4} m, contacts {}",
         sim.time(),
-        sim.contacts
+        sim.last.contacts
     );
     assert!(v_settled < V_MAX, "bed not settled: max speed {v_settled}");
     assert!(top < 0.09, "bed did not fall into place (top at {top} m)");
 
     sim.params.reorder_interval = 25;
-    let builds0 = sim.nl.builds;
-    let x0 = sim.particles.x.clone();
-    let ids0 = sim.particles.id.clone();
+    let builds0 = sim.state.nl.builds;
+    let x0 = sim.state.particles.x.clone();
+    let ids0 = sim.state.particles.id.clone();
     let mut worst = 0.0f64;
     for k in 1..=10_000u64 {
         // offset from the re-ordering steps (every 25), which rebuild anyway
         if k % 50 == 10 {
-            sim.nl.invalidate();
+            sim.state.nl.invalidate();
         }
         sim.step();
-        let v = max_speed(&sim.particles);
+        let v = max_speed(&sim.state.particles);
         worst = worst.max(v);
         assert!(v < V_MAX, "step {k} after settling: max speed {v} m/s");
     }
-    let builds = sim.nl.builds - builds0;
+    let builds = sim.state.nl.builds - builds0;
     // largest displacement since settling, matched by id
-    let ix = sim.particles.index_by_id();
+    let ix = sim.state.particles.index_by_id();
     let creep = ids0
         .iter()
         .zip(&x0)
-        .map(|(&id, x)| (sim.particles.x[ix[id as usize]] - *x).length())
+        .map(|(&id, x)| (sim.state.particles.x[ix[id as usize]] - *x).length())
         .fold(0.0, f64::max);
     println!(
         "over 0.1 s: {builds} builds, max speed {worst:.2e} m/s, final {:.2e}, max displacement {creep:.2e} m",
-        max_speed(&sim.particles)
+        max_speed(&sim.state.particles)
     );
     assert!(builds >= 200 + 400, "only {builds} rebuilds");
     // at rest: nothing moved by more than a micrometre (0.02 % of a radius)

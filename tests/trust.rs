@@ -463,8 +463,8 @@ fn injected_nan_is_caught_and_named() {
         sim.step();
     }
     let k = 7;
-    sim.particles.v[k].y = f64::NAN;
-    let id = sim.particles.id[k];
+    sim.state.particles.v[k].y = f64::NAN;
+    let id = sim.state.particles.id[k];
     let ctl = Control {
         checkpoint_dir: Some(d.join("run/checkpoints")),
         ..Control::default()
@@ -476,9 +476,9 @@ fn injected_nan_is_caught_and_named() {
     assert!(m.contains(&format!("particle {id} at")), "{m}");
     assert!(m.contains("non-finite"), "{m}");
     assert!(
-        sim.step <= 5 + 16,
+        sim.state.step <= 5 + 16,
         "caught within one scan interval: step {}",
-        sim.step
+        sim.state.step
     );
 }
 

@@ -36,11 +36,11 @@ fn spin(twisting: bool, rolling: Rolling, mu_t: f64, t_end: f64) -> (Option<f64>
     let mut stop = None;
     while sim.time() < t_end {
         sim.step();
-        if stop.is_none() && sim.particles.w[0].z <= 0.0 {
+        if stop.is_none() && sim.state.particles.w[0].z <= 0.0 {
             stop = Some(sim.time());
         }
     }
-    (stop, sim.particles.w[0].z)
+    (stop, sim.state.particles.w[0].z)
 }
 
 #[test]

@@ -96,7 +96,7 @@ fn elastic_error(dt: f64, mode: VelocityAtForce) -> f64 {
     while sim.time() < 0.05 {
         sim.step();
         if sim.time() > 0.025 {
-            let r = rho(sim.particles.x[0]);
+            let r = rho(sim.state.particles.x[0]);
             let elastic = KN * (RADIUS + r - DRUM);
             sum += elastic / (m * W * W * r) - 1.0;
             count += 1;
@@ -137,12 +137,13 @@ fn friction_error(dt: f64, mode: VelocityAtForce) -> f64 {
     while sim.time() < 0.05 {
         sim.step();
         if sim.time() > 0.025 {
-            let x = sim.particles.x[0];
+            let x = sim.state.particles.x[0];
             let n = DVec3::new(x.x, 0.0, x.z) / rho(x);
-            let f = -sim.wall_force[0];
+            let f = -sim.last.wall_force[0];
             let f_t = f - f.dot(n) * n;
             // the centripetal load of the sphere's own circular motion
-            let v_around = sim.particles.v[0] - sim.particles.v[0].dot(DVec3::Y) * DVec3::Y;
+            let v_around =
+                sim.state.particles.v[0] - sim.state.particles.v[0].dot(DVec3::Y) * DVec3::Y;
             let load = m * v_around.length_squared() / rho(x);
             sum += f_t.length() / (mu_s * load) - 1.0;
             count += 1;

@@ -101,7 +101,7 @@ fn empty() -> Simulation {
 
 /// What the reader must find in one frame, from the state just written.
 fn expected_frame(sim: &Simulation, plane_half: f64) -> Value {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let v3 = |v: DVec3| json!([v.x, v.y, v.z]);
     let particles: serde_json::Map<String, Value> = (0..p.len())
         .map(|k| {
@@ -117,7 +117,7 @@ fn expected_frame(sim: &Simulation, plane_half: f64) -> Value {
             (p.id[k].to_string(), e)
         })
         .collect();
-    let meshes = sim.walls.meshes(plane_half);
+    let meshes = sim.state.walls.meshes(plane_half);
     let mut wall = Vec::new();
     let mut cell_sizes = Vec::new();
     for (w, m) in &meshes {

@@ -70,12 +70,12 @@ fn sphere_rolls_off_plate_edge_and_falls() {
     let mut worst_face = 0.0f64;
     while sim.time() < 0.3 {
         sim.step();
-        let x = sim.particles.x[0];
+        let x = sim.state.particles.x[0];
         if x.x < 0.03 - 1e-4 {
             worst_face = worst_face.max((x.z - (RADIUS - d_eq)).abs());
         }
     }
-    let x = sim.particles.x[0];
+    let x = sim.state.particles.x[0];
     println!("plate edge: height error over face {worst_face:.2e} m, final x = {x}");
     assert!(
         worst_face < 1e-3 * RADIUS,
@@ -83,7 +83,7 @@ fn sphere_rolls_off_plate_edge_and_falls() {
     );
     assert!(x.x > 0.03, "did not pass the edge: {x}");
     assert!(x.z < -RADIUS, "did not fall below the plate: {x}");
-    assert_eq!(sim.contacts, 0);
+    assert_eq!(sim.last.contacts, 0);
 }
 
 /// Beyond a corner of the plate, the contact is with the corner point `c`:
@@ -130,8 +130,8 @@ fn plate_corner_and_edge_normals() {
         .dt(1e-6)
         .no_gravity()
         .build();
-    let f = sim.particles.f[0];
-    assert_eq!(sim.contacts, 1);
+    let f = sim.state.particles.f[0];
+    assert_eq!(sim.last.contacts, 1);
     assert!(
         (f.normalize() - dir).length() < 1e-12,
         "force {f} not along {dir}"
@@ -142,7 +142,7 @@ fn plate_corner_and_edge_normals() {
         f.length(),
         KN * d
     );
-    assert!((sim.wall_force[0] + f).length() < 1e-12 * f.length());
+    assert!((sim.last.wall_force[0] + f).length() < 1e-12 * f.length());
 }
 
 /// A sphere resting at the bottom of a drum (inner radius 0.1 m, axis y)
@@ -181,20 +181,20 @@ fn drum_wall_drags_resting_sphere_along_surface_velocity() {
     let mut worst_cos = 1.0f64;
     while sim.time() < 0.05 {
         sim.step();
-        let x = sim.particles.x[0];
-        let hit = sim.walls.surfaces[0]
+        let x = sim.state.particles.x[0];
+        let hit = sim.state.walls.surfaces[0]
             .shape
             .hit(x, RADIUS, 0.0)
             .expect("left the drum wall");
-        let surface_v = sim.walls.motion[0].omega.cross(hit.p - rot.point);
-        let f = -sim.wall_force[0]; // force on the sphere
+        let surface_v = sim.state.walls.motion[0].omega.cross(hit.p - rot.point);
+        let f = -sim.last.wall_force[0]; // force on the sphere
         let f_t = f - f.dot(hit.n) * hit.n;
         if sim.time() <= 0.01 {
             let cos = f_t.dot(surface_v) / (f_t.length() * surface_v.length());
             worst_cos = worst_cos.min(cos);
         }
     }
-    let v = sim.particles.v[0];
+    let v = sim.state.particles.v[0];
     println!("drum: worst direction cosine {worst_cos:.6}, v after 50 ms = {v}");
     assert!(
         worst_cos > 0.999,

@@ -47,7 +47,7 @@ pub struct Simulation {
 impl Drop for Simulation {
     fn drop(&mut self) {
         let sim = self.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        Python::with_gil(|py| views::detach(py, &mut self.views, &mut sim.particles, true));
+        Python::with_gil(|py| views::detach(py, &mut self.views, &mut sim.state.particles, true));
     }
 }
 
@@ -67,8 +67,9 @@ fn advance(py: Python<'_>, sim: &mut Sim, pool: &ThreadPool, max: u64) -> PyResu
 }
 
 impl Simulation {
-    fn of(loaded: Loaded, sim: Sim, threads: Option<usize>) -> PyResult<Self> {
+    fn of(loaded: Loaded, mut sim: Sim, threads: Option<usize>) -> PyResult<Self> {
         let pool = driver::pool(threads).map_err(to_py)?;
+        sim.tuning.threads = Some(pool.current_num_threads());
         Ok(Simulation {
             text: driver::scenario_text(&loaded),
             sim: Mutex::new(sim),
@@ -82,7 +83,7 @@ impl Simulation {
         let mut me = slf.borrow_mut();
         let me = &mut *me;
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        views::view(slf.py(), &mut me.views, &sim.particles, field)
+        views::view(slf.py(), &mut me.views, &sim.state.particles, field)
     }
 
     fn sim(&self) -> MutexGuard<'_, Sim> {
@@ -145,7 +146,7 @@ impl Simulation {
         let mut me = slf.borrow_mut();
         let me = &mut *me;
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        views::detach(py, &mut me.views, &mut sim.particles, false);
+        views::detach(py, &mut me.views, &mut sim.state.particles, false);
         advance(py, sim, &me.pool, n)
     }
 
@@ -170,8 +171,8 @@ impl Simulation {
                     scree::driver::MAX_STEPS
                 ))
             })?;
-        views::detach(py, &mut me.views, &mut sim.particles, false);
-        let n = target.saturating_sub(sim.step);
+        views::detach(py, &mut me.views, &mut sim.state.particles, false);
+        let n = target.saturating_sub(sim.state.step);
         advance(py, sim, &me.pool, n)
     }
 
@@ -209,7 +210,7 @@ impl Simulation {
     /// Steps taken.
     #[getter]
     fn steps(&self) -> u64 {
-        self.sim().step
+        self.sim().state.step
     }
 
     /// Time step (s).
@@ -220,7 +221,7 @@ impl Simulation {
 
     /// Number of particles.
     fn __len__(&self) -> usize {
-        self.sim().particles.len()
+        self.sim().state.particles.len()
     }
 
     /// Worker threads.
@@ -232,20 +233,20 @@ impl Simulation {
     /// Contacts (pairs and walls) at the last force evaluation.
     #[getter]
     fn contact_count(&self) -> usize {
-        self.sim().contacts
+        self.sim().last.contacts
     }
 
     /// Largest overlap / smaller radius at the last force evaluation.
     #[getter]
     fn max_overlap_ratio(&self) -> f64 {
-        self.sim().max_overlap_ratio
+        self.sim().last.max_overlap_ratio
     }
 
     /// Translational plus rotational kinetic energy (J).
     #[getter]
     fn kinetic_energy(&self) -> f64 {
         let sim = self.sim();
-        let p = &sim.particles;
+        let p = &sim.state.particles;
         p.kinetic_translational() + p.kinetic_rotational()
     }
 
@@ -327,7 +328,13 @@ impl Simulation {
     /// force (N) as a `(3,)` float64 array.
     fn wall_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (w, f) in self.loaded.setup.walls.iter().zip(&self.sim().wall_force) {
+        for (w, f) in self
+            .loaded
+            .setup
+            .walls
+            .iter()
+            .zip(&self.sim().last.wall_force)
+        {
             d.set_item(&w.name, PyArray1::from_vec(py, f.to_array().to_vec()))?;
         }
         Ok(d)
@@ -338,8 +345,8 @@ impl Simulation {
         format!(
             "<scree.Simulation of {}: {} particles, step {}, t = {} s>",
             self.loaded.name,
-            sim.particles.len(),
-            sim.step,
+            sim.state.particles.len(),
+            sim.state.step,
             sim.time()
         )
     }

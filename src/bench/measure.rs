@@ -97,10 +97,11 @@ pub fn measure(
     steps: u64,
 ) -> Result<BenchRow, Error> {
     let pool = crate::driver::pool(Some(threads))?;
+    sim.tuning.threads = Some(threads);
     // one warm-up step outside the timed window (lists built, pages touched)
     pool.install(|| sim.step());
     let probe0 = clock_probe();
-    let builds0 = sim.nl.builds;
+    let builds0 = sim.state.nl.builds;
     let mut contacts = 0u64;
     let mut listed = 0u64;
     let mut tested = 0u64;
@@ -108,8 +109,8 @@ pub fn measure(
     let c0 = cpu_seconds();
     pool.install(|| {
         sim.steps_while(steps, |sim| {
-            contacts += sim.contacts as u64;
-            listed += sim.nl.pairs.len() as u64;
+            contacts += sim.last.contacts as u64;
+            listed += sim.state.nl.pairs.len() as u64;
             tested += sim.pairs_tested() as u64;
             true
         });
@@ -117,7 +118,7 @@ pub fn measure(
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds() - c0;
     let probe = 0.5 * (probe0 + clock_probe());
-    let n = sim.particles.len();
+    let n = sim.state.particles.len();
     Ok(BenchRow {
         case: case.to_string(),
         threads,
@@ -132,7 +133,7 @@ pub fn measure(
         pairs_listed_mean: listed as f64 / steps as f64,
         pairs_tested_mean: tested as f64 / steps as f64,
         near_fraction: sim.near_fraction_now(),
-        rebuilds_per_1000_steps: (sim.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
+        rebuilds_per_1000_steps: (sim.state.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
         clock_probe_gops: probe,

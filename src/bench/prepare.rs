@@ -19,7 +19,7 @@ fn replicate(sim: Simulation, copies: usize, loaded: &Loaded) -> Simulation {
     if copies <= 1 {
         return sim;
     }
-    let mut walls = sim.walls.walls.clone();
+    let mut walls = sim.state.walls.walls.clone();
     let (axis, len) = match walls[0].shapes[0] {
         crate::walls::Shape::Cylinder(c) => (c.axis, 2.0 * c.half_length),
         _ => (DVec3::Y, 0.0),
@@ -36,7 +36,7 @@ fn replicate(sim: Simulation, copies: usize, loaded: &Loaded) -> Simulation {
             _ => {}
         }
     }
-    let src = &sim.particles;
+    let src = &sim.state.particles;
     let mut p = crate::state::Particles::default();
     for c in 0..copies {
         let off = axis * (shift0 + c as f64 * len);
@@ -61,10 +61,10 @@ fn replicate(sim: Simulation, copies: usize, loaded: &Loaded) -> Simulation {
         p,
         crate::walls::WallSet::new(walls),
     );
-    out.step = sim.step;
-    out.walls.update(out.time());
+    out.state.step = sim.state.step;
+    out.state.walls.update(out.time());
     out.reorder();
-    out.flow = loaded.flow_of(&out.particles);
+    out.state.flow = loaded.flow_of(&out.state.particles);
     out
 }
 
@@ -138,8 +138,9 @@ pub fn prepare(case: &Case, threads: usize, sets: &[String]) -> Result<Simulatio
     let mut prep = loaded.prepare()?;
     let target = (case.prepare_until / loaded.setup.params.dt).round() as u64;
     let pool = crate::driver::pool(Some(threads))?;
+    prep.sim.tuning.threads = Some(threads);
     pool.install(|| {
-        while prep.sim.step < target {
+        while prep.sim.state.step < target {
             prep.sim.step();
         }
     });
@@ -213,18 +214,30 @@ caps = true
     fn a_replicated_bed_keeps_its_materials_and_pair_tables() {
         let loaded = Loaded::from_text("two.toml", TWO, &[]).unwrap();
         let sim = loaded.prepare().unwrap().sim;
-        let count =
-            |s: &Simulation, m: u16| s.particles.material.iter().filter(|&&k| k == m).count();
+        let count = |s: &Simulation, m: u16| {
+            s.state
+                .particles
+                .material
+                .iter()
+                .filter(|&&k| k == m)
+                .count()
+        };
         assert_eq!((count(&sim, 0), count(&sim, 1)), (20, 20));
         let tables = sim.tables.clone();
-        let mass = |s: &Simulation| s.particles.mass.iter().sum::<f64>();
+        let mass = |s: &Simulation| s.state.particles.mass.iter().sum::<f64>();
         let m1 = mass(&sim);
         let out = replicate(sim, 3, &loaded);
         assert_eq!(out.tables, tables);
         assert_eq!(out.tables.materials(), 2);
         assert_eq!((count(&out, 0), count(&out, 1)), (60, 60));
         // each particle keeps the material of its mass (B is 1.8 times as dense)
-        for (m, &k) in out.particles.mass.iter().zip(&out.particles.material) {
+        for (m, &k) in out
+            .state
+            .particles
+            .mass
+            .iter()
+            .zip(&out.state.particles.material)
+        {
             let density = m / (4.0 / 3.0 * std::f64::consts::PI * 0.006f64.powi(3));
             let want = if k == 0 { 2500.0 } else { 4500.0 };
             assert!(

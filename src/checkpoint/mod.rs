@@ -142,26 +142,26 @@ pub struct Snapshot<'a> {
 impl<'a> Snapshot<'a> {
     /// Captures the simulation's state (no force evaluation, nothing changes).
     pub fn of(sim: &'a Simulation, outputs: OutputState, scenario: &'a str) -> Self {
-        let h = sim.nl.histories();
+        let h = sim.state.nl.histories();
         let (pair_hist, wall_hist, mesh_hist) = (h.pairs, h.walls, h.meshes);
         Snapshot {
             meta: Meta {
                 scree_version: env!("CARGO_PKG_VERSION").to_string(),
                 scenario_hash: scenario_hash(scenario),
-                step: sim.step,
+                step: sim.state.step,
                 time: sim.time(),
-                particles: sim.particles.len() as u64,
+                particles: sim.state.particles.len() as u64,
                 pair_histories: pair_hist.len() as u64,
                 wall_histories: wall_hist.len() as u64,
                 mesh_histories: mesh_hist.len() as u64,
             },
-            particles: &sim.particles,
+            particles: &sim.state.particles,
             pair_hist,
             wall_hist,
             mesh_hist,
-            mesh_digests: mesh_digests(&sim.walls),
-            last: sim.last_evaluation(),
-            flow: sim.flow.state(),
+            mesh_digests: mesh_digests(&sim.state.walls),
+            last: sim.last.clone(),
+            flow: sim.state.flow.state(),
             outputs,
             scenario,
         }

@@ -45,7 +45,7 @@ fn round_trips_and_resumes_bit_identically() {
         ck.meta.pair_histories > 0 && ck.meta.wall_histories > 0,
         "{:?} {}",
         ck.meta,
-        a.contacts
+        a.last.contacts
     );
     let back = Checkpoint::decode(&ck.encode()).unwrap();
     assert_eq!(back, ck);
@@ -54,21 +54,21 @@ fn round_trips_and_resumes_bit_identically() {
         a.law,
         a.tables.clone(),
         back.body.particles.clone(),
-        WallSet::new(a.walls.walls.clone()),
+        WallSet::new(a.state.walls.walls.clone()),
         back.meta.step,
         &back.body.pair_hist,
         &back.body.wall_hist,
         &back.body.mesh_hist,
         back.body.last.clone(),
     );
-    assert_eq!(b.last_evaluation(), a.last_evaluation());
+    assert_eq!(b.last, a.last);
     for _ in 0..300 {
         a.step();
         b.step();
     }
-    assert_eq!(a.particles, b.particles);
-    assert_eq!(a.nl.histories(), b.nl.histories());
-    assert_eq!(a.last_evaluation(), b.last_evaluation());
+    assert_eq!(a.state.particles, b.state.particles);
+    assert_eq!(a.state.nl.histories(), b.state.nl.histories());
+    assert_eq!(a.last, b.last);
 }
 
 #[test]

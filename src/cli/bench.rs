@@ -25,12 +25,12 @@ fn export_lammps(
         )));
     }
     let sim = prepare(case, threads, sets)?;
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     // the box takes in the walls (as drawn for ParaView) and a margin of two
     // diameters, so that no sphere touching a wall is outside it
     let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
     let (plo, phi) = lammps::bounds(p.x.iter().copied(), 0.0);
-    let meshes = sim.walls.meshes((phi - plo).max_element().max(1e-3));
+    let meshes = sim.state.walls.meshes((phi - plo).max_element().max(1e-3));
     let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
     let (lo, hi) = lammps::bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
     let title = format!(
@@ -38,7 +38,7 @@ fn export_lammps(
         case.name,
         case.file,
         sim.time(),
-        sim.step
+        sim.state.step
     );
     std::fs::create_dir_all(dir).map_err(failed)?;
     let write = || -> std::io::Result<()> {
@@ -53,7 +53,7 @@ fn export_lammps(
         sim.time()
     );
     // bench/lammps/drum.in: a drum on the y axis through the origin
-    let first = sim.walls.walls.first().and_then(|w| w.shapes.first());
+    let first = sim.state.walls.walls.first().and_then(|w| w.shapes.first());
     if let Some(crate::walls::Shape::Cylinder(c)) = first
         && c.center == DVec3::ZERO
         && c.axis.y.abs() == 1.0
@@ -149,14 +149,14 @@ fn as_failure(e: Error) -> Error {
 
 /// The prepared state with the comparison switches of the command line.
 fn tuned(mut s: Simulation, a: &super::BenchArgs) -> Simulation {
-    s.batch_pairs = !a.scalar_kernel;
-    s.append_lists = !a.rebuild_on_insert;
+    s.tuning.batch_pairs = !a.scalar_kernel;
+    s.tuning.append_lists = !a.rebuild_on_insert;
     if a.serial_forces {
-        s.parallel_min_pairs = usize::MAX;
+        s.tuning.parallel_min_pairs = usize::MAX;
     }
     if let Some(f) = a.near_fraction {
-        s.near_fraction = f;
-        s.near_tuned = false;
+        s.tuning.near_fraction = f;
+        s.tuning.near_tuned = false;
     }
     s
 }

@@ -78,8 +78,8 @@ fn go(run: &mut Run, pool: &rayon::ThreadPool, quiet: bool) -> Result<(), Error>
     if !quiet {
         eprintln!(
             "running {} particles from step {} to {} ({} s) on {} thread(s) into {}",
-            run.sim.particles.len(),
-            run.sim.step,
+            run.sim.state.particles.len(),
+            run.sim.state.step,
             plan.total_steps,
             duration,
             pool.current_num_threads(),
@@ -87,26 +87,27 @@ fn go(run: &mut Run, pool: &rayon::ThreadPool, quiet: bool) -> Result<(), Error>
         );
     }
     let bar = progress_bar(plan.total_steps, quiet);
-    let start = run.sim.particle_steps;
+    let start = run.sim.state.particle_steps;
     let t0 = Instant::now();
     let mut blocked: Vec<bool> = run
         .sim
+        .state
         .flow
         .inflows
         .iter()
         .map(|f| f.state.blocked)
         .collect();
     let result = run.advance(pool, |sim: &Simulation| {
-        let rate = (sim.particle_steps - start) as f64 / t0.elapsed().as_secs_f64().max(1e-9);
-        bar.set_position(sim.step);
+        let rate = (sim.state.particle_steps - start) as f64 / t0.elapsed().as_secs_f64().max(1e-9);
+        bar.set_position(sim.state.step);
         let mut msg = format!(
             "{:.4} s of {} s | {} particles | {:.3e} particle-steps/s",
             sim.time(),
             duration,
-            sim.particles.len(),
+            sim.state.particles.len(),
             rate
         );
-        for (f, was) in sim.flow.inflows.iter().zip(&mut blocked) {
+        for (f, was) in sim.state.flow.inflows.iter().zip(&mut blocked) {
             let t = sim.time();
             if f.state.blocked {
                 msg += &format!(" | inflow {} blocked", f.spec.name);

@@ -25,8 +25,8 @@ impl Monitor {
         Monitor {
             e0: None,
             scale: 0.0,
-            good: sim.particles.clone(),
-            good_step: sim.step,
+            good: sim.state.particles.clone(),
+            good_step: sim.state.step,
             last_frame_step: None,
         }
     }
@@ -40,7 +40,7 @@ pub(super) fn check(
     full: bool,
     energy: bool,
 ) -> Result<(), String> {
-    let r = sim.max_overlap_ratio;
+    let r = sim.last.max_overlap_ratio;
     if r.is_nan() || r > ctl.max_overlap_ratio {
         return Err(format!(
             "overlap of {r:.4} times the smaller radius (limit checks.max_overlap_ratio = {}): {}",
@@ -51,7 +51,7 @@ pub(super) fn check(
     if !full {
         return Ok(());
     }
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let bad: Vec<usize> = (0..p.len())
         .filter(|&k| !(p.x[k].is_finite() && p.v[k].is_finite() && p.w[k].is_finite()))
         .collect();
@@ -93,8 +93,8 @@ pub(super) fn check(
     // the inspection snapshot is kept at series rows only: a copy of every
     // particle each scan would cost O(N) memory traffic every few steps
     if energy {
-        mon.good.clone_from(&sim.particles);
-        mon.good_step = sim.step;
+        mon.good.clone_from(&sim.state.particles);
+        mon.good_step = sim.state.step;
     }
     Ok(())
 }
@@ -103,7 +103,7 @@ pub(super) fn check(
 /// smaller radius (a NaN ratio first), with its description: ids and
 /// positions.
 fn deepest(sim: &Simulation) -> Option<(ContactView<'_>, String)> {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let mut best: Option<(f64, ContactView)> = None;
     sim.for_each_contact(|c| {
         let r = c.overlap / c.radius;
@@ -124,8 +124,8 @@ fn deepest(sim: &Simulation) -> Option<(ContactView<'_>, String)> {
             "particle {} at {:?} against wall `{}`{}",
             p.id[k],
             p.x[k].to_array(),
-            sim.walls.walls[w as usize].name,
-            if sim.step <= 10 {
+            sim.state.walls.walls[w as usize].name,
+            if sim.state.step <= 10 {
                 " (so early that the particle was probably inserted inside or behind the wall)"
             } else {
                 ""
@@ -208,7 +208,7 @@ pub(super) fn blow_up(
     let mut notes = Vec::new();
     if mon.last_frame_step != Some(mon.good_step) {
         let t = crate::sim::time_of(mon.good_step, sim.params.dt);
-        let mut walls = WallSet::new(sim.walls.walls.clone());
+        let mut walls = WallSet::new(sim.state.walls.walls.clone());
         walls.update(t);
         match out.write_frame_of(t, &mon.good, &walls) {
             Ok(()) => notes.push(format!(
@@ -220,7 +220,7 @@ pub(super) fn blow_up(
         }
     }
     if let Some(dir) = &ctl.checkpoint_dir {
-        let path = dir.join(format!("blowup-{:012}.bin", sim.step));
+        let path = dir.join(format!("blowup-{:012}.bin", sim.state.step));
         let snap = checkpoint::Snapshot::of(sim, out.state(), &ctl.scenario);
         let r = std::fs::create_dir_all(dir).and_then(|_| snap.save(&path));
         match r {
@@ -231,13 +231,13 @@ pub(super) fn blow_up(
             Err(e) => notes.push(format!("could not write {}: {e}", path.display())),
         }
     }
-    let deep = sim.max_overlap_ratio > ctl.max_overlap_ratio;
+    let deep = sim.last.max_overlap_ratio > ctl.max_overlap_ratio;
     let impact = (deep && ctl.dt_resolved)
         .then(|| impact_note(sim, ctl.max_overlap_ratio))
         .flatten();
     super::Failure::BlowUp(format!(
         "blow-up at step {} (t = {} s): {what}. Likely cause: {}. {}",
-        sim.step,
+        sim.state.step,
         sim.time(),
         match impact {
             Some(why) => why,
@@ -255,7 +255,7 @@ pub(super) fn blow_up(
 pub(super) fn dt_resolved(loaded: &Loaded, sim: &Simulation) -> bool {
     let d = crate::scenario::derived::derive(
         &loaded.setup,
-        &sim.particles,
+        &sim.state.particles,
         loaded.scenario.run.max_dt_fraction,
         loaded.scenario.run.reference_speed,
     );
@@ -264,7 +264,7 @@ pub(super) fn dt_resolved(loaded: &Loaded, sim: &Simulation) -> bool {
 
 /// The numbers behind "dt too large" for a blow-up message.
 pub(super) fn dt_note(loaded: &Loaded, sim: &Simulation) -> String {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let mmin = p.mass.iter().cloned().fold(f64::INFINITY, f64::min);
     let d = crate::scenario::derived::derive(
         &loaded.setup,
@@ -273,8 +273,8 @@ pub(super) fn dt_note(loaded: &Loaded, sim: &Simulation) -> String {
         loaded.scenario.run.reference_speed,
     );
     let stiff = match loaded.setup.law.normal {
-        crate::contact::NormalModel::Hooke => format!("k_n = {} N/m", sim.pp.kn),
-        crate::contact::NormalModel::Hertz => format!("E* = {:.4e} Pa", sim.pp.e_star),
+        crate::contact::NormalModel::Hooke => format!("k_n = {} N/m", sim.tables.pp(0, 0).kn),
+        crate::contact::NormalModel::Hertz => format!("E* = {:.4e} Pa", sim.tables.pp(0, 0).e_star),
     };
     format!(
         "dt too large: dt = {} s is {:.3} of the critical time {:.4e} s ({stiff}, smallest mass {mmin:.4e} kg); \
@@ -334,7 +334,7 @@ normal = [0.0, 0.0, 1.0]
         check(&sim, &ctl, &mut mon, true, true).expect("conserved within 5 %");
         assert_eq!(mon.good_step, 4000, "snapshot taken at the passing check");
         // 20 % more speed: the kinetic energy grows by 44 %
-        for v in sim.particles.v.iter_mut() {
+        for v in sim.state.particles.v.iter_mut() {
             *v *= 1.2;
         }
         let e = check(&sim, &ctl, &mut mon, true, true).unwrap_err();

@@ -199,8 +199,10 @@ impl Run {
         ctl: &Control,
         progress: impl FnMut(&Simulation) + Send,
     ) -> Result<Summary, Error> {
-        let start_step = self.sim.step;
-        let particle_steps_before = self.sim.particle_steps;
+        let start_step = self.sim.state.step;
+        let particle_steps_before = self.sim.state.particle_steps;
+        // the step's team as large as the pool
+        self.sim.tuning.threads = Some(pool.current_num_threads());
         let t0 = Instant::now();
         let (sim, out, plan) = (&mut self.sim, &mut self.out, self.plan);
         let outcome = pool.install(|| advance_with(sim, plan, out, ctl, progress))?;
@@ -208,18 +210,18 @@ impl Run {
         if let Outcome::Interrupted { signal } = outcome {
             return Err(Error::Interrupted {
                 signal,
-                step: self.sim.step,
+                step: self.sim.state.step,
                 time: self.sim.time(),
                 checkpoint: checkpoint::dir_of(&self.dir)
-                    .join(checkpoint::file_name(self.sim.step)),
+                    .join(checkpoint::file_name(self.sim.state.step)),
                 dir: self.dir.clone(),
             });
         }
         let scenario =
             serde_json::to_value(&self.loaded.resolved).unwrap_or(serde_json::Value::Null);
         let mut summary = Summary::new(
-            self.sim.particles.len(),
-            self.sim.step,
+            self.sim.state.particles.len(),
+            self.sim.state.step,
             self.sim.time(),
             wall,
             pool.current_num_threads(),
@@ -228,7 +230,7 @@ impl Run {
         if wall > 0.0 {
             // the count changes with inflows and outflows
             summary.particle_steps_per_second =
-                (self.sim.particle_steps - particle_steps_before) as f64 / wall;
+                (self.sim.state.particle_steps - particle_steps_before) as f64 / wall;
         }
         summary.resumed_from_step = start_step;
         summary.flow = Some(flow_totals(&self.sim));
@@ -239,16 +241,23 @@ impl Run {
 
 /// The ledger's totals and the mass in the run now.
 pub fn flow_totals(sim: &Simulation) -> FlowTotals {
-    let l = &sim.flow.ledger;
+    let l = &sim.state.flow.ledger;
     let (mass, by) = sim.mass_in_system();
     FlowTotals {
         particles_inserted: l.inserted,
         particles_deleted: l.deleted,
-        particles_in_system: sim.particles.len() as u64,
+        particles_in_system: sim.state.particles.len() as u64,
         mass_inserted: l.mass_inserted,
         mass_deleted: l.mass_deleted,
         mass_in_system: mass,
-        mass_in_system_by_material: sim.flow.material_names.iter().cloned().zip(by).collect(),
+        mass_in_system_by_material: sim
+            .state
+            .flow
+            .material_names
+            .iter()
+            .cloned()
+            .zip(by)
+            .collect(),
     }
 }
 
@@ -306,8 +315,9 @@ pub fn restore(
         &ck.body.mesh_hist,
         ck.body.last.clone(),
     );
-    sim.flow = loaded.flow_of(&sim.particles);
-    sim.flow
+    sim.state.flow = loaded.flow_of(&sim.state.particles);
+    sim.state
+        .flow
         .restore(std::mem::take(&mut ck.body.flow))
         .map_err(|e| input(format!("checkpoint {}: {e}", path.display())))?;
     Ok(sim)

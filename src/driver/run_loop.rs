@@ -22,7 +22,7 @@ pub fn advance_with(
     mut progress: impl FnMut(&Simulation),
 ) -> Result<Outcome, Failure> {
     let mut mon = Monitor::new(sim);
-    if sim.step == 0 {
+    if sim.state.step == 0 {
         check(sim, ctl, &mut mon, true, true).map_err(|m| blow_up(sim, out, ctl, &mon, m))?;
         out.write_series_row(sim).map_err(output)?;
         out.write_frame(sim).map_err(output)?;
@@ -33,7 +33,7 @@ pub fn advance_with(
     // one span of steps (each force pass drifts the next step ahead, the
     // same bits as single steps), the outputs and checks after every step
     sim.steps_while(
-        plan.total_steps.saturating_sub(sim.step),
+        plan.total_steps.saturating_sub(sim.state.step),
         |sim| match after_step(sim, plan, out, ctl, &mut mon, &mut since, &mut progress) {
             Ok(None) => true,
             done => {
@@ -46,8 +46,8 @@ pub fn advance_with(
         return done;
     }
     if let Some(dir) = &ctl.checkpoint_dir
-        && sim.step == plan.total_steps
-        && !dir.join(checkpoint::file_name(sim.step)).is_file()
+        && sim.state.step == plan.total_steps
+        && !dir.join(checkpoint::file_name(sim.state.step)).is_file()
     {
         write_checkpoint(sim, out, ctl)?;
     }
@@ -69,7 +69,7 @@ fn after_step(
     since: &mut Instant,
     progress: &mut impl FnMut(&Simulation),
 ) -> Result<Option<Outcome>, Failure> {
-    let s = sim.step;
+    let s = sim.state.step;
     let scan = ctl.scan_interval.max(1);
     let series_now = s.is_multiple_of(plan.series_every) || s == plan.total_steps;
     let frame_now =
@@ -114,7 +114,7 @@ fn write_checkpoint(sim: &Simulation, out: &OutputDir, ctl: &Control) -> Result<
         .map_err(|e| {
             Failure::Output(format!(
                 "cannot write checkpoint {}: {e} (older checkpoints are untouched)",
-                dir.join(checkpoint::file_name(sim.step)).display()
+                dir.join(checkpoint::file_name(sim.state.step)).display()
             ))
         })
 }

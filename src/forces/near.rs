@@ -11,7 +11,7 @@ use crate::neighbor::NeighborList;
 use glam::DVec3;
 
 /// Default near skin as a fraction of the Verlet skin
-/// (`Simulation::near_fraction`).
+/// (`Tuning::near_fraction`).
 pub const NEAR_FRACTION: f64 = 0.1;
 
 /// A sweep's use of its near list ([`ForcePass::near_mode`]).

@@ -15,7 +15,7 @@ use glam::DVec3;
 
 /// Default particle count from which the pass is cut into
 /// [`RANGES_PER_THREAD`] ranges per thread, handed out dynamically
-/// (`Simulation::share_min`).
+/// (`Tuning::share_min`).
 pub const SHARE_MIN: usize = 16384;
 /// Ranges per thread for a large pass.
 pub const RANGES_PER_THREAD: usize = 4;

@@ -159,7 +159,7 @@ impl OutputDir {
     /// Writes the particles and walls of the current state as the next
     /// frame and lists both in their `.pvd` at `sim.time()` (s).
     pub fn write_frame(&mut self, sim: &Simulation) -> Result<(), OutputError> {
-        self.write_frame_of(sim.time(), &sim.particles, &sim.walls)
+        self.write_frame_of(sim.time(), &sim.state.particles, &sim.state.walls)
     }
 
     /// Writes `particles` and `walls` (posed for time `t`, s) as the next frame.

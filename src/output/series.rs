@@ -88,10 +88,17 @@ impl Layout {
     /// The columns of `sim`'s series.
     pub fn of(sim: &Simulation) -> Self {
         Layout {
-            walls: sim.walls.walls.iter().map(|w| w.name.clone()).collect(),
-            audit: sim.energy.is_some(),
-            materials: sim.flow.material_names.clone(),
+            walls: sim
+                .state
+                .walls
+                .walls
+                .iter()
+                .map(|w| w.name.clone())
+                .collect(),
+            audit: sim.last.energy.is_some(),
+            materials: sim.state.flow.material_names.clone(),
             inflows: sim
+                .state
                 .flow
                 .inflows
                 .iter()
@@ -171,17 +178,17 @@ impl Series {
 
     /// Appends the row for the simulation's current state.
     pub fn write_row(&mut self, sim: &Simulation) -> io::Result<()> {
-        if sim.walls.walls.len() != self.walls {
+        if sim.state.walls.walls.len() != self.walls {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidInput,
                 format!(
                     "series.csv has columns for {} walls, the simulation has {}",
                     self.walls,
-                    sim.walls.walls.len()
+                    sim.state.walls.walls.len()
                 ),
             ));
         }
-        if sim.energy.is_some() != self.audit {
+        if sim.last.energy.is_some() != self.audit {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidInput,
                 "series.csv and the simulation disagree on the energy audit",
@@ -207,47 +214,47 @@ pub fn header(layout: &Layout) -> String {
 /// The data line (with newline) for the simulation's current state.
 pub fn row(sim: &Simulation) -> String {
     let t = sim.time();
-    let ke_t = sim.particles.kinetic_translational();
-    let ke_r = sim.particles.kinetic_rotational();
+    let ke_t = sim.state.particles.kinetic_translational();
+    let ke_r = sim.state.particles.kinetic_rotational();
     let mut cols = vec![
         num(t),
         num(ke_t),
         num(ke_r),
         num(ke_t + ke_r),
-        sim.contacts.to_string(),
-        num(sim.max_overlap_ratio),
+        sim.last.contacts.to_string(),
+        num(sim.last.max_overlap_ratio),
     ];
-    let l = &sim.flow.ledger;
+    let l = &sim.state.flow.ledger;
     let (in_system, by_material) = sim.mass_in_system();
     cols.extend([
-        sim.particles.len().to_string(),
+        sim.state.particles.len().to_string(),
         l.inserted.to_string(),
         l.deleted.to_string(),
     ]);
     cols.extend([l.mass_inserted, l.mass_deleted, in_system].map(num));
-    if !sim.flow.material_names.is_empty() {
+    if !sim.state.flow.material_names.is_empty() {
         cols.extend(by_material.iter().map(|&m| num(m)));
     }
-    for f in &sim.flow.inflows {
+    for f in &sim.state.flow.inflows {
         cols.push(num(f.backlog_kg(t)));
         cols.push(f.state.blocked_steps.to_string());
     }
-    for (k, wall) in sim.walls.walls.iter().enumerate() {
-        let f = sim.wall_force[k];
-        let tq = sim.wall_torque[k];
+    for (k, wall) in sim.state.walls.walls.iter().enumerate() {
+        let f = sim.last.wall_force[k];
+        let tq = sim.last.wall_torque[k];
         // torques of the particles about the drive's axis; the drive
         // supplies their negative, so its power is -torque_axis * speed for
         // a wall turning about one axis, -(F . v_c + T . omega) about the
         // reference point c for any other motion
         let drive = wall.drive_axis(t);
         let about_axis = |v: DVec3| drive.map_or(0.0, |(a, _)| v.dot(a));
-        let m = &sim.walls.motion[k];
+        let m = &sim.state.walls.motion[k];
         let power = |torque: DVec3, torque_axis: f64| match (m.axis, drive) {
             (Some(_), Some((_, speed))) if speed != 0.0 => -torque_axis * speed,
             (None, _) if !wall.motion.is_empty() => -(f.dot(m.v_reference) + torque.dot(m.omega)),
             _ => 0.0,
         };
-        let (balanced, model) = (about_axis(tq), about_axis(sim.wall_torque_model[k]));
+        let (balanced, model) = (about_axis(tq), about_axis(sim.last.wall_torque_model[k]));
         cols.extend(
             [
                 f.x,
@@ -260,11 +267,11 @@ pub fn row(sim: &Simulation) -> String {
                 power(tq, balanced),
             ]
             .into_iter()
-            .chain([model, power(sim.wall_torque_model[k], model)])
+            .chain([model, power(sim.last.wall_torque_model[k], model)])
             .map(num),
         );
     }
-    if let Some(a) = &sim.energy {
+    if let Some(a) = &sim.last.energy {
         let kinetic = ke_t + ke_r;
         let potential = sim.potential_energy();
         cols.extend(a.dissipated.map(num));
@@ -424,26 +431,26 @@ pub(crate) mod tests {
         let w = 6 + 6;
         assert_eq!(last.len(), w + 20 + 4 + 2 + 5);
         assert_eq!(last[0], s.time());
-        assert_eq!(last[1], s.particles.kinetic_translational());
-        assert_eq!(last[4], s.contacts as f64);
-        assert!(s.contacts >= 1, "the sphere rests on the floor");
+        assert_eq!(last[1], s.state.particles.kinetic_translational());
+        assert_eq!(last[4], s.last.contacts as f64);
+        assert!(s.last.contacts >= 1, "the sphere rests on the floor");
         // one particle, none added or deleted
-        let m = s.particles.mass[0];
+        let m = s.state.particles.mass[0];
         assert_eq!(last[6..12], [1.0, 1.0, 0.0, m, 0.0, m]);
-        let tq = s.wall_torque[0];
+        let tq = s.last.wall_torque[0];
         assert_eq!(last[w + 5], tq.z);
         assert_eq!(last[w + 6], tq.z);
         assert_eq!(last[w + 7], -tq.z * 2.0);
-        assert_eq!(last[w + 8], s.wall_torque_model[0].z);
-        assert_eq!(last[w + 9], -s.wall_torque_model[0].z * 2.0);
+        assert_eq!(last[w + 8], s.last.wall_torque_model[0].z);
+        assert_eq!(last[w + 9], -s.last.wall_torque_model[0].z * 2.0);
         // static wall: no axis torque, no power
         assert_eq!(last[w + 10 + 6], 0.0);
         assert_eq!(last[w + 10 + 7], 0.0);
-        let a = s.energy.as_ref().unwrap();
+        let a = s.last.energy.as_ref().unwrap();
         assert_eq!(last[w + 20..w + 24], a.dissipated);
         assert_eq!(last[w + 24..w + 26], a.work_walls[..]);
         let pe = s.potential_energy();
-        let ke = s.particles.kinetic_translational() + s.particles.kinetic_rotational();
+        let ke = s.state.particles.kinetic_translational() + s.state.particles.kinetic_rotational();
         assert_eq!(
             last[w + 26..],
             [a.work_unbalanced, a.stored, pe, a.flow, a.closure(ke, pe)]

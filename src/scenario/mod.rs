@@ -238,7 +238,7 @@ impl Loaded {
             particles,
             walls,
         );
-        sim.flow = self.flow_of(&sim.particles);
+        sim.state.flow = self.flow_of(&sim.state.particles);
         Ok(Prepared {
             sim,
             reports,

@@ -47,8 +47,8 @@ impl Simulation {
     /// ([`crate::walls::trimesh::TriMesh::contacts`]), with the history
     /// the force pass keeps for it.
     pub fn for_each_contact<'s>(&'s self, mut f: impl FnMut(&ContactView<'s>)) {
-        let p = &self.particles;
-        for (pr, &slot) in self.nl.pairs.iter().zip(&self.nl.slot) {
+        let p = &self.state.particles;
+        for (pr, &slot) in self.state.nl.pairs.iter().zip(&self.state.nl.slot) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             let d = p.x[b] - p.x[a];
             let dist = d.length();
@@ -70,12 +70,12 @@ impl Simulation {
                 hist: if slot == NO_SLOT {
                     History::default()
                 } else {
-                    self.nl.store.hist[slot as usize]
+                    self.state.nl.store.hist[slot as usize]
                 },
             });
         }
         let wall_view = |k: usize, wall: u32, n: DVec3, p_hit: DVec3, overlap, hist| {
-            let motion = &self.walls.motion[wall as usize];
+            let motion = &self.state.walls.motion[wall as usize];
             let (c, v) = motion.lever_origin(p_hit);
             let v_wall = v + motion.omega.cross(p_hit - c);
             ContactView {
@@ -89,24 +89,25 @@ impl Simulation {
                 hist,
             }
         };
-        for c in &self.nl.walls {
+        for c in &self.state.nl.walls {
             let k = c.particle as usize;
-            let s = &self.walls.surfaces[c.surface as usize];
+            let s = &self.state.walls.surfaces[c.surface as usize];
             if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
                 f(&wall_view(k, s.wall, hit.n, hit.p, hit.overlap, c.hist));
             }
         }
         let (mut scratch, mut hits) = (Scratch::default(), Vec::<MeshHit>::new());
-        for (c, kept) in self.nl.meshes.iter().zip(&self.nl.mesh_slots) {
+        for (c, kept) in self.state.nl.meshes.iter().zip(&self.state.nl.mesh_slots) {
             let k = c.particle as usize;
-            let s = &self.walls.surfaces[c.surface as usize];
+            let s = &self.state.walls.surfaces[c.surface as usize];
             let (Shape::Mesh(m), true) = (s.shape, s.active) else {
                 continue;
             };
-            let Some(data) = &self.walls.walls[s.wall as usize].mesh else {
+            let Some(data) = &self.state.walls.walls[s.wall as usize].mesh else {
                 continue;
             };
-            let tris = &self.nl.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
+            let tris =
+                &self.state.nl.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
             data.mesh.contacts(
                 tris,
                 m.to_mesh(p.x[k]),

@@ -5,6 +5,23 @@
 //! result does not depend on the thread count. It also does the step's
 //! closing kick, and in a span of steps ([`Simulation::steps_while`]) the
 //! next step's opening kick and drift: one parallel region per step.
+//!
+//! A [`Simulation`] is kept in parts, each a public field:
+//!
+//! - `state` ([`SimState`]): what a checkpoint holds and a rank owns, the
+//!   particles, walls, flows, the neighbour lists with the contacts'
+//!   histories, and the step counters (`sim.state.particles`,
+//!   `sim.state.step`);
+//! - `params` ([`SimParams`]), `law` and `tables`: what a step computes
+//!   with (the pair tables are the only copy of the coefficients:
+//!   `sim.tables.pp(0, 0)`);
+//! - `tuning` ([`Tuning`]): how the step runs, thread count included;
+//!   nothing in it changes a bit;
+//! - `last` ([`LastEvaluation`]): what the last force evaluation found
+//!   (contacts, wall loads, the energy audit's sums);
+//!
+//! and a private workspace (the force pass's scratch and the worker
+//! threads), which [`Simulation::drop_workspace`] frees.
 
 use crate::contact::{ContactLaw, PairCoeffs, Tables};
 use crate::energy::{self, EnergyAudit};
@@ -19,42 +36,13 @@ use glam::DVec3;
 
 mod contacts;
 mod exchange;
+mod params;
 mod restore;
 
 pub use contacts::{Between, ContactView};
 
+pub use params::{DEFAULT_PARALLEL_MIN_PAIRS, SimParams, Tuning};
 pub use restore::LastEvaluation;
-
-/// Every tunable of the step loop.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SimParams {
-    /// Time step (s).
-    pub dt: f64,
-    /// Gravitational acceleration (m/s^2).
-    pub gravity: DVec3,
-    /// Verlet skin (m).
-    pub skin: f64,
-    /// Re-order particles in cell order every this many steps (0: never).
-    pub reorder_interval: u64,
-    /// Keep the energy audit ([`crate::energy`]); it does not change a bit
-    /// of the trajectory.
-    pub energy_audit: bool,
-    /// The velocity the contact law reads (`run.velocity_at_force`).
-    pub velocity_at_force: integrate::VelocityAtForce,
-}
-
-impl Default for SimParams {
-    fn default() -> Self {
-        SimParams {
-            dt: 1e-5,
-            gravity: DVec3::new(0.0, 0.0, -9.81),
-            skin: 1e-3,
-            reorder_interval: 0,
-            energy_audit: false,
-            velocity_at_force: integrate::VelocityAtForce::default(),
-        }
-    }
-}
 
 /// `steps * dt` (s) rounded to 13 significant digits, as
 /// [`Simulation::time`] reports it.
@@ -67,83 +55,64 @@ pub fn time_of(steps: u64, dt: f64) -> f64 {
     (t * scale).round() / scale
 }
 
-/// Default of [`Simulation::parallel_min_pairs`].
-pub const DEFAULT_PARALLEL_MIN_PAIRS: usize = 2_000;
-
-/// A running DEM simulation.
+/// What a checkpoint holds and an MPI rank owns: the particles, walls and
+/// flows, the neighbour lists with the contact histories, and the step
+/// counters.
 #[derive(Clone, Debug)]
-pub struct Simulation {
-    pub params: SimParams,
-    pub law: ContactLaw,
-    /// Particle-particle coefficients of material 0 (`[contact.pp]` with
-    /// one material).
-    pub pp: PairCoeffs,
-    /// Wall-particle coefficients of material 0 on wall 0 (`[contact.wp]`
-    /// with one material and no wall material).
-    pub wp: PairCoeffs,
-    /// The pair tables of every material pair and wall kind, which the
-    /// force pass reads ([`Tables::single`] of `pp`, `wp` with one material).
-    pub tables: Tables,
+pub struct SimState {
     pub particles: Particles,
     pub walls: WallSet,
     /// Inflows and outflows, and the ledger of what entered and left.
     pub flow: Flow,
+    /// The neighbour lists and the contacts' histories.
     pub nl: NeighborList,
     /// Steps taken.
     pub step: u64,
     /// Particle-steps taken by this process (the count changes with
     /// inflows and outflows), for rates.
     pub particle_steps: u64,
-    /// Contacts (pairs and wall contacts) at the last force evaluation.
-    pub contacts: usize,
-    /// Largest overlap / smaller radius at the last force evaluation.
-    pub max_overlap_ratio: f64,
-    /// Load on each wall at the last force evaluation
-    /// ([`forces::WallLoads`]): force (N), the torque (N m) about its
-    /// rotation point (or reference point) that balances what the particles
-    /// receive, and the torque that the contact law applies to it.
-    pub wall_force: Vec<DVec3>,
-    pub wall_torque: Vec<DVec3>,
-    pub wall_torque_model: Vec<DVec3>,
-    /// The energy audit's sums, if [`SimParams::energy_audit`].
-    pub energy: Option<EnergyAudit>,
-    /// Listed pairs from which the force pass is split over the threads;
-    /// below it one thread does it (the same bits either way). The default
-    /// sits below the smallest case measured to gain (the ledge and drum,
-    /// about 5,600 listed pairs; docs/performance.md): a guess for where
-    /// the split stops paying, not a measurement.
-    pub parallel_min_pairs: usize,
-    /// Evaluate particle pairs [`crate::contact::batch::LANES`] at a time with the
-    /// packed kernel where the law allows it (the same bits as the scalar
-    /// kernel, faster); false forces the scalar kernel, for comparison.
-    pub batch_pairs: bool,
-    /// Particles from which the force pass is cut into several ranges per
-    /// thread, handed out dynamically ([`forces::SHARE_MIN`] by default;
-    /// the same bits either way).
-    pub share_min: usize,
-    /// Near skin as a fraction of the Verlet skin ([`forces::NEAR_FRACTION`]
-    /// by default): between near-list builds the force pass tests only the
-    /// listed pairs that were closer than it (the same bits; 0 or 1 and
-    /// above: every listed pair every step).
-    pub near_fraction: f64,
-    /// Tune the near skin from `near_fraction` at every near-list build
-    /// ([`forces::NearTune`]; the same bits either way); false keeps it.
-    pub near_tuned: bool,
-    /// Append the particles an inflow adds between list builds to the
-    /// lists ([`NeighborList::append`]; the same bits as building them
-    /// anew, at a cost in proportion to what is added); false builds them.
-    pub append_lists: bool,
+}
+
+/// The stepper's workspace: per-thread work and scratch of the force pass
+/// and the worker threads. Nothing in it is state: dropped, the next step
+/// makes it again, with the same bits.
+#[derive(Clone, Debug, Default)]
+struct Workspace {
     /// Per-thread work and scratch of the force pass.
     pass: ForcePass,
     /// Worker threads of the step's parallel regions, made when a region
-    /// is first big enough to split, as many as the current rayon pool has.
+    /// is first big enough to split, as many as [`Tuning::threads_now`].
     team: TeamSlot,
 }
 
-/// The step's team if `wanted` and the current rayon pool has more than
-/// one thread.
-fn team_of(slot: &mut TeamSlot, wanted: bool) -> Option<&Team> {
-    let threads = rayon::current_num_threads();
+/// A running DEM simulation: its state, the parameters and contact law it
+/// steps with, how it runs, the last force evaluation's results, and a
+/// private workspace.
+///
+/// The parts are public fields (`sim.state.particles`, `sim.params.dt`,
+/// `sim.tuning.threads`, `sim.last.contacts`); the workspace is reached
+/// through methods only ([`Self::drop_workspace`], [`Self::pairs_tested`]).
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// What a checkpoint holds.
+    pub state: SimState,
+    /// Step parameters.
+    pub params: SimParams,
+    /// The contact law.
+    pub law: ContactLaw,
+    /// The pair tables of every material pair and wall kind, which the
+    /// force pass reads (`tables.pp(0, 0)` and `tables.wp(0, 0)` with one
+    /// material and no wall material).
+    pub tables: Tables,
+    /// How the step loop runs (the same bits for any choice).
+    pub tuning: Tuning,
+    /// Global results of the last force evaluation.
+    pub last: LastEvaluation,
+    work: Workspace,
+}
+
+/// The step's team if `wanted` and `threads` is more than one.
+fn team_of(slot: &mut TeamSlot, threads: usize, wanted: bool) -> Option<&Team> {
     (wanted && threads > 1).then(|| slot.get(threads))
 }
 
@@ -185,13 +154,13 @@ impl Simulation {
             // until the first periodic re-ordering); it builds the lists
             sim.reorder();
         } else {
-            sim.nl.build(&sim.particles, &sim.walls);
+            sim.state.nl.build(&sim.state.particles, &sim.state.walls);
         }
         sim.compute_forces();
-        let mechanical = sim.particles.kinetic_translational()
-            + sim.particles.kinetic_rotational()
+        let mechanical = sim.state.particles.kinetic_translational()
+            + sim.state.particles.kinetic_rotational()
             + sim.potential_energy();
-        if let Some(a) = &mut sim.energy {
+        if let Some(a) = &mut sim.last.energy {
             // the sums start here, with the springs as this evaluation left them
             *a = EnergyAudit {
                 stored: a.stored,
@@ -216,32 +185,25 @@ impl Simulation {
             particles.material.iter().all(|&k| (k as usize) < m),
             "a particle's material is not one of the {m} of the pair tables"
         );
+        let energy_audit = params.energy_audit;
         Simulation {
-            nl: NeighborList::new(params.skin),
+            state: SimState {
+                nl: NeighborList::new(params.skin),
+                flow: Flow::new(Vec::new(), Vec::new(), &particles, Vec::new()),
+                particles,
+                walls,
+                step,
+                particle_steps: 0,
+            },
             params,
             law,
-            pp: *tables.pp(0, 0),
-            wp: *tables.wp(0, 0),
             tables,
-            flow: Flow::new(Vec::new(), Vec::new(), &particles, Vec::new()),
-            particles,
-            walls,
-            step,
-            particle_steps: 0,
-            contacts: last.contacts,
-            max_overlap_ratio: last.max_overlap_ratio,
-            wall_force: last.wall_force,
-            wall_torque: last.wall_torque,
-            wall_torque_model: last.wall_torque_model,
-            energy: last.energy.filter(|_| params.energy_audit),
-            parallel_min_pairs: DEFAULT_PARALLEL_MIN_PAIRS,
-            batch_pairs: true,
-            share_min: forces::SHARE_MIN,
-            near_fraction: forces::NEAR_FRACTION,
-            near_tuned: true,
-            append_lists: true,
-            pass: ForcePass::default(),
-            team: TeamSlot::default(),
+            tuning: Tuning::default(),
+            last: LastEvaluation {
+                energy: last.energy.filter(|_| energy_audit),
+                ..last
+            },
+            work: Workspace::default(),
         }
     }
 
@@ -251,7 +213,7 @@ impl Simulation {
     /// of 1e-5 s are 6 s and not 6.000000000000001 s in every output (the
     /// rounding is far below dt for any run shorter than 1e6 s at dt = 1e-6).
     pub fn time(&self) -> f64 {
-        time_of(self.step, self.params.dt)
+        time_of(self.state.step, self.params.dt)
     }
 
     /// Advances one time step.
@@ -273,37 +235,46 @@ impl Simulation {
         let mut done = 0;
         while done < max {
             // inflows and outflows change the count
-            let split = self.particles.len() >= integrate::PARALLEL_MIN;
+            let split = self.state.particles.len() >= integrate::PARALLEL_MIN;
             let (moved2, mut near_moved2) = match ahead.take() {
                 Some(m) => m,
                 None => integrate::kick_drift(
-                    &mut self.particles,
+                    &mut self.state.particles,
                     0.5 * dt,
                     dt,
-                    self.nl.build_positions(),
-                    self.pass.near_positions(),
-                    team_of(&mut self.team, split),
+                    self.state.nl.build_positions(),
+                    self.work.pass.near_positions(),
+                    team_of(&mut self.work.team, self.tuning.threads_now(), split),
                 ),
             };
-            self.step += 1;
-            self.walls.update(self.time());
+            self.state.step += 1;
+            self.state.walls.update(self.time());
             let ri = self.params.reorder_interval;
-            let reorder = ri > 0 && self.step.is_multiple_of(ri);
+            let reorder = ri > 0 && self.state.step.is_multiple_of(ri);
             let build = reorder
-                || self
-                    .nl
-                    .needs_rebuild(moved2, self.particles.len(), &self.walls);
+                || self.state.nl.needs_rebuild(
+                    moved2,
+                    self.state.particles.len(),
+                    &self.state.walls,
+                );
             let changed = self.exchange(moved2);
             if reorder {
                 // re-ordering builds the lists
                 self.reorder();
             } else {
                 // particles only added are appended to the lists if they can be
-                let append = changed.added && !build && !changed.deleted && self.append_lists;
-                let appended =
-                    append && (self.nl).append(&self.particles, &self.walls, moved2.sqrt());
+                let append =
+                    changed.added && !build && !changed.deleted && self.tuning.append_lists;
+                let appended = append
+                    && (self.state.nl).append(
+                        &self.state.particles,
+                        &self.state.walls,
+                        moved2.sqrt(),
+                    );
                 if !appended && (build || changed.added || changed.deleted) {
-                    self.nl.build(&self.particles, &self.walls);
+                    self.state
+                        .nl
+                        .build(&self.state.particles, &self.state.walls);
                 }
             }
             if changed.deleted {
@@ -311,17 +282,17 @@ impl Simulation {
                 near_moved2 = None;
             }
             done += 1;
-            self.particle_steps += self.particles.len() as u64;
+            self.state.particle_steps += self.state.particles.len() as u64;
             // the closing kick(dt/2) within the force pass, and the next
             // step's kick and drift if there is one
             let next = (done < max).then_some(dt);
             self.force_pass(near_moved2, Some(0.5 * dt), next);
             if !after(self) {
-                self.pass.drop_drift();
+                self.work.pass.drop_drift();
                 break;
             }
             if next.is_some() {
-                ahead = self.pass.take_drift(&mut self.particles);
+                ahead = self.work.pass.take_drift(&mut self.state.particles);
             }
         }
         done
@@ -332,7 +303,7 @@ impl Simulation {
     /// thread ranges are then slabs across it); histories follow through
     /// their id keys.
     pub fn reorder(&mut self) {
-        let p = &self.particles;
+        let p = &self.state.particles;
         let rmax = p.radius.iter().cloned().fold(0.0, f64::max);
         let grid = CellGrid::build(&p.x, 2.0 * rmax + self.params.skin);
         let mut order: Vec<usize> = (0..p.len()).collect();
@@ -342,9 +313,11 @@ impl Simulation {
 
     /// Re-orders particle storage by an explicit permutation (new k holds old `order[k]`).
     pub fn apply_order(&mut self, order: &[usize]) {
-        self.particles.permute(order);
+        self.state.particles.permute(order);
         // the lists hold storage indices: rebuild them (histories carry over by key)
-        self.nl.build(&self.particles, &self.walls);
+        self.state
+            .nl
+            .build(&self.state.particles, &self.state.walls);
     }
 
     /// Evaluates all contact forces and torques at the current state.
@@ -361,42 +334,42 @@ impl Simulation {
     /// `v += f/m h`, `w += t/I h` if `kick` gives `h` (s), then the next
     /// step's kick and drift ahead if `drift` gives its `dt` (s).
     fn force_pass(&mut self, near_moved2: Option<f64>, kick: Option<f64>, drift: Option<f64>) {
-        let split = self.nl.pairs.len() >= self.parallel_min_pairs;
-        let team = team_of(&mut self.team, split);
-        let audit = self.energy.is_some();
+        let split = self.state.nl.pairs.len() >= self.tuning.parallel_min_pairs;
+        let team = team_of(&mut self.work.team, self.tuning.threads_now(), split);
+        let audit = self.last.energy.is_some();
         let (contacts, ratio, energy) = forces::compute(
-            &mut self.pass,
+            &mut self.work.pass,
             self.law,
             &self.tables,
             (self.params.dt, self.params.gravity),
             forces::PassOptions {
                 team,
-                batched: self.batch_pairs,
-                share_min: self.share_min,
-                near_fraction: self.near_fraction,
-                near_tuned: self.near_tuned,
+                batched: self.tuning.batch_pairs,
+                share_min: self.tuning.share_min,
+                near_fraction: self.tuning.near_fraction,
+                near_tuned: self.tuning.near_tuned,
                 near_moved2,
                 kick,
                 drift,
                 audit,
                 velocity: self.params.velocity_at_force,
             },
-            &mut self.particles,
-            &mut self.nl,
-            &self.walls,
+            &mut self.state.particles,
+            &mut self.state.nl,
+            &self.state.walls,
             WallLoads {
-                force: &mut self.wall_force,
-                torque: &mut self.wall_torque,
-                model_torque: &mut self.wall_torque_model,
+                force: &mut self.last.wall_force,
+                torque: &mut self.last.wall_torque,
+                model_torque: &mut self.last.wall_torque_model,
             },
         );
-        self.contacts = contacts;
-        self.max_overlap_ratio = ratio;
-        if let (Some(a), Some(e)) = (&mut self.energy, energy) {
+        self.last.contacts = contacts;
+        self.last.max_overlap_ratio = ratio;
+        if let (Some(a), Some(e)) = (&mut self.last.energy, energy) {
             let walls = (
-                &self.wall_force[..],
-                &self.wall_torque[..],
-                &self.walls.motion[..],
+                &self.last.wall_force[..],
+                &self.last.wall_torque[..],
+                &self.state.walls.motion[..],
             );
             a.add_pass(&e, walls, self.params.dt);
         }
@@ -404,28 +377,35 @@ impl Simulation {
 
     /// Gravitational potential energy (J), zero at the origin.
     pub fn potential_energy(&self) -> f64 {
-        let p = &self.particles;
+        let p = &self.state.particles;
         energy::potential(&p.mass, &p.x, self.params.gravity)
+    }
+
+    /// Frees the stepper's workspace (the force pass's scratch and
+    /// partition, its near lists and the worker threads); the next step
+    /// makes it again, with the same bits.
+    pub fn drop_workspace(&mut self) {
+        self.work = Workspace::default();
     }
 
     /// Mesh contacts of the last force evaluation beyond a particle's
     /// [`crate::neighbor::MESH_SLOTS`] with one mesh, evaluated without
     /// history.
     pub fn mesh_overflow(&self) -> usize {
-        self.pass.mesh_overflow()
+        self.work.pass.mesh_overflow()
     }
 
     /// Listed pairs whose distance the last force pass tested (all listed
     /// pairs, or those of the near lists; a pair across two threads'
     /// ranges counts twice).
     pub fn pairs_tested(&self) -> usize {
-        self.pass.tested()
+        self.work.pass.tested()
     }
 
     /// The near skin's fraction of the Verlet skin that the near lists in
     /// use were built with (0 before any was built or with near lists off).
     pub fn near_fraction_now(&self) -> f64 {
-        self.pass.near_fraction()
+        self.work.pass.near_fraction()
     }
 
     /// Bytes held by the particle arrays, lists, histories and buffers.
@@ -433,7 +413,7 @@ impl Simulation {
         fn b<T>(v: &Vec<T>) -> usize {
             v.capacity() * std::mem::size_of::<T>()
         }
-        let p = &self.particles;
+        let p = &self.state.particles;
         b(&p.id)
             + b(&p.x)
             + b(&p.v)
@@ -445,8 +425,8 @@ impl Simulation {
             + b(&p.inertia)
             + b(&p.coordination)
             + b(&p.material)
-            + self.nl.bytes()
-            + self.pass.bytes()
+            + self.state.nl.bytes()
+            + self.work.pass.bytes()
     }
 }
 

@@ -31,33 +31,35 @@ impl Simulation {
         last: LastEvaluation,
     ) -> Self {
         let mut sim = Self::assemble(params, law, tables, particles, walls, step, last);
-        sim.walls.update(sim.time());
-        sim.nl
-            .build_with(&sim.particles, &sim.walls, pair_hist, wall_hist, mesh_hist);
+        sim.state.walls.update(sim.time());
+        sim.state.nl.build_with(
+            &sim.state.particles,
+            &sim.state.walls,
+            pair_hist,
+            wall_hist,
+            mesh_hist,
+        );
         sim
-    }
-
-    /// The last force evaluation's global observables, for checkpoints.
-    pub fn last_evaluation(&self) -> LastEvaluation {
-        LastEvaluation {
-            contacts: self.contacts,
-            max_overlap_ratio: self.max_overlap_ratio,
-            wall_force: self.wall_force.clone(),
-            wall_torque: self.wall_torque.clone(),
-            wall_torque_model: self.wall_torque_model.clone(),
-            energy: self.energy.clone(),
-        }
     }
 }
 
-/// Global results of the last force evaluation (see [`Simulation::restore`]).
+/// Global results of the last force evaluation, which a checkpoint
+/// carries (see [`Simulation::restore`]).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LastEvaluation {
+    /// Contacts (pairs and wall contacts).
     pub contacts: usize,
+    /// Largest overlap / smaller radius.
     pub max_overlap_ratio: f64,
+    /// Load on each wall ([`crate::forces::WallLoads`]): force (N), the
+    /// torque (N m) about its rotation point (or reference point) that
+    /// balances what the particles receive, and the torque that the contact
+    /// law applies to it.
     pub wall_force: Vec<DVec3>,
+    /// See `wall_force`.
     pub wall_torque: Vec<DVec3>,
+    /// See `wall_force`.
     pub wall_torque_model: Vec<DVec3>,
-    /// The energy audit's sums, if it is kept.
+    /// The energy audit's sums, if [`SimParams::energy_audit`].
     pub energy: Option<EnergyAudit>,
 }

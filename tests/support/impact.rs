@@ -149,7 +149,7 @@ pub struct Impact {
 /// Velocity of sphere 0, relative to sphere 1 if there is one (storage
 /// order: the impacts do not re-order).
 fn relative_velocity(sim: &Simulation) -> DVec3 {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     if p.len() > 1 { p.v[0] - p.v[1] } else { p.v[0] }
 }
 
@@ -157,26 +157,26 @@ fn relative_velocity(sim: &Simulation) -> DVec3 {
 /// impact. Asserts that a contact happened and that it ended within
 /// `max_steps`.
 pub fn run_impact(mut sim: Simulation, max_steps: usize) -> Impact {
-    let (ke0, v_before) = (ke(&sim.particles), relative_velocity(&sim));
+    let (ke0, v_before) = (ke(&sim.state.particles), relative_velocity(&sim));
     let (mut steps, mut d_max, mut f_max) = (0usize, 0.0f64, 0.0f64);
     for _ in 0..max_steps {
         sim.step();
-        let p = &sim.particles;
-        if sim.contacts > 0 {
+        let p = &sim.state.particles;
+        if sim.last.contacts > 0 {
             steps += 1;
             f_max = f_max.max(p.f[0].length());
             let r_min = p.radius.iter().cloned().fold(f64::INFINITY, f64::min);
-            d_max = d_max.max(sim.max_overlap_ratio * r_min);
+            d_max = d_max.max(sim.last.max_overlap_ratio * r_min);
         } else if steps > 0 {
             break;
         }
     }
     assert!(steps > 0, "no contact happened");
     assert_eq!(
-        sim.contacts, 0,
+        sim.last.contacts, 0,
         "contact did not end within {max_steps} steps"
     );
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     Impact {
         v_before,
         v: relative_velocity(&sim),

@@ -271,7 +271,7 @@ pub fn lattice_pack(
 /// Bit patterns of position, velocity and angular velocity of every particle,
 /// sorted by particle id (independent of storage order).
 pub fn state_bits(sim: &Simulation) -> Vec<(u32, [u64; 9])> {
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let mut out: Vec<(u32, [u64; 9])> = (0..p.len())
         .map(|k| {
             let (x, v, w) = (p.x[k], p.v[k], p.w[k]);
