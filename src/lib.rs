@@ -26,6 +26,7 @@
 //!   fused kicks the force pass runs per range;
 //! - [`team`]: the persistent worker threads of a step's parallel regions;
 //! - [`sim`]: the step loop tying them together;
+//! - [`stage`]: the step's stages by name, and the seconds each took;
 //! - [`energy`]: the energy audit's sums over a run;
 //! - [`driver`]: a run to its end: outputs, checkpoints, blow-up checks, signals;
 //! - [`scenario`]: TOML input, overrides and validation;
@@ -58,6 +59,7 @@ pub mod output;
 pub mod render;
 pub mod scenario;
 pub mod sim;
+pub mod stage;
 pub mod state;
 pub mod team;
 pub mod walls;

@@ -11,7 +11,9 @@
 //! summary and frames, refuses to overwrite and `--force` keeps the user's
 //! files; the same seed gives the same bits on 1 and 2 threads; `bench
 //! --lammps-data` writes its prepared state and keeps existing files; a
-//! negative or non-finite near fraction is refused.
+//! negative or non-finite near fraction is refused; `summary.json` and
+//! `bench --json` give every stage's seconds, none negative, summing to no
+//! more than the wall time, the pair stage's positive.
 
 mod support;
 
@@ -346,4 +348,90 @@ fn bench_refuses_a_negative_near_fraction() {
         let e = stderr(&o);
         assert!(e.contains("--near-fraction") && e.contains(">= 0"), "{e}");
     }
+}
+
+/// The stages of a step by name (`scree::stage::Stage::name`), as
+/// `summary.json` and `scree bench --json` key their seconds.
+const STAGES: [&str; 7] = [
+    "lists",
+    "pairs",
+    "walls",
+    "meshes",
+    "flow",
+    "integrate",
+    "output",
+];
+
+/// The seconds per stage of `v` (an object keyed by stage): each present,
+/// finite and non-negative, and their sum at most `wall` (s).
+fn stage_seconds(v: &serde_json::Value, wall: f64) -> serde_json::Map<String, serde_json::Value> {
+    let m = v.as_object().expect("stage_seconds is an object").clone();
+    let mut sum = 0.0;
+    for s in STAGES {
+        let secs = m.get(s).and_then(|x| x.as_f64());
+        let secs = secs.unwrap_or_else(|| panic!("stage {s} missing: {v}"));
+        assert!(secs.is_finite() && secs >= 0.0, "{s}: {secs}");
+        sum += secs;
+    }
+    assert_eq!(m.len(), STAGES.len(), "{v}");
+    // every stage is timed inside the wall-clock window
+    assert!(sum <= wall + 1e-4, "stages {sum} s > wall {wall} s: {v}");
+    m
+}
+
+#[test]
+fn summary_has_the_seconds_of_every_stage() {
+    let d = tmpdir("stages");
+    let f = write(&d, "s.toml", BOX);
+    let out = d.join("out");
+    // 200 spheres fall onto the floor, bounce and meet
+    scree_ok(&[
+        "run",
+        arg(&f),
+        "--out",
+        arg(&out),
+        "--quiet",
+        "--threads",
+        "2",
+        "--set",
+        "run.duration=0.2",
+        "--set",
+        "particles.0.count=200",
+    ]);
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let last = series.lines().last().unwrap();
+    let contacts: f64 = last.split(',').nth(4).unwrap().parse().unwrap();
+    assert!(contacts > 0.0, "a run with contacts: {contacts}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let wall = summary["wall_seconds"].as_f64().unwrap();
+    let m = stage_seconds(&summary["stage_seconds"], wall);
+    for s in ["pairs", "walls", "integrate", "output"] {
+        assert!(m[s].as_f64().unwrap() > 0.0, "{s}: {m:?}");
+    }
+    // no mesh walls, no inflows: nothing but the clock's read
+    assert!(m["meshes"].as_f64().unwrap() < 0.1 * m["pairs"].as_f64().unwrap());
+}
+
+#[test]
+fn bench_json_has_the_seconds_of_every_stage() {
+    let o = scree_ok(&[
+        "bench",
+        "--case",
+        "drum",
+        "--set",
+        "particles.0.count=40",
+        "--threads",
+        "1",
+        "--steps",
+        "300",
+        "--json",
+    ]);
+    let rows: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let row = &rows[0];
+    let wall = row["wall_seconds"].as_f64().unwrap();
+    let m = stage_seconds(&row["stage_seconds"], wall);
+    assert!(m["pairs"].as_f64().unwrap() > 0.0, "{m:?}");
+    // the bench writes nothing
+    assert_eq!(m["output"].as_f64(), Some(0.0));
 }

@@ -313,6 +313,9 @@ fn the_tuned_thread_count_is_the_one_used() {
     let (s0, tested0, listed0) = run(None);
     let (s2, tested2, listed2) = run(Some(2));
     assert_eq!(tested0, listed0, "one thread: each listed pair tested once");
-    assert!(tested2 > listed2, "two threads: cross-range pairs tested twice");
+    assert!(
+        tested2 > listed2,
+        "two threads: cross-range pairs tested twice"
+    );
     assert_same_bits(&s0, &s2, "1 vs 2 tuned threads");
 }

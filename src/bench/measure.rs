@@ -2,6 +2,7 @@
 
 use crate::error::Error;
 use crate::sim::Simulation;
+use crate::stage::StageSeconds;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -29,6 +30,9 @@ pub struct BenchRow {
     /// `--near-fraction` fixed it; 0: near lists off).
     pub near_fraction: f64,
     pub rebuilds_per_1000_steps: f64,
+    /// Seconds of `wall_seconds` spent in each stage of the steps
+    /// ([`crate::stage`]; no output is written, so `output` is 0).
+    pub stage_seconds: StageSeconds,
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
     pub bytes_per_particle: f64,
@@ -105,6 +109,7 @@ pub fn measure(
     let mut contacts = 0u64;
     let mut listed = 0u64;
     let mut tested = 0u64;
+    let stages0 = sim.stage_seconds;
     let t0 = Instant::now();
     let c0 = cpu_seconds();
     pool.install(|| {
@@ -117,6 +122,7 @@ pub fn measure(
     });
     let wall = t0.elapsed().as_secs_f64();
     let cpu = cpu_seconds() - c0;
+    let stage_seconds = sim.stage_seconds.since(&stages0);
     let probe = 0.5 * (probe0 + clock_probe());
     let n = sim.state.particles.len();
     Ok(BenchRow {
@@ -134,6 +140,7 @@ pub fn measure(
         pairs_tested_mean: tested as f64 / steps as f64,
         near_fraction: sim.near_fraction_now(),
         rebuilds_per_1000_steps: (sim.state.nl.builds - builds0) as f64 * 1000.0 / steps as f64,
+        stage_seconds,
         peak_rss_bytes: peak_rss_bytes(),
         bytes_per_particle: sim.state_bytes() as f64 / n as f64,
         clock_probe_gops: probe,

@@ -201,6 +201,7 @@ impl Run {
     ) -> Result<Summary, Error> {
         let start_step = self.sim.state.step;
         let particle_steps_before = self.sim.state.particle_steps;
+        let stages_before = self.sim.stage_seconds;
         // the step's team as large as the pool
         self.sim.tuning.threads = Some(pool.current_num_threads());
         let t0 = Instant::now();
@@ -233,6 +234,7 @@ impl Run {
                 (self.sim.state.particle_steps - particle_steps_before) as f64 / wall;
         }
         summary.resumed_from_step = start_step;
+        summary.stage_seconds = self.sim.stage_seconds.since(&stages_before);
         summary.flow = Some(flow_totals(&self.sim));
         self.out.write_summary(&summary).map_err(failed)?;
         Ok(summary)

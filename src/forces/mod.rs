@@ -67,6 +67,7 @@ use crate::contact::{Coeffs, ContactLaw, History, PairConst, PairTable, Tables};
 use crate::energy::BodyLoads;
 use crate::integrate::{self, Closing, FusedKicks, VelocityAtForce};
 use crate::neighbor::NeighborList;
+use crate::stage::{Lap, Stage, StageSeconds};
 use crate::state::Particles;
 use crate::team::Team;
 use crate::walls::WallSet;
@@ -115,6 +116,8 @@ pub struct ForcePass {
     /// The velocities and angular velocities the contact law reads with
     /// [`VelocityAtForce::Synchronized`] (empty otherwise).
     synced: (Vec<DVec3>, Vec<DVec3>),
+    /// Seconds of the last pass by stage ([`ForcePass::seconds`]).
+    seconds: StageSeconds,
 }
 
 impl ForcePass {
@@ -145,6 +148,16 @@ impl ForcePass {
     /// [`crate::neighbor::MESH_SLOTS`], evaluated without history.
     pub fn mesh_overflow(&self) -> usize {
         self.bufs.iter().map(|b| b.mesh.overflow).sum()
+    }
+
+    /// Seconds of the last pass by stage ([`crate::stage`]): the partition
+    /// and the near lists' choice are `lists`; the parallel region's wall
+    /// time is split between `pairs`, `walls`, `meshes` and `integrate` in
+    /// proportion to its threads' summed time in each; after it, the
+    /// histories kept are `pairs`, the wall loads summed `walls`, the
+    /// kicked velocities put in place `integrate`.
+    pub fn seconds(&self) -> &StageSeconds {
+        &self.seconds
     }
 
     /// Listed pairs whose distance the last pass tested.
@@ -349,10 +362,12 @@ pub fn compute(
     walls: &WallSet,
     wall_load: WallLoads,
 ) -> (usize, f64, Option<StepEnergy<f64>>) {
+    let (mut lap, mut secs) = (Lap::start(), StageSeconds::default());
     let threads = opt.team.map_or(1, Team::threads);
     let ranges = partition::range_count(threads, p.len(), opt.share_min);
     pass.partition(nl, (&p.x, &p.coordination), ranges, ranges == threads);
     let near = pass.near_for(nl, &p.x, &opt);
+    lap.lap(&mut secs, Stage::Lists);
     pass.mech
         .resize(if opt.audit { p.len() } else { 0 }, BodyLoads::default());
     let sync = opt
@@ -363,6 +378,7 @@ pub fn compute(
         let (sv, sw) = &mut pass.synced;
         integrate::kicked_into(p, h, (sv, sw));
     }
+    lap.lap(&mut secs, Stage::Integrate);
     {
         let ForcePass {
             bounds,
@@ -379,13 +395,40 @@ pub fn compute(
         let (shared, parts) = views(law, tables, walls, step, &opt, scratch, p, nl);
         sweep::sweep_all(opt.team, &shared, parts, lists, bufs, near);
     }
+    split_region(lap.take(), &pass.bufs, &mut secs);
     pass.near_counted(near);
+    lap.lap(&mut secs, Stage::Lists);
     pairs::keep_histories(&pass.bufs, nl, p);
+    lap.lap(&mut secs, Stage::Pairs);
     walls::add_loads(&pass.bufs, wall_load);
+    lap.lap(&mut secs, Stage::Walls);
     let moved2 = pass.bufs.iter().map(|b| b.moved2);
     pass.fused.end((&mut p.v, &mut p.w), moved2);
     let (contacts, ratio) = totals(&pass.bufs);
-    (contacts, ratio, opt.audit.then(|| energy_of(&pass.mech)))
+    let energy = opt.audit.then(|| energy_of(&pass.mech));
+    lap.lap(&mut secs, Stage::Integrate);
+    pass.seconds = secs;
+    (contacts, ratio, energy)
+}
+
+/// The parallel region's `wall` seconds into `secs`, split between the
+/// sweeps' stages in proportion to the ranges' summed time in each.
+fn split_region(wall: f64, bufs: &[RangeBuf], secs: &mut StageSeconds) {
+    const SWEEP: [Stage; 4] = [Stage::Pairs, Stage::Walls, Stage::Meshes, Stage::Integrate];
+    let mut spent = [0.0; 4];
+    for b in bufs {
+        for (s, t) in spent.iter_mut().zip(b.seconds) {
+            *s += t;
+        }
+    }
+    let total: f64 = spent.iter().sum();
+    if total > 0.0 {
+        for (stage, s) in SWEEP.iter().zip(spent) {
+            secs.add(*stage, wall * s / total);
+        }
+    } else {
+        secs.add(Stage::Pairs, wall);
+    }
 }
 
 /// The synchronized velocities and angular velocities of a pass and the

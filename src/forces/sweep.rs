@@ -57,6 +57,9 @@ pub(super) struct RangeBuf {
     /// Seconds from the dispatch to the end of this range's sweep, summed
     /// since the last partition (timed with one range per thread only).
     pub(super) busy: f64,
+    /// Seconds of the last sweep's stages: pairs, walls, meshes, and
+    /// gravity with the kicks (integrate).
+    pub(super) seconds: [f64; 4],
 }
 
 /// The ranges' sweeps: on the team, one range per thread (timed from the
@@ -130,6 +133,7 @@ fn sweep<S: Simd, const AUDIT: bool>(
     simd.run_apart(
         #[inline(always)]
         || {
+            let t0 = Instant::now();
             buf.births.clear();
             buf.deaths.clear();
             buf.deferred.clear();
@@ -153,13 +157,17 @@ fn sweep<S: Simd, const AUDIT: bool>(
             }
             let counts =
                 pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
+            let t1 = Instant::now();
             let counts =
                 walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
-            let (contacts, ratio) = if mcands.is_empty() {
-                counts
+            let t2 = Instant::now();
+            let ((contacts, ratio), t3) = if mcands.is_empty() {
+                (counts, t2)
             } else {
                 let mesh = (mcands, mslots);
-                meshes::sweep::<S, AUDIT>(simd, sh, mesh, (lo, f, t, coord), mech, buf, counts)
+                let c =
+                    meshes::sweep::<S, AUDIT>(simd, sh, mesh, (lo, f, t, coord), mech, buf, counts);
+                (c, Instant::now())
             };
             let n = f.len();
             for (fk, m) in f.iter_mut().zip(&sh.m[lo..lo + n]) {
@@ -190,6 +198,13 @@ fn sweep<S: Simd, const AUDIT: bool>(
             }
             buf.contacts = contacts;
             buf.ratio = ratio;
+            let secs = |a: Instant, b: Instant| (b - a).as_secs_f64();
+            buf.seconds = [
+                secs(t0, t1),
+                secs(t1, t2),
+                secs(t2, t3),
+                secs(t3, Instant::now()),
+            ];
         },
     )
 }

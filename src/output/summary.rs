@@ -1,6 +1,7 @@
 //! `summary.json`: what was run and how fast, for benchmarks and records.
 
 use super::atomic::write_atomic;
+use crate::stage::StageSeconds;
 use serde::{Deserialize, Serialize};
 use std::io;
 use std::path::Path;
@@ -23,6 +24,10 @@ pub struct Summary {
     pub particle_steps_per_second: f64,
     /// Worker threads used.
     pub threads: usize,
+    /// Seconds of `wall_seconds` spent in each stage of the steps
+    /// ([`crate::stage`]), the writing of output included.
+    #[serde(default)]
+    pub stage_seconds: StageSeconds,
     /// scree's version.
     pub version: String,
     /// The scenario as run, for reproduction.
@@ -69,6 +74,7 @@ impl Summary {
             wall_seconds,
             particle_steps_per_second: rate,
             threads,
+            stage_seconds: StageSeconds::default(),
             version: env!("CARGO_PKG_VERSION").to_string(),
             scenario,
             flow: None,

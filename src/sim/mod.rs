@@ -19,6 +19,8 @@
 //!   nothing in it changes a bit;
 //! - `last` ([`LastEvaluation`]): what the last force evaluation found
 //!   (contacts, wall loads, the energy audit's sums);
+//! - `stage_seconds`: the seconds spent in each stage of the steps
+//!   ([`crate::stage`]), a counter that the caller may read or reset;
 //!
 //! and a private workspace (the force pass's scratch and the worker
 //! threads), which [`Simulation::drop_workspace`] frees.
@@ -29,6 +31,7 @@ use crate::flow::Flow;
 use crate::forces::{self, ForcePass, WallLoads};
 use crate::integrate;
 use crate::neighbor::{CellGrid, NeighborList};
+use crate::stage::{Lap, Stage, StageSeconds};
 use crate::state::Particles;
 use crate::team::{Team, TeamSlot};
 use crate::walls::WallSet;
@@ -108,6 +111,10 @@ pub struct Simulation {
     pub tuning: Tuning,
     /// Global results of the last force evaluation.
     pub last: LastEvaluation,
+    /// Seconds this process spent in each stage of this simulation's steps
+    /// ([`crate::stage`]; the driver adds its output); reading the clock
+    /// changes no bit.
+    pub stage_seconds: StageSeconds,
     work: Workspace,
 }
 
@@ -203,6 +210,7 @@ impl Simulation {
                 energy: last.energy.filter(|_| energy_audit),
                 ..last
             },
+            stage_seconds: StageSeconds::default(),
             work: Workspace::default(),
         }
     }
@@ -233,6 +241,7 @@ impl Simulation {
         let dt = self.params.dt;
         let mut ahead = None;
         let mut done = 0;
+        let mut lap = Lap::start();
         while done < max {
             // inflows and outflows change the count
             let split = self.state.particles.len() >= integrate::PARALLEL_MIN;
@@ -247,8 +256,10 @@ impl Simulation {
                     team_of(&mut self.work.team, self.tuning.threads_now(), split),
                 ),
             };
+            lap.lap(&mut self.stage_seconds, Stage::Integrate);
             self.state.step += 1;
             self.state.walls.update(self.time());
+            lap.lap(&mut self.stage_seconds, Stage::Walls);
             let ri = self.params.reorder_interval;
             let reorder = ri > 0 && self.state.step.is_multiple_of(ri);
             let build = reorder
@@ -257,7 +268,9 @@ impl Simulation {
                     self.state.particles.len(),
                     &self.state.walls,
                 );
+            lap.lap(&mut self.stage_seconds, Stage::Lists);
             let changed = self.exchange(moved2);
+            lap.lap(&mut self.stage_seconds, Stage::Flow);
             if reorder {
                 // re-ordering builds the lists
                 self.reorder();
@@ -286,8 +299,12 @@ impl Simulation {
             // the closing kick(dt/2) within the force pass, and the next
             // step's kick and drift if there is one
             let next = (done < max).then_some(dt);
+            lap.lap(&mut self.stage_seconds, Stage::Lists);
             self.force_pass(near_moved2, Some(0.5 * dt), next);
-            if !after(self) {
+            // the pass and `after` time themselves (the driver its output)
+            let go_on = after(self);
+            lap = Lap::start();
+            if !go_on {
                 self.work.pass.drop_drift();
                 break;
             }
@@ -334,6 +351,7 @@ impl Simulation {
     /// `v += f/m h`, `w += t/I h` if `kick` gives `h` (s), then the next
     /// step's kick and drift ahead if `drift` gives its `dt` (s).
     fn force_pass(&mut self, near_moved2: Option<f64>, kick: Option<f64>, drift: Option<f64>) {
+        let mut lap = Lap::start();
         let split = self.state.nl.pairs.len() >= self.tuning.parallel_min_pairs;
         let team = team_of(&mut self.work.team, self.tuning.threads_now(), split);
         let audit = self.last.energy.is_some();
@@ -373,6 +391,11 @@ impl Simulation {
             );
             a.add_pass(&e, walls, self.params.dt);
         }
+        // what the pass did not time itself: the audit's sums, the set-up
+        let pass = *self.work.pass.seconds();
+        let rest = lap.take() - pass.total();
+        self.stage_seconds += pass;
+        self.stage_seconds.add(Stage::Integrate, rest.max(0.0));
     }
 
     /// Gravitational potential energy (J), zero at the origin.
