@@ -51,7 +51,7 @@ pub struct Simulation {
 impl Drop for Simulation {
     fn drop(&mut self) {
         let sim = self.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        Python::with_gil(|py| views::detach(py, &mut self.views, &mut sim.particles, true));
+        Python::with_gil(|py| views::detach(py, &mut self.views, &mut sim.state.particles, true));
     }
 }
 
@@ -67,7 +67,7 @@ fn advance(
     checks: Option<&mut (driver::Monitor, driver::Control)>,
 ) -> PyResult<u64> {
     let stop = AtomicBool::new(false);
-    let end = sim.step.saturating_add(max);
+    let end = sim.state.step.saturating_add(max);
     let mut tripped = None;
     let (done, raised) = run_blocking(
         py,
@@ -75,7 +75,7 @@ fn advance(
             pool.install(|| match checks {
                 None => sim.steps_while(max, |_| !stop.load(Ordering::Relaxed)),
                 Some((mon, ctl)) => sim.steps_while(max, |sim| {
-                    if let Err(t) = mon.after_step(sim, ctl, sim.step == end) {
+                    if let Err(t) = mon.after_step(sim, ctl, sim.state.step == end) {
                         tripped = Some(BlowUp::of(sim, ctl, mon, t));
                         return false;
                     }
@@ -111,7 +111,7 @@ impl BlowUp {
         BlowUp {
             message: t.message(sim, ctl, &[note]),
             check: t.check.name(),
-            step: sim.step,
+            step: sim.state.step,
             time: sim.time(),
         }
     }
@@ -145,8 +145,9 @@ fn checks<'a>(
 }
 
 impl Simulation {
-    fn of(loaded: Loaded, sim: Sim, threads: Option<usize>) -> PyResult<Self> {
+    fn of(loaded: Loaded, mut sim: Sim, threads: Option<usize>) -> PyResult<Self> {
         let pool = driver::pool(threads).map_err(to_py)?;
+        sim.tuning.threads = Some(pool.current_num_threads());
         Ok(Simulation {
             text: driver::scenario_text(&loaded),
             sim: Mutex::new(sim),
@@ -161,7 +162,7 @@ impl Simulation {
         let mut me = slf.borrow_mut();
         let me = &mut *me;
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        views::view(slf.py(), &mut me.views, &sim.particles, field)
+        views::view(slf.py(), &mut me.views, &sim.state.particles, field)
     }
 
     fn sim(&self) -> MutexGuard<'_, Sim> {
@@ -213,7 +214,7 @@ impl Simulation {
         let mut me = slf.borrow_mut();
         let me = &mut *me;
         let sim = me.sim.get_mut().unwrap_or_else(|e| e.into_inner());
-        views::detach(py, &mut me.views, &mut sim.particles, false);
+        views::detach(py, &mut me.views, &mut sim.state.particles, false);
         let checks = checks(&mut me.checks, &me.loaded, sim, checked);
         advance(py, sim, &me.pool, n, checks)
     }
@@ -244,8 +245,8 @@ impl Simulation {
                     scree::driver::MAX_STEPS
                 ))
             })?;
-        views::detach(py, &mut me.views, &mut sim.particles, false);
-        let n = target.saturating_sub(sim.step);
+        views::detach(py, &mut me.views, &mut sim.state.particles, false);
+        let n = target.saturating_sub(sim.state.step);
         let checks = checks(&mut me.checks, &me.loaded, sim, checked);
         advance(py, sim, &me.pool, n, checks)
     }
@@ -284,7 +285,7 @@ impl Simulation {
     /// Steps taken.
     #[getter]
     fn steps(&self) -> u64 {
-        self.sim().step
+        self.sim().state.step
     }
 
     /// Time step (s).
@@ -295,7 +296,7 @@ impl Simulation {
 
     /// Number of particles.
     fn __len__(&self) -> usize {
-        self.sim().particles.len()
+        self.sim().state.particles.len()
     }
 
     /// Worker threads.
@@ -307,20 +308,20 @@ impl Simulation {
     /// Contacts (pairs and walls) at the last force evaluation.
     #[getter]
     fn contact_count(&self) -> usize {
-        self.sim().contacts
+        self.sim().last.contacts
     }
 
     /// Largest overlap / smaller radius at the last force evaluation.
     #[getter]
     fn max_overlap_ratio(&self) -> f64 {
-        self.sim().max_overlap_ratio
+        self.sim().last.max_overlap_ratio
     }
 
     /// Translational plus rotational kinetic energy (J).
     #[getter]
     fn kinetic_energy(&self) -> f64 {
         let sim = self.sim();
-        let p = &sim.particles;
+        let p = &sim.state.particles;
         p.kinetic_translational() + p.kinetic_rotational()
     }
 
@@ -402,7 +403,13 @@ impl Simulation {
     /// force (N) as a `(3,)` float64 array.
     fn wall_forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (w, f) in self.loaded.setup.walls.iter().zip(&self.sim().wall_force) {
+        for (w, f) in self
+            .loaded
+            .setup
+            .walls
+            .iter()
+            .zip(&self.sim().last.wall_force)
+        {
             d.set_item(&w.name, PyArray1::from_vec(py, f.to_array().to_vec()))?;
         }
         Ok(d)
@@ -413,8 +420,8 @@ impl Simulation {
         format!(
             "<scree.Simulation of {}: {} particles, step {}, t = {} s>",
             self.loaded.name,
-            sim.particles.len(),
-            sim.step,
+            sim.state.particles.len(),
+            sim.state.step,
             sim.time()
         )
     }

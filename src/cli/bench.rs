@@ -25,7 +25,7 @@ fn export_lammps(
         case.name,
         case.file,
         sim.time(),
-        sim.step
+        sim.state.step
     );
     lammps::export(&sim, &path, &title)
 }
@@ -111,14 +111,14 @@ fn as_failure(e: Error) -> Error {
 
 /// The prepared state with the comparison switches of the command line.
 fn tuned(mut s: Simulation, a: &super::BenchArgs) -> Simulation {
-    s.batch_pairs = !a.scalar_kernel;
-    s.append_lists = !a.rebuild_on_insert;
+    s.tuning.batch_pairs = !a.scalar_kernel;
+    s.tuning.append_lists = !a.rebuild_on_insert;
     if a.serial_forces {
-        s.parallel_min_pairs = usize::MAX;
+        s.tuning.parallel_min_pairs = usize::MAX;
     }
     if let Some(f) = a.near_fraction {
-        s.near_fraction = f;
-        s.near_tuned = false;
+        s.tuning.near_fraction = f;
+        s.tuning.near_tuned = false;
     }
     s
 }

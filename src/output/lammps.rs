@@ -31,10 +31,10 @@ pub fn refuse_existing(path: &Path) -> Result<(), Error> {
 /// on it.
 pub fn export(sim: &Simulation, path: &Path, title: &str) -> Result<String, Error> {
     refuse_existing(path)?;
-    let p = &sim.particles;
+    let p = &sim.state.particles;
     let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
     let (plo, phi) = bounds(p.x.iter().copied(), 0.0);
-    let meshes = sim.walls.meshes((phi - plo).max_element().max(1e-3));
+    let meshes = sim.state.walls.meshes((phi - plo).max_element().max(1e-3));
     let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
     let (lo, hi) = bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
     if let Some(dir) = path.parent()
@@ -54,7 +54,7 @@ pub fn export(sim: &Simulation, path: &Path, title: &str) -> Result<String, Erro
         sim.time()
     );
     // bench/lammps/drum.in: a drum on the y axis through the origin
-    let first = sim.walls.walls.first().and_then(|w| w.shapes.first());
+    let first = sim.state.walls.walls.first().and_then(|w| w.shapes.first());
     if let Some(crate::walls::Shape::Cylinder(c)) = first
         && c.center == DVec3::ZERO
         && c.axis.y.abs() == 1.0
