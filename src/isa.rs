@@ -20,12 +20,17 @@
 //! runs its body inside [`Simd::run`] (inlined into a caller compiled for
 //! the same set, else a function of its own compiled for it) or
 //! [`Simd::run_apart`] (always a function of its own), so that everything
-//! its body inlines is compiled for that set. The packed lane type is
-//! [`Simd::L`]: AVX registers in [`Avx2`], SSE2 pairs (`wide`) in
-//! [`Baseline`]. A [`Simd`] value is a token: [`Avx2`] exists only where
-//! the CPU runs AVX2.
+//! its body inlines is compiled for that set. A [`Simd`] value is a token:
+//! [`Avx2`] exists only where the CPU runs AVX2 (its field is private and
+//! [`Avx2::new`] tests the CPU), so running code compiled for AVX2 behind
+//! a token is sound.
+//!
+//! **Which way the dependency goes.** This module knows instruction sets
+//! only: the choice, the tokens and the dispatch. The packed lane type of
+//! each set (AVX registers for [`Avx2`], `wide`'s SSE2 pairs for
+//! [`Baseline`]) belongs to the contact kernel, which maps each token to
+//! its lanes in the crate: `contact` depends on `isa`, never the reverse.
 
-use crate::contact::lanes::Lane;
 use std::fmt;
 use std::str::FromStr;
 use std::sync::atomic::{AtomicU8, Ordering};
@@ -152,8 +157,6 @@ fn from_env() -> Isa {
 /// A token for an instruction set: code generic over it is compiled for
 /// the set, and a value exists only where the CPU runs it.
 pub trait Simd: Copy + Send + Sync + 'static {
-    /// The packed lane type whose arithmetic is this set's.
-    type L: Lane;
     /// The set.
     const ISA: Isa;
     /// The token, if this CPU runs the set.
@@ -171,7 +174,6 @@ pub trait Simd: Copy + Send + Sync + 'static {
 pub struct Baseline;
 
 impl Simd for Baseline {
-    type L = crate::contact::lanes::W;
     const ISA: Isa = Isa::Baseline;
     fn new() -> Option<Self> {
         Some(Baseline)
@@ -196,10 +198,6 @@ fn apart<T>(f: impl FnOnce() -> T) -> T {
 pub struct Avx2(());
 
 impl Simd for Avx2 {
-    #[cfg(target_arch = "x86_64")]
-    type L = crate::contact::lanes::L;
-    #[cfg(not(target_arch = "x86_64"))]
-    type L = crate::contact::lanes::W;
     const ISA: Isa = Isa::Avx2;
     fn new() -> Option<Self> {
         #[cfg(target_arch = "x86_64")]
@@ -212,7 +210,9 @@ impl Simd for Avx2 {
     fn run<T>(self, f: impl FnOnce() -> T) -> T {
         #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: a token exists only where the CPU has AVX2 and FMA
+            // SAFETY: `avx2` needs a CPU with AVX2 and FMA; `self` proves
+            // it: an `Avx2` is made only by `Avx2::new` (its field is
+            // private), after `is_x86_feature_detected!` found both
             unsafe { avx2(f) }
         }
         #[cfg(not(target_arch = "x86_64"))]
@@ -222,7 +222,8 @@ impl Simd for Avx2 {
     fn run_apart<T>(self, f: impl FnOnce() -> T) -> T {
         #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: as in `run`
+            // SAFETY: as in `run`: `self` exists only where the CPU has
+            // AVX2 and FMA
             unsafe { avx2_apart(f) }
         }
         #[cfg(not(target_arch = "x86_64"))]

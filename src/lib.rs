@@ -38,6 +38,8 @@
 //! - [`error`]: what commands fail with, their messages and exit statuses;
 //! - [`cli`]: the `scree` command line.
 
+#![deny(unsafe_op_in_unsafe_fn)]
+
 pub mod analysis;
 pub mod bench;
 pub mod checkpoint;

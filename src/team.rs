@@ -53,8 +53,11 @@ struct Inner {
     shutdown: AtomicBool,
 }
 
-// SAFETY: `job` is only accessed under the protocol stated on the field.
+// SAFETY: `job` is only accessed under the protocol stated on the field
+// (one dispatcher at a time, `Team` is not `Sync`); the rest is atomics
+// and locks.
 unsafe impl Sync for Inner {}
+// SAFETY: as for `Sync`: the job pointer is read only under the protocol.
 unsafe impl Send for Inner {}
 
 /// The items of one [`Team::each`] or [`Team::share`], shared with the
@@ -131,6 +134,9 @@ impl Team {
         // epoch bump below and their `done` store, and this function does
         // not return (or unwind) before every worker's `done` store.
         let erased: Job = unsafe { std::mem::transmute(job as *const (dyn Fn(usize) + Sync)) };
+        // SAFETY: no worker reads `job` now: each reported the last epoch
+        // done before the last dispatch returned, and this is the only
+        // dispatcher (`Team` is not `Sync`)
         unsafe { *inner.job.get() = Some(erased) };
         let epoch = {
             let parked = inner.parked.lock().unwrap_or_else(|e| e.into_inner());
@@ -244,6 +250,7 @@ fn worker(inner: &Inner, t: usize) {
         // SAFETY: the dispatcher wrote the job before the epoch we acquired
         // and keeps it alive until our `done` store below.
         let job = unsafe { (*inner.job.get()).expect("a job for every epoch") };
+        // SAFETY: as above: the job lives until our `done` store
         if let Err(p) = catch_unwind(AssertUnwindSafe(|| unsafe { (*job)(t) })) {
             *inner.panic.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
         }

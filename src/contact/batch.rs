@@ -5,10 +5,12 @@
 //! One contact of the full model is a single long dependency chain (three
 //! square roots, divisions, the limit tests), so a scalar loop leaves most
 //! of the core idle. Here every quantity is a lane of the instruction
-//! set's lane type ([`Simd::L`]: one AVX register with AVX2, two SSE2
+//! set's lane type (`Packed::L`: one AVX register with AVX2, two SSE2
 //! ones in the baseline), one contact per lane, so that the chains of
 //! [`LANES`] contacts run side by side. Each entry point runs inside
-//! [`Simd::run`], so it is compiled for the set of its token `simd`.
+//! [`crate::isa::Simd::run`], so it is compiled for the set of its token `simd`.
+//! The kernels are crate-private: they take the lanes of the coefficient
+//! tables, whose AVX form runs only on a CPU with AVX.
 //!
 //! The arithmetic is [`law::contact`], the composition that
 //! [`super::evaluate_with`] runs on one contact: this file only gathers
@@ -21,11 +23,10 @@
 
 use super::Rolling;
 use super::audit::{Mechanisms, StepEnergy};
-use super::lanes::{L, Lane};
+use super::lanes::{L, Lane, Packed};
 use super::law::{self, Audited, Kin, Load};
 use super::real::V3;
 use super::{Coeffs, ContactLaw, ContactOut, Geometry, History, NormalModel, PairConst};
-use crate::isa::Simd;
 use glam::DVec3;
 
 pub use super::lanes::LANES;
@@ -78,7 +79,7 @@ fn scatter<X: Lane>(v: V3<X>) -> [DVec3; LANES] {
 /// With `AUDIT`, also each lane's energy of the step into `energy`
 /// (untouched without).
 #[inline(always)]
-pub fn evaluate<S: Simd, const PAIR: bool, const AUDIT: bool>(
+pub(crate) fn evaluate<S: Packed, const PAIR: bool, const AUDIT: bool>(
     simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
@@ -101,7 +102,7 @@ pub fn evaluate<S: Simd, const PAIR: bool, const AUDIT: bool>(
 /// `f` of the table `k` in `simd`'s lane type, compiled for its
 /// instruction set (`f` must be `#[inline(always)]` for that).
 #[inline(always)]
-fn in_lanes<S: Simd, T>(simd: S, k: &Coeffs<L>, f: impl FnOnce(&Coeffs<S::L>) -> T) -> T {
+fn in_lanes<S: Packed, T>(simd: S, k: &Coeffs<L>, f: impl FnOnce(&Coeffs<S::L>) -> T) -> T {
     simd.run(
         #[inline(always)]
         || S::L::with_coeffs(k, f),
@@ -112,7 +113,7 @@ fn in_lanes<S: Simd, T>(simd: S, k: &Coeffs<L>, f: impl FnOnce(&Coeffs<S::L>) ->
 /// the force pass runs one contact at a time included: the randomised tests
 /// compare it with [`super::evaluate_with`], lane width 4 against width 1.
 #[cfg(test)]
-pub(crate) fn evaluate_all<S: Simd, const PAIR: bool>(
+pub(crate) fn evaluate_all<S: Packed, const PAIR: bool>(
     simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
@@ -178,7 +179,7 @@ fn kin_of<X: Lane, const PAIR: bool>(g: &[Geometry; LANES], hertz: bool) -> Kin<
 /// radius per lane. `AUDIT` and `energy` as for [`evaluate`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn evaluate_touching<S: Simd, const AUDIT: bool>(
+pub(crate) fn evaluate_touching<S: Packed, const AUDIT: bool>(
     simd: S,
     law: ContactLaw,
     k: &Coeffs<L>,
@@ -223,9 +224,11 @@ fn touching<X: Lane, const AUDIT: bool>(
         inside && w.len() == n && r.len() == n,
         "pair indices out of range"
     );
-    // SAFETY: both are called below with indices of `pairs` only, all
-    // below the arrays' common length `n` (asserted above)
+    // SAFETY: both are called below with indices of `pairs` only, and
+    // with `v`, `w` or `r`, all of length `n`; every index of `pairs` is
+    // below `n` (asserted above, on this call's own arguments)
     let at = |s: &[DVec3], k: usize| unsafe { *s.get_unchecked(k) };
+    // SAFETY: as for `at`
     let radius = |k: usize| unsafe { *r.get_unchecked(k) };
     let dist = X::from_array(dist2).sqrt();
     let radius_i: X = lanes(|k| radius(pairs[k].0));

@@ -145,7 +145,7 @@ impl Coeffs<L> {
     /// and `k_t` are given (they are scenario-wide, [`super::Tables`]
     /// checks it).
     #[inline(always)]
-    pub fn gather(k: [&Coeffs<f64>; LANES]) -> Self {
+    pub(crate) fn gather(k: [&Coeffs<f64>; LANES]) -> Self {
         let given = (k[0].kr.is_some(), k[0].kt.is_some());
         debug_assert!(k.iter().all(|t| (t.kr.is_some(), t.kt.is_some()) == given));
         Self::build(|f| L::from_array(std::array::from_fn(|l| f(k[l]))), given)

@@ -13,26 +13,57 @@
 //! bits in either: IEEE `+ - * / sqrt`; `min` as `minpd` with a NaN in
 //! `b` giving `self`; [`Real::max0`] as `maxpd(x, 0)` (NaN and `-0` give
 //! `+0`); comparisons ordered, giving all-ones lanes; `select` by the mask.
+//!
+//! **Crate-private.** [`L`]'s arithmetic is AVX instructions, which a CPU
+//! without AVX does not run: the module and everything that holds an
+//! [`L`] (the kernels of [`super::batch`], the lanes of
+//! [`super::Tables`]) are crate-private, and the crate does arithmetic on
+//! [`L`] only inside [`crate::isa::Simd::run`] of an [`crate::isa::Avx2`]
+//! token, which exists only where the CPU has AVX2. A library user reaches
+//! the contact law through its scalar form ([`super::evaluate`]) and the
+//! force pass ([`crate::forces`]).
+//!
+//! **Dependencies.** [`Packed`] maps each instruction-set token of
+//! [`crate::isa`] to its lane type here: this module depends on `isa`,
+//! `isa` on nothing of the contact law.
 
 use super::Coeffs;
 use super::real::Real;
+use crate::isa::{Avx2, Baseline, Simd};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 use wide::f64x4;
 
 #[cfg(target_arch = "x86_64")]
 mod avx;
 #[cfg(target_arch = "x86_64")]
-pub use avx::{L, M};
+pub use avx::L;
 
 /// The lanes of the coefficient tables (no AVX on this architecture).
 #[cfg(not(target_arch = "x86_64"))]
 pub type L = W;
-/// The mask of [`L`].
-#[cfg(not(target_arch = "x86_64"))]
-pub type M = WM;
 
 /// Contacts per batch.
 pub const LANES: usize = 4;
+
+/// An instruction-set token with the lane type of its set: the kernel
+/// instantiated with `S` runs on `S::L` inside [`Simd::run`] of the token.
+pub trait Packed: Simd {
+    /// The packed lane type whose arithmetic is this set's.
+    type L: Lane;
+}
+
+impl Packed for Baseline {
+    type L = W;
+}
+
+impl Packed for Avx2 {
+    /// AVX registers: only an [`Avx2`] token, which exists only where the
+    /// CPU has AVX2, runs their arithmetic.
+    #[cfg(target_arch = "x86_64")]
+    type L = L;
+    #[cfg(not(target_arch = "x86_64"))]
+    type L = W;
+}
 
 /// A packed lane type the kernel runs on.
 pub trait Lane: Real {

@@ -4,9 +4,11 @@
 //! -> rolling (eqs. 4-16) -> twisting (eqs. 17-22)`.
 //!
 //! Each sub-model's arithmetic is written once, generic over the number
-//! type ([`real::Real`]: `f64` for one contact, a [`lanes::Lane`] for a packed
+//! type ([`real::Real`]: `f64` for one contact, a packed lane type for a
 //! batch), and [`law::contact`] composes them; [`evaluate_with`] runs it on
 //! one contact, [`batch`] on [`batch::LANES`] at once, with the same bits.
+//! The packed lanes and kernels are crate-private (their AVX form runs
+//! only on a CPU with AVX); the scalar law is the public one.
 //!
 //! Each stage is selected by a small `Copy` enum resolved once from the
 //! scenario ([`ContactLaw`]); its coefficients for a pair kind come from a
@@ -20,7 +22,7 @@ pub mod bending;
 pub mod coeffs;
 pub mod damping;
 pub mod history;
-pub mod lanes;
+pub(crate) mod lanes;
 pub mod law;
 pub mod normal;
 pub mod real;

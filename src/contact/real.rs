@@ -2,7 +2,7 @@
 //!
 //! Every sub-model of the law is one generic function over [`Real`]: plain
 //! `f64` (one contact, `Mask = bool`) or a packed lane type
-//! ([`super::lanes::Lane`], [`super::batch::LANES`] contacts side by side). A
+//! (crate-private, [`super::batch::LANES`] contacts side by side). A
 //! branch of the scalar law is written as a [`Real::select`] between the
 //! values computed both ways, so that the packed lanes can take it per lane;
 //! IEEE arithmetic is exact per lane and every function keeps one fixed

@@ -7,6 +7,8 @@
 //! `material`; a wall's kind is its column ([`Tables::new`]), by default
 //! column 0. With one material and one wall kind ([`Tables::single`]) the
 //! force pass reads one table for everything without looking at materials.
+//! The lanes are crate-private (their arithmetic may be AVX); a library user reads
+//! the tables ([`Tables::pp_table`], [`Tables::pp`]).
 
 use super::lanes::L;
 use super::{Coeffs, PairCoeffs, PairTable};
@@ -119,15 +121,30 @@ impl Tables {
         m as usize * self.wall_kinds + c
     }
 
-    /// Particle pair table `i` ([`Self::pp_index`]) and its lanes.
+    /// Particle pair table `i` ([`Self::pp_index`]).
     #[inline(always)]
-    pub fn pp_at(&self, i: usize) -> (&PairTable, &Coeffs<L>) {
+    pub fn pp_table(&self, i: usize) -> &PairTable {
+        &self.pp[i]
+    }
+
+    /// Wall table `i` ([`Self::wp_index`]).
+    #[inline(always)]
+    pub fn wp_table(&self, i: usize) -> &PairTable {
+        &self.wp[i]
+    }
+
+    /// Particle pair table `i` ([`Self::pp_index`]) and its lanes
+    /// (crate-private: the lanes' arithmetic may be AVX,
+    /// [`crate::contact::lanes`]).
+    #[inline(always)]
+    pub(crate) fn pp_at(&self, i: usize) -> (&PairTable, &Coeffs<L>) {
         (&self.pp[i], &self.pp_lanes[i])
     }
 
-    /// Wall table `i` ([`Self::wp_index`]) and its lanes.
+    /// Wall table `i` ([`Self::wp_index`]) and its lanes (crate-private, as
+    /// [`Self::pp_at`]).
     #[inline(always)]
-    pub fn wp_at(&self, i: usize) -> (&PairTable, &Coeffs<L>) {
+    pub(crate) fn wp_at(&self, i: usize) -> (&PairTable, &Coeffs<L>) {
         (&self.wp[i], &self.wp_lanes[i])
     }
 

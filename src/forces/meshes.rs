@@ -9,10 +9,10 @@
 use super::walls::{WallLoad, WallSums, contact_at};
 use super::{RangeBuf, Shared};
 use crate::contact::batch::{self, LANES};
+use crate::contact::lanes::Packed;
 use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
-use crate::isa::Simd;
 use crate::neighbor::{MeshCandidate, MeshSlots};
 use crate::walls::trimesh::{MeshHit, Scratch};
 use crate::walls::{Hit, Shape};
@@ -37,7 +37,7 @@ pub(super) struct MeshScratch {
 /// packed form), each added to its particle `lo..lo + f.len()` in that
 /// order. Counts them into `(contacts, ratio)` and returns those. Compiled
 /// for `simd`'s instruction set.
-pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+pub(super) fn sweep<S: Packed, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     (cands, slots): (&mut [MeshCandidate], &mut [MeshSlots]),
@@ -167,7 +167,7 @@ impl MeshBatch {
     /// Evaluates the waiting contacts (a full batch through the packed
     /// kernel, fewer one at a time), adds them up in order and puts the
     /// histories back.
-    fn flush<S: Simd, const AUDIT: bool>(
+    fn flush<S: Packed, const AUDIT: bool>(
         &mut self,
         simd: S,
         sh: &Shared,

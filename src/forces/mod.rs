@@ -49,6 +49,7 @@
 //! displacements, [`PassOptions::near_moved2`]): the pairs that can touch,
 //! in list order, so the same bits with fewer distance tests.
 
+mod inputs;
 mod meshes;
 mod near;
 mod pairs;
@@ -349,9 +350,16 @@ pub fn compute(
     walls: &WallSet,
     wall_load: WallLoads,
 ) -> (usize, f64, Option<StepEnergy<f64>>) {
+    inputs::check(p, nl);
     let threads = opt.team.map_or(1, Team::threads);
     let ranges = partition::range_count(threads, p.len(), opt.share_min);
     pass.partition(nl, (&p.x, &p.coordination), ranges, ranges == threads);
+    // the sweeps' entries index the pairs the partition was made for
+    assert_eq!(
+        pass.pairs_made,
+        nl.pairs.len(),
+        "the force pass: its partition is of another neighbour list"
+    );
     let near = pass.near_for(nl, &p.x, &opt);
     pass.mech
         .resize(if opt.audit { p.len() } else { 0 }, BodyLoads::default());

@@ -18,23 +18,33 @@ use super::partition::{INDEX, SIDE_I, SIDE_J};
 use super::{RangeBuf, Shared};
 use crate::contact::batch::{self, LANES};
 use crate::contact::history::pair_key;
+use crate::contact::lanes::Packed;
 use crate::contact::{self, Audited, ContactOut, Geometry, History, PairConst};
 use crate::energy::BodyLoads;
 use crate::integrate;
-use crate::isa::Simd;
 use crate::neighbor::{NO_SLOT, NeighborList, pair_const};
 use crate::state::Particles;
 use glam::DVec3;
 use std::mem::MaybeUninit;
 
-/// Pair histories shared by the sweeps of a pass. Each slot is written by
-/// at most one range's sweep, that of a pair inside the range, which is
-/// also the only sweep that reads it; cross-range slots are only read
-/// during the pass.
+/// Pair histories shared by the sweeps of a pass: the store's `nslots`
+/// histories ([`Shared::nslots`]), borrowed mutably for the pass
+/// (`views`). Each slot is written by at most one range's sweep, that of
+/// a pair inside the range, which is also the only sweep that reads it;
+/// cross-range slots are only read during the pass. What holds it:
+/// each listed pair has a slot of its own (the store's invariant, its
+/// fields crate-private); an entry with both [`SIDE_I`] and [`SIDE_J`] is
+/// in one range's list only (`partition`), and only such an entry is
+/// written in place ([`in_place`]); the lanes of a batch are distinct
+/// entries (a list holds each entry once). A slot is below `nslots` (the
+/// neighbour list's invariant; tested where it is cheap).
 #[derive(Clone, Copy)]
 pub(super) struct Hist(pub(super) *mut History);
-// SAFETY: see the type's invariant; the pointer outlives the pass.
+// SAFETY: the pointer is to histories borrowed mutably for the pass, which
+// outlive it; the threads' accesses are disjoint as the type's invariant
+// says, so sharing it between the sweeps' threads is no data race
 unsafe impl Send for Hist {}
+// SAFETY: as for `Send`
 unsafe impl Sync for Hist {}
 
 /// Touching pairs waiting for their batch, in list order.
@@ -55,7 +65,7 @@ struct Batch {
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+pub(super) fn sweep<S: Packed, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     list: Option<&[u32]>,
@@ -67,6 +77,12 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
     simd.run(
         #[inline(always)]
         || {
+            // `Acc`'s invariant, which `finish`'s unchecked writes rest on
+            let n = f.len();
+            assert!(
+                t.len() == n && coord.len() == n,
+                "a range's arrays differ in length"
+            );
             let mut acc = Acc {
                 lo,
                 f,
@@ -104,7 +120,7 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
 /// The whole list `entries`, building the near list `kept` anew if `near`
 /// says so.
 #[inline(always)]
-fn walk<S: Simd, const AUDIT: bool>(
+fn walk<S: Packed, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
@@ -125,7 +141,7 @@ fn walk<S: Simd, const AUDIT: bool>(
 /// `BUILD`, the entries closer than `gap` (m) or holding a history are
 /// pushed to `near`.
 #[inline(always)]
-fn pairs_of<S: Simd, const BUILD: bool, const AUDIT: bool>(
+fn pairs_of<S: Packed, const BUILD: bool, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     entries: impl Iterator<Item = u32>,
@@ -143,11 +159,18 @@ fn pairs_of<S: Simd, const BUILD: bool, const AUDIT: bool>(
     for e in entries {
         let k = (e & INDEX) as usize;
         debug_assert!(k < sh.pairs.len() && k < sh.slot.len());
-        // SAFETY: entries index the pair list (`ForcePass::partition`)
+        // SAFETY: k < pairs.len() = slot.len(): the entries are of the
+        // lists that `partition` made for this neighbour list (or all its
+        // pairs), and `compute` checked `pairs_made == pairs.len()` after
+        // it and `slot.len() == pairs.len()` (`inputs::check`)
         let ([a, b], s) = unsafe { (*sh.pairs.get_unchecked(k), *sh.slot.get_unchecked(k)) };
         let (a, b) = (a as usize, b as usize);
         debug_assert!(a < sh.x.len() && b < sh.x.len() && sh.r.len() == sh.x.len());
-        // SAFETY: the list holds storage indices of particles (`NeighborList::build`)
+        // SAFETY: a, b < n = x.len() = r.len(): the neighbour list holds
+        // storage indices below `build_positions().len()` (`build` and
+        // `append` list only those, its fields crate-private), which
+        // `inputs::check` asserted is the particle count n, and every
+        // particle array's length
         let (xa, xb, ra, rb) = unsafe {
             (
                 *sh.x.get_unchecked(a),
@@ -188,7 +211,8 @@ fn pairs_of<S: Simd, const BUILD: bool, const AUDIT: bool>(
     }
 }
 
-/// A range's force accumulators and buffer.
+/// A range's force accumulators and buffer; `f`, `t` and `coord` have
+/// one length (checked where it is made, in [`sweep`]).
 struct Acc<'a, 'b> {
     lo: usize,
     f: &'a mut [DVec3],
@@ -218,10 +242,13 @@ impl Acc<'_, '_> {
         let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
         let n = self.f.len();
         debug_assert!(self.t.len() == n && self.coord.len() == n);
-        if e & SIDE_I != 0 {
-            let i = a - self.lo;
-            debug_assert!(i < n);
-            // SAFETY: SIDE_I: body i is in the range (`ForcePass::partition`)
+        // body i is in the range: the entry's SIDE_I (`partition`), tested
+        // by the index itself (the same where the partition is of this
+        // list), which keeps the writes in bounds whatever the entry says
+        let i = a.wrapping_sub(self.lo);
+        if i < n {
+            // SAFETY: i < n (tested), and `t`, `coord` have the length n of
+            // `f` (`Acc`'s invariant)
             unsafe {
                 *self.f.get_unchecked_mut(i) += o.force_i;
                 *self.t.get_unchecked_mut(i) += o.torque_i;
@@ -232,14 +259,19 @@ impl Acc<'_, '_> {
             if !in_place(e, slot) {
                 self.buf.later(e, slot, *h);
             } else if !stored {
-                // SAFETY: an in-range pair's slot is touched by this range's sweep only
+                assert!(
+                    (slot as usize) < sh.nslots,
+                    "a pair's slot outside the store"
+                );
+                // SAFETY: slot < nslots (tested above); an in-range pair's
+                // slot is touched by this range's sweep only (`Hist`)
                 unsafe { *sh.hist.0.add(slot as usize) = *h };
             }
         }
-        if e & SIDE_J != 0 {
-            let j = b - self.lo;
-            debug_assert!(j < n);
-            // SAFETY: SIDE_J: body j is in the range
+        // body j is in the range (SIDE_J), tested as body i
+        let j = b.wrapping_sub(self.lo);
+        if j < n {
+            // SAFETY: j < n (tested), and `t`, `coord` have the length n of `f`
             unsafe {
                 *self.f.get_unchecked_mut(j) -= o.force_i;
                 *self.t.get_unchecked_mut(j) += o.torque_j;
@@ -284,9 +316,10 @@ fn inputs(sh: &Shared, q: &Batch, l: usize) -> (History, PairConst) {
     if q.slot[l] == NO_SLOT {
         fresh(sh, a, b)
     } else {
-        debug_assert!(s < sh.nslots);
-        // SAFETY: read by the owner before its own write, or by a thread of
-        // a cross pair, which no thread writes during the pass
+        assert!(s < sh.nslots, "a pair's slot outside the store");
+        // SAFETY: s < nslots (tested above); read by the owner before its
+        // own write, or by a thread of a cross pair, which no thread writes
+        // during the pass (`Hist`)
         (unsafe { *sh.hist.0.add(s) }, sh.pconst[s])
     }
 }
@@ -315,7 +348,7 @@ fn eval_one<const AUDIT: bool>(sh: &Shared, q: &Batch, l: usize, acc: &mut Acc) 
 // loop keeps its values in registers (fewer instructions per step,
 // docs/performance.md)
 #[inline(always)]
-fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
+fn eval_batch<S: Packed, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: &mut Acc) {
     simd.run_apart(
         #[inline(always)]
         || {
@@ -329,6 +362,8 @@ fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: 
             let mut new_pc = [const { MaybeUninit::<PairConst>::uninit() }; LANES];
             let mut pc = [std::ptr::null::<PairConst>(); LANES];
             let mut hp = [std::ptr::null_mut::<History>(); LANES];
+            // the store's constants and histories have `nslots` entries
+            // (`inputs::check`)
             debug_assert!(sh.pconst.len() == sh.nslots);
             for l in 0..LANES {
                 let (e, s) = (q.entry[l], q.slot[l]);
@@ -340,8 +375,11 @@ fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: 
                     continue;
                 }
                 debug_assert!((s as usize) < sh.nslots);
-                // SAFETY: a listed pair's slot indexes the store (`NeighborList`),
-                // whose constants and histories have `nslots` entries
+                // SAFETY: s < nslots: a listed pair's slot is NO_SLOT or one
+                // of the store's (the neighbour list's invariant, kept by
+                // `build`, `append` and `keep_histories`, its fields
+                // crate-private), and the store's constants and histories
+                // have `nslots` entries (`inputs::check`)
                 let (c, stored) = unsafe {
                     (
                         sh.pconst.as_ptr().add(s as usize),
@@ -354,14 +392,20 @@ fn eval_batch<S: Simd, const AUDIT: bool>(simd: S, sh: &Shared, q: &Batch, acc: 
                     // only, and the lanes of a batch are distinct pairs
                     stored
                 } else {
-                    // a cross-range pair's slot is read by both ranges and
-                    // written by neither during the pass
+                    // SAFETY: `stored` is in the store (above); a cross-range
+                    // pair's slot is read by both ranges and written by
+                    // neither during the pass (`Hist`)
                     spare[l].write(unsafe { *stored })
                 };
             }
-            // SAFETY: every lane's pointers were set above, to a live slot or to
-            // this frame's copies, distinct across lanes
+            // SAFETY: every lane's pointers were set above (the loop sets
+            // both for each lane, or `continue`s after setting both), to a
+            // slot of the store or to this frame's copies
             let pc: [&PairConst; LANES] = pc.map(|c| unsafe { &*c });
+            // SAFETY: set above as `pc`; distinct across lanes (the lanes
+            // are distinct entries, each with a slot of its own, or this
+            // frame's copies), and an in-place slot is touched by this
+            // range's sweep only (`Hist`), so no other reference aliases one
             let mut h: [&mut History; LANES] = hp.map(|p| unsafe { &mut *p });
             let energy = &mut acc.energy;
             let mut spare = MaybeUninit::uninit();
@@ -421,9 +465,12 @@ fn pair_geometry(
 #[cold]
 #[inline(never)]
 fn discard(sh: &Shared, (a, b): (usize, usize), slot: u32, m: &mut BodyLoads) {
-    debug_assert!((slot as usize) < sh.nslots);
-    // SAFETY: a listed pair's slot indexes the store; the pair does not
-    // touch, so no sweep writes it during the pass
+    assert!(
+        (slot as usize) < sh.nslots,
+        "a pair's slot outside the store"
+    );
+    // SAFETY: slot < nslots (tested above); the pair does not touch, so
+    // no sweep writes it during the pass (`Hist`)
     let h = unsafe { &*sh.hist.0.add(slot as usize) };
     let r_roll = sh.pconst[slot as usize].r_roll;
     let t = sh.pair_table(a, b);

@@ -8,9 +8,10 @@
 use super::near::Near;
 use super::{Shared, meshes, pairs, walls};
 use crate::contact::History;
+use crate::contact::lanes::Packed;
 use crate::energy::BodyLoads;
 use crate::integrate::{self, ClosingOut};
-use crate::isa::{self, Baseline, Simd};
+use crate::isa::{self, Baseline};
 use crate::neighbor::{MeshCandidate, MeshSlots, WallCandidate};
 use crate::team::Team;
 use glam::DVec3;
@@ -119,7 +120,7 @@ fn sweep_chosen(sh: &Shared, list: Option<&[u32]>, near: Near, rg: Range, buf: &
 /// and gravity, then (if the pass kicks) their kicks. With `AUDIT`, each
 /// particle's energy of the pass into its [`BodyLoads::energy`]. Compiled
 /// for `simd`'s instruction set.
-fn sweep<S: Simd, const AUDIT: bool>(
+fn sweep<S: Packed, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     list: Option<&[u32]>,

@@ -7,10 +7,10 @@
 
 use super::{RangeBuf, Shared};
 use crate::contact::batch::{self, LANES};
+use crate::contact::lanes::Packed;
 use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
-use crate::isa::Simd;
 use crate::neighbor::WallCandidate;
 use crate::walls::{Hit, Shape, WallSet};
 use glam::DVec3;
@@ -24,7 +24,7 @@ use glam::DVec3;
 // the rest of the range's sweep: fewer instructions per step
 // (docs/performance.md)
 #[inline]
-pub(super) fn sweep<S: Simd, const AUDIT: bool>(
+pub(super) fn sweep<S: Packed, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
     cands: &mut [WallCandidate],
@@ -82,8 +82,11 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                     let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
                         let ci = wq.at[l].1;
                         debug_assert!(ci < cands.len() && (l == 0 || wq.at[l - 1].1 < ci));
-                        // SAFETY: the batch's candidates are distinct (taken in
-                        // increasing order) and in the range's slice
+                        // SAFETY: `wq.at[l].1` is set only by this loop, to its
+                        // index `ci < cands.len()`, increasing from lane to
+                        // lane (the batch is emptied when full): the lanes'
+                        // candidates are in the slice and distinct, and
+                        // nothing else borrows `cands` until `h` is dropped
                         unsafe { &mut (*base.add(ci)).hist }
                     });
                     let mut spare = std::mem::MaybeUninit::uninit();

@@ -2,8 +2,9 @@
 //! scalar composition), bit for bit.
 use super::super::{Bending, Damping, PairCoeffs, evaluate_audited, evaluate_with};
 use super::*;
+use crate::contact::lanes::Packed as PackedSet;
 use crate::contact::{Coeffs, PairTable};
-use crate::isa::{Avx2, Baseline};
+use crate::isa::{Avx2, Baseline, Simd};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -22,7 +23,7 @@ macro_rules! every_isa {
 }
 
 /// The token of `S`, whose tests run only where the CPU has it.
-fn token<S: Simd>() -> S {
+fn token<S: PackedSet>() -> S {
     S::new().expect("a set this CPU runs")
 }
 
@@ -376,7 +377,7 @@ fn with_mindlin(
 /// The audit at lane width 4 against width 1 over the packed kernel's
 /// laws: the same bits of every energy and mechanism, and forces and
 /// histories with the bits of the law without the audit.
-fn audit_same_bits<S: Simd, const PAIR: bool>(
+fn audit_same_bits<S: PackedSet, const PAIR: bool>(
     seed: u64,
     make: fn(&mut ChaCha8Rng) -> (Geometry, History),
 ) {
@@ -463,7 +464,7 @@ fn coeffs_like(rng: &mut ChaCha8Rng, hertz: bool, like: Option<&PairCoeffs>) -> 
 /// its own table, the audit's energies included where the packed kernel
 /// runs the law; the Coulomb limit is taken in some lanes and not in others
 /// of the same batch.
-fn gathered_tables_same_bits<S: Simd, const PAIR: bool>(
+fn gathered_tables_same_bits<S: PackedSet, const PAIR: bool>(
     seed: u64,
     make: fn(&mut ChaCha8Rng) -> (Geometry, History),
 ) {

@@ -5,8 +5,10 @@
 //! Loading and storing lanes ([`Lane::from_array`], [`Real::splat`],
 //! [`Lane::to_array`]) is plain data and runs anywhere (the coefficient
 //! tables are built by baseline code); the arithmetic runs only in code
-//! compiled for AVX2 ([`crate::isa::Avx2::run`]), the only code that
-//! instantiates the kernel with [`L`].
+//! compiled for AVX2 ([`crate::isa::Simd::run`] of an [`crate::isa::Avx2`]
+//! token), the only code that instantiates the kernel with [`L`]
+//! ([`super::Packed`]). [`L`] is crate-private, so no code outside the
+//! crate can do arithmetic on one.
 
 use super::super::Coeffs;
 use super::super::real::Real;
@@ -33,8 +35,11 @@ impl PartialEq for L {
 /// An AVX intrinsic on lanes.
 macro_rules! avx {
     ($e:expr) => {
-        // SAFETY: `L`'s arithmetic is compiled and run only inside
-        // `Avx2::run`, whose token exists only where the CPU has AVX2
+        // SAFETY: the intrinsic needs a CPU with AVX. `L` is crate-private
+        // (`contact::lanes` is `pub(crate)`, no public item holds one), and
+        // the crate does arithmetic on `L` only in `batch`'s kernels, run
+        // inside `Simd::run` of an `Avx2` token (`Packed for Avx2`), which
+        // `Avx2::new` makes only where the CPU has AVX2 and FMA
         unsafe { $e }
     };
 }
@@ -42,12 +47,13 @@ macro_rules! avx {
 impl Lane for L {
     #[inline(always)]
     fn from_array(a: [f64; LANES]) -> Self {
-        // SAFETY: 4 f64 are the bits of an __m256d
+        // SAFETY: `[f64; 4]` and `__m256d` have the same size and every bit
+        // pattern is valid for both; a move, no AVX instruction
         L(unsafe { std::mem::transmute::<[f64; LANES], __m256d>(a) })
     }
     #[inline(always)]
     fn to_array(self) -> [f64; LANES] {
-        // SAFETY: as in `from_array`
+        // SAFETY: as in `from_array`: same size, every bit pattern valid
         unsafe { std::mem::transmute::<__m256d, [f64; LANES]>(self.0) }
     }
     /// `wide`'s: `minpd`, then `self` where `b` is NaN.
