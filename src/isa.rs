@@ -11,7 +11,7 @@
 //!
 //! **The same bits on every set.** Each packed operation is the same IEEE
 //! operation per lane whatever the registers' width
-//! ([`crate::contact::lanes`]), and no fused multiply-add is formed: Rust
+//! (`contact::lanes`), and no fused multiply-add is formed: Rust
 //! does not contract `a * b + c`, so the FMA feature only lets the
 //! compiler choose other encodings. So the choice changes the speed,
 //! never a bit of a result (`tests/isa.rs`).

@@ -1,5 +1,5 @@
 //! The contact law on [`LANES`] contacts at once: particle pairs
-//! ([`evaluate_touching`]) and wall contacts ([`evaluate`] with `PAIR =
+//! (`evaluate_touching`) and wall contacts (`evaluate` with `PAIR =
 //! false`).
 //!
 //! One contact of the full model is a single long dependency chain (three
@@ -34,7 +34,7 @@ pub use super::lanes::LANES;
 #[cfg(test)]
 mod tests;
 
-/// True if [`evaluate`] implements `law` (Hooke, EPSD or no rolling; the
+/// True if the packed kernel implements `law` (Hooke, EPSD or no rolling; the
 /// other laws run the same composition on one contact at a time, which keeps
 /// their code out of the packed kernel's hot path).
 #[inline(always)]

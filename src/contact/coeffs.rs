@@ -3,7 +3,7 @@
 //!
 //! A batch whose contacts share one pair table takes the table's values in
 //! every lane ([`Coeffs::splat`]); one whose contacts are of different
-//! material pairs takes each lane from its own table ([`Coeffs::gather`]).
+//! material pairs takes each lane from its own table (`Coeffs::gather`).
 //! Every field is the f64 that the law's expression used to compute from
 //! [`PairCoeffs`] (`2 E*`, `2 beta`, ...), computed once per table in
 //! [`Coeffs::of`]: a lane holds the bits that its table gives, so each lane
