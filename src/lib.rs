@@ -40,6 +40,8 @@
 //! - [`error`]: what commands fail with, their messages and exit statuses;
 //! - `cli`: the `scree` command line (the default cargo feature `cli`).
 
+#![deny(unsafe_op_in_unsafe_fn)]
+
 pub mod analysis;
 pub mod bench;
 pub mod checkpoint;

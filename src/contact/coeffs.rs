@@ -3,7 +3,7 @@
 //!
 //! A batch whose contacts share one pair table takes the table's values in
 //! every lane ([`Coeffs::splat`]); one whose contacts are of different
-//! material pairs takes each lane from its own table ([`Coeffs::gather`]).
+//! material pairs takes each lane from its own table (`Coeffs::gather`).
 //! Every field is the f64 that the law's expression used to compute from
 //! [`PairCoeffs`] (`2 E*`, `2 beta`, ...), computed once per table in
 //! [`Coeffs::of`]: a lane holds the bits that its table gives, so each lane
@@ -145,7 +145,7 @@ impl Coeffs<L> {
     /// and `k_t` are given (they are scenario-wide, [`super::Tables`]
     /// checks it).
     #[inline(always)]
-    pub fn gather(k: [&Coeffs<f64>; LANES]) -> Self {
+    pub(crate) fn gather(k: [&Coeffs<f64>; LANES]) -> Self {
         let given = (k[0].kr.is_some(), k[0].kt.is_some());
         debug_assert!(k.iter().all(|t| (t.kr.is_some(), t.kt.is_some()) == given));
         Self::build(|f| L::from_array(std::array::from_fn(|l| f(k[l]))), given)
