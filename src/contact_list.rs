@@ -6,10 +6,10 @@
 //! current positions and those histories without evaluating the law
 //! (which would advance the histories): the overlap, the normal, and the
 //! springs' force, normal elastic (eq. 2) plus the tangential spring
-//! `-k_t s` (eq. 1, its Coulomb truncation already in `s`). The dashpots
+//! `-k_t s` (eq. 1, its Coulomb truncation already in `s`), both of the
+//! law's normal model ([`crate::contact::NormalModel::spring`]). The dashpots
 //! are left out: they need the half-step velocities of the force pass.
 
-use crate::contact::NormalModel;
 use crate::neighbor::NO_SLOT;
 use crate::sim::Simulation;
 use glam::DVec3;
@@ -36,7 +36,9 @@ impl Simulation {
         for (pr, &slot) in self.nl.pairs.iter().zip(&self.nl.slot) {
             let (a, b) = (pr[0] as usize, pr[1] as usize);
             // the pair's own materials' coefficients
-            let c = self.tables.pp(p.material[a], p.material[b]);
+            let t = self
+                .tables
+                .pp_at(self.tables.pp_index(p.material[a], p.material[b]));
             let branch = p.x[b] - p.x[a];
             let dist = branch.length();
             let d = p.radius[a] + p.radius[b] - dist;
@@ -45,13 +47,7 @@ impl Simulation {
             }
             let n = branch / dist;
             let r_eff = p.radius[a] * p.radius[b] / (p.radius[a] + p.radius[b]);
-            let (f_n, k_tan) = match self.law.normal {
-                NormalModel::Hooke => (c.kn * d, c.ks),
-                NormalModel::Hertz => {
-                    let a = (r_eff * d).sqrt();
-                    (4.0 / 3.0 * c.e_star * a * d, 8.0 * c.g_star * a)
-                }
-            };
+            let spring = self.law.normal.spring(&t.0.k, d, r_eff);
             let s = if slot == NO_SLOT {
                 DVec3::ZERO
             } else {
@@ -61,7 +57,7 @@ impl Simulation {
                 ids: [p.id[a], p.id[b]],
                 overlap: d,
                 normal: n,
-                force: -f_n * n - k_tan * s,
+                force: -spring.fn_el * n - spring.k_tan * s,
             });
         }
         // appended pairs follow the build's (`NeighborList::pairs`)
@@ -73,29 +69,83 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::{ContactLaw, PairCoeffs};
+    use crate::contact::{ContactLaw, NormalModel, PairCoeffs};
     use crate::sim::SimParams;
     use crate::state::Particles;
     use crate::walls::WallSet;
 
-    /// Three spheres on the x axis: 1 and 2 overlap by 0.1 mm, 0 is apart.
-    fn row(vy: f64) -> Simulation {
+    /// Three spheres on the x axis: 1 and 2 overlap by 0.1 mm, 0 is apart;
+    /// 1 moves at `vy` (m/s) along y and spins at `w` (rad/s).
+    fn pair(vy: f64, w: DVec3, law: ContactLaw, c: PairCoeffs) -> Simulation {
         let mut p = Particles::default();
         let r = 0.001;
         for (id, x) in [(2u32, 0.0), (1, 2.0 * r - 1e-4), (0, 0.01)] {
-            let v = DVec3::new(0.0, if id == 1 { vy } else { 0.0 }, 0.0);
-            p.push_sphere(id, DVec3::new(x, 0.0, 0.0), v, DVec3::ZERO, r, 2500.0);
+            let (v, w) = match id {
+                1 => (DVec3::new(0.0, vy, 0.0), w),
+                _ => (DVec3::ZERO, DVec3::ZERO),
+            };
+            p.push_sphere(id, DVec3::new(x, 0.0, 0.0), v, w, r, 2500.0);
         }
         let params = SimParams {
             gravity: DVec3::ZERO,
             ..SimParams::default()
         };
+        Simulation::new(params, law, c, c, p, WallSet::default())
+    }
+
+    /// [`pair`] under the paper's law.
+    fn row(vy: f64) -> Simulation {
         let c = PairCoeffs {
             mu_s: 0.5,
             ..PairCoeffs::hooke(1.0e4, 4.0e3, 0.5)
         };
-        let law = ContactLaw::default();
-        Simulation::new(params, law, c, c, p, WallSet::default())
+        pair(vy, DVec3::ZERO, ContactLaw::default(), c)
+    }
+
+    /// [`pair`] under the Hertz law with rolling and twisting springs.
+    fn hertz_pair(vy: f64, w: DVec3) -> (Simulation, ContactLaw) {
+        let law = ContactLaw {
+            normal: NormalModel::Hertz,
+            ..ContactLaw::default()
+        };
+        let c = PairCoeffs {
+            mu_s: 0.5,
+            mu_r: 0.1,
+            mu_t: 0.1,
+            eta_r: 0.3,
+            ..PairCoeffs::hertz(5.0e6, 2.0e6, 0.5)
+        };
+        (pair(vy, w, law, c), law)
+    }
+
+    /// `Simulation::spring_energy` is the law's stored energy: for the pair
+    /// with a fresh history, the Hertz normal spring's `8/15 E* sqrt(R*)
+    /// d^(5/2)`; after steps of sliding and spinning, the sum over the
+    /// contacts of [`ContactLaw::stored_energy`] of their kept histories, to
+    /// the bit, with every spring holding some of it.
+    #[test]
+    fn spring_energy_is_what_the_law_stores() {
+        let (sim, _) = hertz_pair(0.0, DVec3::ZERO);
+        let (r_eff, d): (f64, f64) = (0.0005, 1e-4);
+        let want = 8.0 / 15.0 * 5.0e6 * f64::sqrt(r_eff) * d.powf(2.5);
+        let e = sim.spring_energy();
+        assert!((e - want).abs() < 1e-9 * want, "{e} against {want}");
+
+        let (mut sim, law) = hertz_pair(0.01, DVec3::new(3.0, 0.0, 5.0));
+        for _ in 0..5 {
+            sim.step();
+        }
+        let mut by_law = crate::contact::StoredEnergy::default();
+        let mut sum = 0.0;
+        sim.for_each_contact(|c| {
+            let e = law.stored_energy(&c.table.k, &c.hist, c.r_eff, c.overlap);
+            sum += e.total();
+            by_law.sliding += e.sliding;
+            by_law.rolling += e.rolling;
+            by_law.twisting += e.twisting;
+        });
+        assert_eq!(sim.spring_energy(), sum);
+        assert!(by_law.sliding > 0.0 && by_law.rolling > 0.0 && by_law.twisting > 0.0);
     }
 
     #[test]

@@ -39,7 +39,7 @@
 
 use super::law::Kin;
 use super::real::{Real, V3};
-use super::{ContactLaw, History, NormalModel, PairTable, Rolling};
+use super::{ContactLaw, History, NormalModel, PairTable, rolling, sliding, twisting};
 
 /// Energy (J) of one contact over one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -102,8 +102,9 @@ pub struct Parts<R: Real> {
     pub fn_el: R,
     /// Approach speed `v_n` (m/s).
     pub v_n: R,
-    /// `1/2` (Hooke) or `2/5` (Hertz): the normal spring holds `c |F_n| d`.
-    pub normal_energy: f64,
+    /// The normal model the law ran, whose spring holds
+    /// [`NormalModel::spring_energy`].
+    pub normal: NormalModel,
     /// Tangential force on i (N) and relative tangential velocity (m/s).
     pub f_t: V3<R>,
     pub v_t: V3<R>,
@@ -161,19 +162,18 @@ impl<R: Real> Mechanisms<R> {
 /// [`super::law::contact`] (a wall contact when false).
 #[inline(always)]
 pub fn step<R: Real, const PAIR: bool>(g: &Kin<R>, p: &Parts<R>, dt: f64) -> StepEnergy<R> {
-    let (dt, half) = (R::splat(dt), R::splat(0.5));
-    let spring = |k: R, x2: R| half * k * x2;
+    let dt = R::splat(dt);
     let u_s = (
-        spring(p.k_s.0, p.s.0.length_squared()),
-        spring(p.k_s.1, p.s.1.length_squared()),
+        sliding::stored_energy(p.k_s.0, p.s.0),
+        sliding::stored_energy(p.k_s.1, p.s.1),
     );
     let u_r = (
-        spring(p.k_r, p.b.0.length_squared()),
-        spring(p.k_r, p.b.1.length_squared()),
+        rolling::stored_energy(p.k_r, p.b.0),
+        rolling::stored_energy(p.k_r, p.b.1),
     );
     let u_t = (
-        spring(p.k_t, p.theta.0 * p.theta.0),
-        spring(p.k_t, p.theta.1 * p.theta.1),
+        twisting::stored_energy(p.k_t, p.theta.0),
+        twisting::stored_energy(p.k_t, p.theta.1),
     );
     let (ti, tj) = p.t_roll;
     let roll_power = -(ti.dot(g.w_i) + tj.dot(g.w_j));
@@ -188,17 +188,17 @@ pub fn step<R: Real, const PAIR: bool>(g: &Kin<R>, p: &Parts<R>, dt: f64) -> Ste
         sliding: -p.f_t.dot(p.v_t) * dt - (u_s.1 - u_s.0),
         rolling: roll_power * dt - (u_r.1 - u_r.0),
         twisting: twist_power * dt - (u_t.1 - u_t.0),
-        stored: R::splat(p.normal_energy) * p.fn_el * g.overlap + u_s.1 + u_r.1 + u_t.1,
+        stored: p.normal.spring_energy(p.fn_el, g.overlap) + u_s.1 + u_r.1 + u_t.1,
         unbalanced,
     }
 }
 
 /// The springs' energy (J) that a contact's history holds when the contact
 /// ends and the history is forgotten: dissipated by each mechanism, as the
-/// model discards it. `r_roll` is the contact's rolling radius (m);
-/// `overlap` (m) is given where the contact ends while still overlapping
-/// (its wall removed), so that the normal spring's energy goes too (to the
-/// normal mechanism).
+/// model discards it ([`ContactLaw::stored_energy`]). `r_roll` is the
+/// contact's rolling radius (m); `overlap` (m) is given where the contact
+/// ends while still overlapping (its wall removed), so that the normal
+/// spring's energy goes too (to the normal mechanism).
 pub fn discarded(
     law: ContactLaw,
     t: &PairTable,
@@ -206,45 +206,93 @@ pub fn discarded(
     r_roll: f64,
     overlap: f64,
 ) -> StepEnergy<f64> {
-    let c = &t.c;
-    let (k_tan, normal) = match law.normal {
-        NormalModel::Hooke => (c.ks, 0.5 * c.kn * overlap * overlap),
-        NormalModel::Hertz => {
-            let d = overlap.max(0.0);
-            (
-                h.k_tan_prev,
-                0.4 * 4.0 / 3.0 * c.e_star * (r_roll * d).sqrt() * d * d,
-            )
-        }
-    };
-    let k_r = c.kr.unwrap_or(k_tan);
-    let k_t = c.kt.unwrap_or(k_tan * r_roll * r_roll);
-    let rolling = if law.rolling == Rolling::Epsd {
-        0.5 * k_r * h.b.length_squared()
-    } else {
-        0.0
-    };
-    let twisting = if law.twisting {
-        0.5 * k_t * h.twist * h.twist
-    } else {
-        0.0
-    };
+    let e = law.stored_energy(&t.k, h, r_roll, overlap);
     StepEnergy {
-        normal,
-        sliding: 0.5 * k_tan * h.s.length_squared(),
-        rolling,
-        twisting,
+        normal: e.normal,
+        sliding: e.sliding,
+        rolling: e.rolling,
+        twisting: e.twisting,
         stored: 0.0,
         unbalanced: 0.0,
     }
 }
 
-/// The energy (J) the springs of a contact with history `h` and overlap
-/// `overlap` (m) hold: the sum of [`discarded`]'s terms, the same as the
-/// `stored` term of [`step`] after the step that left `h` (normal spring
-/// `k_n d^2 / 2` or `2/5 |F_n| d`, the tangential, rolling and twisting
-/// springs at the stiffness the history keeps). `r_roll` is `R*` (m).
-pub fn held(law: ContactLaw, t: &PairTable, h: &History, r_roll: f64, overlap: f64) -> f64 {
-    let e = discarded(law, t, h, r_roll, overlap);
-    e.normal + e.sliding + e.rolling + e.twisting
+#[cfg(test)]
+mod tests {
+    use super::super::{Bending, Damping, Geometry, PairCoeffs, Rolling, evaluate_audited};
+    use super::*;
+    use glam::DVec3;
+
+    /// One source for a contact's spring energy: over a run of changing
+    /// kinematics (slipping, rolling, twisting, Mindlin rescaling), for
+    /// each normal model with and without the rolling and twisting
+    /// springs, between particles (both forms) and at a wall, the `stored`
+    /// term of every step's audit equals, to the bit, the law's
+    /// [`ContactLaw::stored_energy`] of the history that step left, and the
+    /// energy [`discarded`] gives when that history is forgotten sums to it.
+    #[test]
+    fn the_audit_stores_and_discards_what_the_law_holds() {
+        let (r, m) = (0.004, 0.001);
+        let i = 0.4 * m * r * r;
+        // the third: a soft normal spring, no sliding or rolling friction,
+        // so that the twisting spring holds most of the energy
+        let cases = [
+            (NormalModel::Hooke, 2.0e4, (0.3, 0.05, 0.05)),
+            (NormalModel::Hertz, 2.0e4, (0.3, 0.05, 0.05)),
+            (NormalModel::Hooke, 1e-3, (0.0, 0.0, 1e9)),
+        ];
+        for (normal, kn, mu) in cases {
+            for (rolling, twisting) in [(Rolling::Epsd, true), (Rolling::Cdt, false)] {
+                let law = ContactLaw {
+                    normal,
+                    damping: Damping::Rd,
+                    rolling,
+                    bending: Bending::Ssr,
+                    twisting,
+                };
+                let mut c = match normal {
+                    NormalModel::Hooke => PairCoeffs::hooke(kn, 6.0e3, 0.5),
+                    NormalModel::Hertz => PairCoeffs::hertz(5.0e6, 2.0e6, 0.5),
+                };
+                ((c.mu_s, c.mu_r, c.mu_t), c.eta_r) = (mu, 0.5);
+                let t = PairTable::new(&c);
+                let mut hs = [History::default(); 3];
+                let mut checked = 0.0;
+                for k in 0..400 {
+                    let x = k as f64;
+                    let n = DVec3::new((1e-3 * x).sin(), 0.0, (1e-3 * x).cos());
+                    let d = 5e-5 + 3e-5 * (0.01 * x).sin();
+                    let v = DVec3::new(0.01 * (0.03 * x).cos(), 0.02 * (0.05 * x).sin(), 0.0);
+                    let w = DVec3::new(2.0 * (0.04 * x).sin(), 3.0 * (0.02 * x).cos(), 4.0);
+                    let a = (r, m, i, v, w);
+                    let b = (0.7 * r, 0.5 * m, 0.2 * m * r * r, -v, 0.5 * w);
+                    let wall = Geometry::wall((n, d), a, (1.5 * r * n, 0.3 * v, 0.2 * w));
+                    let pair = Geometry::particles(n, d, a, b);
+                    let runs = [
+                        (
+                            pair,
+                            evaluate_audited::<true, true>(law, &t, &pair, &mut hs[0], 1e-5),
+                        ),
+                        (
+                            pair,
+                            evaluate_audited::<false, true>(law, &t, &pair, &mut hs[1], 1e-5),
+                        ),
+                        (
+                            wall,
+                            evaluate_audited::<false, true>(law, &t, &wall, &mut hs[2], 1e-5),
+                        ),
+                    ];
+                    for ((g, (_, audited)), h) in runs.iter().zip(&hs) {
+                        let stored = audited.unwrap().energy.stored;
+                        let held = law.stored_energy(&t.k, h, g.r_roll, g.overlap);
+                        assert_eq!(stored, held.total(), "{law:?} step {k}");
+                        let e = discarded(law, &t, h, g.r_roll, g.overlap);
+                        assert_eq!(e.normal + e.sliding + e.rolling + e.twisting, stored);
+                        checked += held.twisting + held.rolling;
+                    }
+                }
+                assert_eq!(checked > 0.0, twisting, "{law:?}");
+            }
+        }
+    }
 }

@@ -13,6 +13,7 @@
 use super::PairCoeffs;
 use super::lanes::{L, LANES, Lane};
 use super::real::Real;
+use super::rolling;
 
 /// One contact's coefficients per lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,7 +27,7 @@ pub struct Coeffs<R> {
     /// Given twisting stiffness `k_t` (N m/rad); `None`: tangential stiffness times `R_r^2`.
     pub kt: Option<R>,
     /// Hooke dashpots per `sqrt(m*)`: `2 beta sqrt(k_n)`, `2 beta sqrt(k_s)`,
-    /// `2 eta_r sqrt(1.4 k_r)` (`m_r* = 1.4 m*`), and per `sqrt(I_t*)`
+    /// `2 eta_r sqrt(1.4 k_r)` (`m_r* = 1.4 m*`, [`rolling::MASS_FACTOR`]), and per `sqrt(I_t*)`
     /// `2 eta_r sqrt(k_t)` or `2 eta_r sqrt(k_s)` to be multiplied by `R_r`
     /// when `k_t` is the default.
     pub a_n: R,
@@ -52,7 +53,7 @@ pub struct Coeffs<R> {
 impl Coeffs<f64> {
     /// The values of one pair table.
     pub fn of(c: &PairCoeffs) -> Self {
-        let kr = c.kr.unwrap_or(c.ks);
+        let kr = rolling::stiffness(c.kr, c.ks);
         Coeffs {
             kn: c.kn,
             ks: c.ks,
@@ -61,7 +62,7 @@ impl Coeffs<f64> {
             kt: c.kt,
             a_n: 2.0 * c.beta * c.kn.sqrt(),
             a_s: 2.0 * c.beta * c.ks.sqrt(),
-            a_r: 2.0 * c.eta_r * (1.4 * kr).sqrt(),
+            a_r: 2.0 * c.eta_r * (rolling::MASS_FACTOR * kr).sqrt(),
             a_t: 2.0 * c.eta_r * c.kt.unwrap_or(c.ks).sqrt(),
             two_e_star: 2.0 * c.e_star,
             eight_g_star: 8.0 * c.g_star,

@@ -8,6 +8,64 @@ use super::{
     Coeffs, ContactLaw, Geometry, History, NormalModel, Rolling, normal, rolling, sliding, twisting,
 };
 
+/// The energy (J) each spring of one contact holds: what the energy audit
+/// counts as stored, and as dissipated when the contact ends and its
+/// history is forgotten.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StoredEnergy {
+    /// The normal spring ([`NormalModel::stored_energy`], eq. 2).
+    pub normal: f64,
+    /// The tangential spring ([`sliding::stored_energy`], eq. 1).
+    pub sliding: f64,
+    /// The EPSD bending spring ([`rolling::stored_energy`], eqs. 9-16);
+    /// zero for a rolling model without one.
+    pub rolling: f64,
+    /// The twisting spring ([`twisting::stored_energy`], eqs. 17-22); zero
+    /// without twisting.
+    pub twisting: f64,
+}
+
+impl StoredEnergy {
+    /// The four springs' sum, in field order (the order of the audit's
+    /// `stored` term).
+    pub fn total(&self) -> f64 {
+        self.normal + self.sliding + self.rolling + self.twisting
+    }
+}
+
+impl ContactLaw {
+    /// The energy each spring of a contact with coefficients `c`, history
+    /// `h` (as its last step left it), rolling radius `r_roll` (`R_r = R*`,
+    /// m) and overlap `overlap` (m) holds. Each spring's stiffness is the
+    /// one its law gives ([`NormalModel::held_tangential_stiffness`],
+    /// [`rolling::stiffness`], [`twisting::stiffness`]), so this is the
+    /// `stored` term of [`audit::step`] of the step that left `h`, to the
+    /// bit, at that step's overlap.
+    pub fn stored_energy(
+        self,
+        c: &Coeffs<f64>,
+        h: &History,
+        r_roll: f64,
+        overlap: f64,
+    ) -> StoredEnergy {
+        let k_tan = self.normal.held_tangential_stiffness(c, h);
+        StoredEnergy {
+            normal: self.normal.stored_energy(c, overlap, r_roll),
+            sliding: sliding::stored_energy(k_tan, h.s.into()),
+            rolling: if self.rolling.has_spring() {
+                rolling::stored_energy(rolling::stiffness(c.kr, k_tan), h.b.into())
+            } else {
+                0.0
+            },
+            twisting: if self.twisting {
+                twisting::stored_energy(twisting::stiffness(c.kt, k_tan, r_roll), h.twist)
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
 /// The kinematics and inertia of a contact ([`Geometry`] per lane).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Kin<R> {
@@ -278,7 +336,11 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
                 f_norm,
                 fn_el: sp.fn_el,
                 v_n,
-                normal_energy: if hertz { 0.4 } else { 0.5 },
+                normal: if hertz {
+                    NormalModel::Hertz
+                } else {
+                    NormalModel::Hooke
+                },
                 f_t,
                 v_t,
                 s: (s_before, h.s),
@@ -316,7 +378,7 @@ pub struct Audited<R> {
 #[inline(always)]
 pub fn written(law: ContactLaw) -> (bool, bool, bool) {
     (
-        law.rolling == Rolling::Epsd,
+        law.rolling.has_spring(),
         law.twisting,
         law.normal == NormalModel::Hertz,
     )

@@ -32,7 +32,7 @@ pub mod twisting;
 pub use audit::{Mechanisms, StepEnergy};
 pub use coeffs::Coeffs;
 pub use history::History;
-pub use law::Audited;
+pub use law::{Audited, StoredEnergy};
 pub use tables::Tables;
 
 use glam::DVec3;
@@ -158,7 +158,7 @@ pub struct Geometry {
     pub w_j: DVec3,
     /// Effective mass `m*` (kg).
     pub m_eff: f64,
-    /// Effective rolling mass `m_r*` (kg), eq. 12 with `1.4 m` per sphere.
+    /// Effective rolling mass `m_r*` (kg), eq. 12 ([`rolling::mass`]).
     pub m_roll: f64,
     /// Effective twisting inertia `I_t*` (kg m^2).
     pub i_twist: f64,
@@ -239,7 +239,7 @@ impl Geometry {
             v_j: v_b,
             w_j: w_b,
             m_eff: pc.m_eff,
-            m_roll: 1.4 * pc.m_eff,
+            m_roll: rolling::mass(pc.m_eff),
             i_twist: pc.i_twist,
             r_roll: pc.r_roll,
             r_eff: pc.r_roll,
@@ -270,7 +270,7 @@ impl Geometry {
             v_j: v_wall,
             w_j: omega,
             m_eff: mass,
-            m_roll: 1.4 * mass,
+            m_roll: rolling::mass(mass),
             i_twist: inertia,
             r_roll: radius,
             r_eff: radius,

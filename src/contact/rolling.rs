@@ -8,6 +8,42 @@ use super::real::{Real, V3, select_with};
 use super::{Bending, Geometry, History, Rolling};
 use glam::DVec3;
 
+/// The effective rolling mass per effective mass, `m_r* / m*` (eq. 12):
+/// `1.4 m R^2` is a solid sphere's moment of inertia about its contact
+/// point, so `m_r* = 1 / (1/(1.4 m_i) + 1/(1.4 m_j)) = 1.4 m*` (`1.4 m_i`
+/// against a wall).
+pub const MASS_FACTOR: f64 = 1.4;
+
+/// The effective rolling mass `m_r*` (kg) of a contact of effective mass
+/// `m_eff` (kg), eq. 12.
+#[inline(always)]
+pub fn mass(m_eff: f64) -> f64 {
+    MASS_FACTOR * m_eff
+}
+
+/// The rolling stiffness `k_r` (N/m): `given`, or by default the contact's
+/// tangential stiffness `k_tan` (the paper's `k_r = k_s`, eq. 9).
+#[inline(always)]
+pub fn stiffness<R: Real>(given: Option<R>, k_tan: R) -> R {
+    given.unwrap_or(k_tan)
+}
+
+/// The energy (J) the EPSD bending spring of stiffness `k_r` (N/m) holds
+/// at displacement `b` (m): `k_r |b|^2 / 2` (eqs. 9, 11).
+#[inline(always)]
+pub fn stored_energy<R: Real>(k_r: R, b: V3<R>) -> R {
+    R::splat(0.5) * k_r * b.length_squared()
+}
+
+impl Rolling {
+    /// Whether the model has a spring, whose displacement the history
+    /// keeps: EPSD only.
+    #[inline(always)]
+    pub fn has_spring(self) -> bool {
+        self == Rolling::Epsd
+    }
+}
+
 /// What a rolling model needs besides geometry and history.
 #[derive(Clone, Copy, Debug)]
 pub struct RollingParams<R> {

@@ -19,6 +19,13 @@ pub fn contact_velocity<R: Real, const PAIR: bool>(g: &Kin<R>) -> V3<R> {
     }
 }
 
+/// The energy (J) the tangential spring of stiffness `k` (N/m) holds at
+/// displacement `s` (m): `k |s|^2 / 2` (eq. 1).
+#[inline(always)]
+pub fn stored_energy<R: Real>(k: R, s: V3<R>) -> R {
+    R::splat(0.5) * k * s.length_squared()
+}
+
 /// Mindlin: new contact area carries no stress, so a stiffening spring
 /// (`k_tan` above the previous step's) keeps its force (`s` scaled by
 /// `k_old / k_new`); a softening one keeps `s`. Records `k_tan` for the next step.

@@ -6,6 +6,24 @@ use super::real::{Real, V3, select_with};
 use super::{Geometry, History};
 use glam::DVec3;
 
+/// The twisting stiffness `k_t` (N m/rad): `given`, or by default the
+/// contact's tangential stiffness times the rolling radius squared, `k_tan
+/// R_r^2` (eq. 20, the paper's `k_s` in the unit of a torque spring).
+#[inline(always)]
+pub fn stiffness<R: Real>(given: Option<R>, k_tan: R, r_roll: R) -> R {
+    match given {
+        Some(k_t) => k_t,
+        None => k_tan * r_roll * r_roll,
+    }
+}
+
+/// The energy (J) the twisting spring of stiffness `k_t` (N m/rad) holds at
+/// twist angle `theta` (rad): `k_t theta^2 / 2` (eqs. 19, 20).
+#[inline(always)]
+pub fn stored_energy<R: Real>(k_t: R, theta: R) -> R {
+    R::splat(0.5) * k_t * (theta * theta)
+}
+
 /// What the twisting model needs besides geometry and history.
 #[derive(Clone, Copy, Debug)]
 pub struct TwistingParams<R> {

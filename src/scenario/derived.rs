@@ -3,7 +3,7 @@
 //! each mesh's extent.
 
 use super::build::{MaterialInfo, PairRow, Setup};
-use crate::contact::NormalModel;
+use crate::contact::PairCoeffs;
 use crate::state::Particles;
 use crate::walls::Shape;
 use serde::Serialize;
@@ -46,13 +46,16 @@ pub struct Derived {
     pub radius_max: f64,
     pub radius_mean: f64,
     /// Normal contact duration (s) of the two smallest particles, the
-    /// shortest over every material pair and wall kind; Hooke
-    /// `w0 = sqrt(k_n / m*)`, `s = sqrt(1 - beta^2)`: RD `pi / (w0 s)`; NRD
+    /// shortest over every material pair and wall kind
+    /// ([`crate::contact::NormalModel::contact_duration`]): Hooke `w0 =
+    /// sqrt(k_n / m*)`, `s = sqrt(1 - beta^2)`: RD `pi / (w0 s)`; NRD
     /// `atan(s/beta)/(w0 s) + pi/(2 w0)` (damped approach, free return); Hertz
     /// `2.868 (m*^2 / (R* E*^2 v))^(1/5)` at `run.reference_speed`.
     pub contact_duration: f64,
-    /// Shortest spring half-period (s) that limits dt: the undamped normal
-    /// `pi sqrt(m*/k_n)` and, for Hooke, the tangential `pi sqrt((2/7) m*/k_s)`.
+    /// Shortest spring half-period (s) that limits dt, of the same contacts
+    /// ([`crate::contact::NormalModel::critical_time`]): Hooke the undamped
+    /// normal `pi sqrt(m*/k_n)` and tangential `pi sqrt((2/7) m*/k_s)`;
+    /// Hertz the contact duration.
     pub critical_time: f64,
     /// `dt / critical_time`.
     pub dt_fraction: f64,
@@ -99,41 +102,15 @@ pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_spee
     } else {
         0.0
     };
-    let m_eff = 0.5 * mmin;
-    // every particle pair and wall contact: the shortest of their durations
+    // the two smallest particles, against every particle pair and wall table
+    let (m_eff, r_eff) = (0.5 * mmin, 0.5 * rmin);
     let t = &setup.tables;
     let all = || t.all_pp().chain(t.all_wp());
-    let (contact_duration, critical_time) = match setup.law.normal {
-        NormalModel::Hooke => {
-            let kn = all().map(|c| c.kn).fold(0.0, f64::max);
-            let ks = all().map(|c| c.ks).fold(0.0, f64::max);
-            let t0 = PI * (m_eff / kn).sqrt();
-            let ts = if ks > 0.0 {
-                PI * (2.0 / 7.0 * m_eff / ks).sqrt()
-            } else {
-                f64::INFINITY
-            };
-            let w0 = PI / t0;
-            let duration = |beta: f64| {
-                let s = (1.0 - beta * beta).sqrt();
-                match setup.law.damping {
-                    // damped half-period
-                    crate::contact::Damping::Rd => PI / (w0 * s),
-                    // damped loading to the turning point, undamped return
-                    crate::contact::Damping::Nrd => (s / beta).atan() / (w0 * s) + PI / (2.0 * w0),
-                }
-            };
-            let shortest = all()
-                .map(|c| duration(c.beta))
-                .fold(f64::INFINITY, f64::min);
-            (shortest, t0.min(ts))
-        }
-        NormalModel::Hertz => {
-            let es = all().map(|c| c.e_star).fold(0.0, f64::max);
-            let t = 2.868 * (m_eff * m_eff / (0.5 * rmin * es * es * reference_speed)).powf(0.2);
-            (t, t)
-        }
-    };
+    let (law, v) = (setup.law, reference_speed);
+    let shortest = |f: &dyn Fn(&PairCoeffs) -> f64| all().map(f).fold(f64::INFINITY, f64::min);
+    let contact_duration =
+        shortest(&|c| (law.normal).contact_duration(law.damping, c, m_eff, r_eff, v));
+    let critical_time = shortest(&|c| law.normal.critical_time(c, m_eff, r_eff, v));
     let g = setup.params.gravity.length();
     let mut drums = Vec::new();
     for w in &setup.walls {

@@ -4,7 +4,7 @@
 //! deepest contact, so that both see the same contacts as the force pass.
 
 use super::Simulation;
-use crate::contact::{self, History, PairTable};
+use crate::contact::{History, PairTable};
 use crate::neighbor::NO_SLOT;
 use crate::walls::Shape;
 use crate::walls::trimesh::{MeshHit, Scratch};
@@ -140,14 +140,16 @@ impl Simulation {
     }
 
     /// Elastic energy (J) held by the springs of every contact now: what
-    /// the energy audit counts as stored ([`contact::audit::held`]), the
+    /// the energy audit counts as stored ([`crate::contact::ContactLaw::stored_energy`]), the
     /// normal spring of either law, the tangential spring (Hertz-Mindlin's
     /// at its present stiffness) and the rolling and twisting springs,
     /// for particle pairs, walls and meshes alike.
     pub fn spring_energy(&self) -> f64 {
         let mut e = 0.0;
         self.for_each_contact(|c| {
-            e += contact::audit::held(self.law, c.table, &c.hist, c.r_eff, c.overlap);
+            e += (self.law)
+                .stored_energy(&c.table.k, &c.hist, c.r_eff, c.overlap)
+                .total();
         });
         e
     }
