@@ -30,10 +30,15 @@ pub struct BodyLoads {
     /// The energy of the contacts the body owns (J): those with a wall,
     /// and the pairs it is body i of.
     pub energy: StepEnergy<f64>,
+    /// Damping force (N).
     pub damping: DVec3,
+    /// Sliding friction force (N).
     pub sliding_force: DVec3,
+    /// Sliding friction's torque (N m).
     pub sliding_torque: DVec3,
+    /// Rolling friction torque (N m).
     pub rolling: DVec3,
+    /// Twisting friction torque (N m).
     pub twisting: DVec3,
 }
 
@@ -108,6 +113,7 @@ pub struct EnergyAudit {
 }
 
 impl EnergyAudit {
+    /// An audit with nothing summed yet, for `walls` walls.
     pub fn new(walls: usize) -> Self {
         EnergyAudit {
             work_walls: vec![0.0; walls],

@@ -11,14 +11,22 @@ use rustc_hash::FxHashMap;
 /// Where particles are placed (the whole sphere lies inside).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Region {
+    /// An axis-aligned box.
     Box {
+        /// Lowest corner (m).
         min: DVec3,
+        /// Highest corner (m).
         max: DVec3,
     },
+    /// A solid circular cylinder.
     Cylinder {
+        /// Centre of the axis segment (m).
         center: DVec3,
+        /// Unit axis.
         axis: DVec3,
+        /// Radius (m).
         radius: f64,
+        /// Half of the axial length (m).
         half_length: f64,
     },
 }
@@ -71,29 +79,41 @@ impl Region {
 /// Radius distribution (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RadiusDist {
+    /// Every particle has this radius (m).
     Fixed(f64),
     /// Uniform in `[min, max]` (the paper's).
     Uniform {
+        /// Smallest radius (m).
         min: f64,
+        /// Largest radius (m).
         max: f64,
     },
     /// Normal, truncated to `[min, max]`.
     Normal {
+        /// Mean before truncation (m).
         mean: f64,
+        /// Standard deviation before truncation (m).
         std: f64,
+        /// Smallest radius (m).
         min: f64,
+        /// Largest radius (m).
         max: f64,
     },
     /// Log-normal with the given median and standard deviation of ln r, truncated.
     LogNormal {
+        /// Median radius (m).
         median: f64,
+        /// Standard deviation of ln r (dimensionless).
         sigma: f64,
+        /// Smallest radius (m).
         min: f64,
+        /// Largest radius (m).
         max: f64,
     },
 }
 
 impl RadiusDist {
+    /// The smallest and largest radius the distribution can give (m).
     pub fn bounds(&self) -> (f64, f64) {
         match *self {
             RadiusDist::Fixed(r) => (r, r),
@@ -152,6 +172,7 @@ impl RadiusDist {
 /// How many particles a group asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Target {
+    /// This many particles.
     Count(u64),
     /// Add particles until the group's mass reaches this (kg).
     Mass(f64),
@@ -160,27 +181,37 @@ pub enum Target {
 /// One insertion group.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Group {
+    /// How many particles to place.
     pub target: Target,
+    /// Particle density (kg/m^3).
     pub density: f64,
     /// The particles' material (an index into the scenario's `[[materials]]`).
     pub material: u16,
+    /// Initial velocity of every particle (m/s).
     pub velocity: DVec3,
+    /// The radius distribution.
     pub radius: RadiusDist,
+    /// Where the particles are placed.
     pub region: Region,
+    /// Random placement tries per particle before the group fails.
     pub max_attempts: u64,
 }
 
 /// What a group placed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GroupReport {
+    /// Particles placed.
     pub placed: u64,
+    /// Their total mass (kg).
     pub mass: f64,
 }
 
 /// A group that could not be placed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InsertError {
+    /// Index of the group in the list given to [`insert`].
     pub group: usize,
+    /// What went wrong, for the user.
     pub message: String,
 }
 

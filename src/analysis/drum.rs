@@ -102,6 +102,7 @@ pub struct DrumMetrics {
     pub drum_model_power: f64,
     /// First and last time (s) of the frame window and number of frames in it.
     pub frame_window: [f64; 2],
+    /// Frames in the window.
     pub frames_used: usize,
     /// First and last time (s) of the series window.
     pub series_window: [f64; 2],

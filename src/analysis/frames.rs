@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 pub struct Frame {
     /// Simulated time (s), from the `.pvd` index (NaN if read alone).
     pub time: f64,
+    /// Particle ids.
     pub id: Vec<u32>,
     /// Centres (m).
     pub x: Vec<DVec3>,
@@ -25,10 +26,12 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// Number of particles.
     pub fn len(&self) -> usize {
         self.x.len()
     }
 
+    /// No particles.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
     }

@@ -79,6 +79,7 @@ pub struct HopperMetrics {
     pub ratio_to_beverloo: f64,
     /// The rates over the first and second halves of the window (kg/s).
     pub rate_first_half_kg_s: f64,
+    /// Rate over the second half of the window (kg/s).
     pub rate_second_half_kg_s: f64,
     /// The orifice diameter D (m).
     pub orifice_diameter_m: f64,
@@ -88,21 +89,27 @@ pub struct HopperMetrics {
     pub bulk_density_kg_m3: f64,
     /// Its solid fraction.
     pub solid_fraction: f64,
+    /// Beverloo's discharge coefficient C used ([`BEVERLOO_C`]).
     #[serde(rename = "C")]
     pub c: f64,
+    /// Beverloo's empty-annulus coefficient k used ([`BEVERLOO_K`]).
     pub k: f64,
     /// The outflow analysed.
     pub outflow: String,
     /// When the discharge starts (s), the frame it measures the bed in (s)
     /// and the steady window (s).
     pub discharge_start_s: f64,
+    /// Time of the frame the bed is measured in (s).
     pub bed_frame_s: f64,
+    /// Start of the steady window (s).
     pub window_start_s: f64,
+    /// End of the steady window (s).
     pub window_end_s: f64,
     /// Mean fill height of the bed at the start (m).
     pub fill_height_m: f64,
     /// Mass in the system at the start, and deleted by the end (kg).
     pub mass_initial_kg: f64,
+    /// Mass deleted by the outflow by the end (kg).
     pub mass_discharged_kg: f64,
 }
 
@@ -111,11 +118,15 @@ pub struct HopperMetrics {
 pub struct Discharge {
     /// Time of the first row with deleted mass (s).
     pub first_deletion: f64,
+    /// Start of the steady window (s).
     pub start: f64,
+    /// End of the steady window (s).
     pub end: f64,
     /// Slopes of the deleted mass over the window and its halves (kg/s).
     pub rate: f64,
+    /// Rate over the first half of the window (kg/s).
     pub first_half: f64,
+    /// Rate over the second half of the window (kg/s).
     pub second_half: f64,
 }
 
@@ -264,14 +275,14 @@ pub fn discharge_start(removals: &[f64], first_deletion: f64) -> f64 {
 }
 
 /// The columns the metrics read.
-pub struct Columns<'a> {
+pub(crate) struct Columns<'a> {
     pub t: &'a [f64],
     pub deleted: &'a [f64],
     pub in_system: &'a [f64],
 }
 
 impl<'a> Columns<'a> {
-    pub fn of(s: &'a Table) -> Result<Self, AnalysisError> {
+    pub(crate) fn of(s: &'a Table) -> Result<Self, AnalysisError> {
         let col = |n: &str| {
             s.column(n).ok_or_else(|| {
                 AnalysisError::Format(format!(

@@ -37,15 +37,20 @@ pub struct LedgeGeometry {
 /// One side's fit.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SlopeFit {
+    /// Angle of the fitted slope (degrees).
     pub angle_deg: f64,
+    /// Its standard error (degrees).
     pub angle_se_deg: f64,
+    /// Bins in the fit.
     pub bins: usize,
 }
 
 /// The surface profile: bin centres across the ledge (m) and surface heights above it (m; NaN: empty bin).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Profile {
+    /// Bin centres across the ledge (m).
     pub s: Vec<f64>,
+    /// Surface height above the ledge per bin (m; NaN: empty bin).
     pub h: Vec<f64>,
 }
 
@@ -58,16 +63,19 @@ pub struct LedgeMetrics {
     pub repose_angle_left_se_deg: Option<f64>,
     /// Angle of repose of the right (+u) side (degrees).
     pub repose_angle_right_deg: Option<f64>,
+    /// Its standard error (degrees).
     pub repose_angle_right_se_deg: Option<f64>,
     /// Mean of the two sides (degrees).
     pub repose_angle_mean_deg: Option<f64>,
     /// Mass of the particles on the fixed section (kg).
     pub mass_on_ledge_kg: f64,
+    /// Number of particles on the fixed section.
     pub particles_on_ledge: usize,
     /// Highest surface point above the ledge (m).
     pub pile_height: f64,
     /// Bins used by each side's fit.
     pub bins_left: usize,
+    /// Bins used by the right side's fit.
     pub bins_right: usize,
     /// Time of the frame analysed (s).
     pub frame_time: f64,

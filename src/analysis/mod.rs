@@ -37,31 +37,44 @@ pub const DRUM_FRAME_SPAN: f64 = 1.0;
 pub enum Case {
     /// A drum: its wall's name and geometry.
     Drum {
+        /// The drum wall's name.
         wall: String,
+        /// Its geometry.
         geometry: DrumGeometry,
     },
     /// A ledge: the fixed section's geometry.
-    Ledge { geometry: LedgeGeometry },
+    Ledge {
+        /// The fixed section's geometry.
+        geometry: LedgeGeometry,
+    },
     /// A hopper discharging through an orifice into an outflow.
-    Hopper { geometry: HopperGeometry },
+    Hopper {
+        /// What the hopper metrics need from the scenario.
+        geometry: HopperGeometry,
+    },
 }
 
 /// The metrics of one run, tagged by case (`"case": "drum"`, `"ledge"` or `"hopper"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "case", rename_all = "lowercase")]
 pub enum Metrics {
+    /// A drum's metrics.
     Drum(DrumMetrics),
+    /// A ledge's metrics.
     Ledge(LedgeMetrics),
+    /// A hopper's metrics.
     Hopper(HopperMetrics),
 }
 
 /// A finished run directory.
 pub struct RunDir {
+    /// The run directory.
     pub dir: PathBuf,
     /// The scenario as it was run (from `summary.json`).
     pub loaded: Loaded,
     /// `(time, path)` of the particle frames.
     pub frames: Vec<(f64, PathBuf)>,
+    /// Its `series.csv`.
     pub series: Table,
 }
 

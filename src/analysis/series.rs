@@ -6,6 +6,7 @@ use std::path::Path;
 /// The columns of a `series.csv`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Table {
+    /// Column names, in file order.
     pub names: Vec<String>,
     /// One vector per column, all of the same length.
     pub columns: Vec<Vec<f64>>,

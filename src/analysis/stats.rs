@@ -25,10 +25,13 @@ pub fn quantile(v: &[f64], q: f64) -> f64 {
 /// A least-squares line `y = a + b x`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LineFit {
+    /// `a`.
     pub intercept: f64,
+    /// `b`.
     pub slope: f64,
     /// Standard error of the slope from the residuals (`sqrt(SSE / (n - 2) / Sxx)`).
     pub slope_se: f64,
+    /// Points fitted.
     pub n: usize,
 }
 

@@ -15,6 +15,7 @@ pub use prepare::prepare;
 
 /// One benchmark case.
 pub struct Case {
+    /// The case's name, as `scree bench --case` takes it.
     pub name: &'static str,
     /// The scenario's path in the repository, for messages and the cache key.
     pub file: &'static str,
@@ -24,6 +25,7 @@ pub struct Case {
     pub prepare_until: f64,
     /// Copies of the prepared bed along the drum axis (the long drum).
     pub copies: usize,
+    /// Timed steps when `--steps` is not given.
     pub default_steps: u64,
     /// The bytes of the mesh file of the case's wall `drum`, built in.
     pub mesh: Option<&'static [u8]>,
@@ -32,6 +34,7 @@ pub struct Case {
 const DRUM: &str = include_str!("../../bench/drum.toml");
 const DRUM_FEED: &str = include_str!("../../bench/drum-feed.toml");
 
+/// Every built-in benchmark case.
 pub const CASES: &[Case] = &[
     Case {
         name: "drum",

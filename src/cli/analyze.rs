@@ -32,7 +32,7 @@ pub fn text(m: &Metrics) -> String {
     out
 }
 
-pub fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
+pub(crate) fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
     let run = RunDir::open(&a.dir)?;
     if let Some(h) = lock::holder(&a.dir) {
         eprintln!(

@@ -16,10 +16,12 @@ use std::path::PathBuf;
 #[derive(Parser, Debug)]
 #[command(name = "scree", version, about, long_about = None)]
 pub struct Cli {
+    /// The subcommand to run.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands of `scree`.
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Run a scenario and write its results (series.csv, ParaView frames, summary.json) into DIR.
@@ -36,6 +38,7 @@ pub enum Command {
     Bench(BenchArgs),
 }
 
+/// `scree bench`'s options.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Case to run (repeatable): drum, drum-mesh, long-drum, drum-feed, long-drum-feed, ledge, box-2m. Default: drum, drum-mesh, long-drum, ledge.
@@ -93,8 +96,10 @@ pub struct ScenarioArgs {
     pub set: Vec<String>,
 }
 
+/// `scree run`'s options.
 #[derive(Args, Debug)]
 pub struct RunArgs {
+    /// The scenario and its overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Output directory; must not exist or be empty unless --force.
@@ -115,6 +120,7 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// `scree resume`'s options.
 #[derive(Args, Debug)]
 pub struct ResumeArgs {
     /// Run directory written by `scree run` (holds scenario.toml and checkpoints/).
@@ -141,8 +147,10 @@ pub struct ResumeArgs {
     pub quiet: bool,
 }
 
+/// `scree check`'s options.
 #[derive(Args, Debug)]
 pub struct CheckArgs {
+    /// The scenario and its overrides.
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Print the derived quantities as JSON.
@@ -154,6 +162,7 @@ pub struct CheckArgs {
     pub allow_large: bool,
 }
 
+/// `scree analyze`'s options.
 #[derive(Args, Debug)]
 pub struct AnalyzeArgs {
     /// A run directory written by `scree run` (summary.json, series.csv, particles.pvd, frames/).
@@ -163,6 +172,7 @@ pub struct AnalyzeArgs {
     pub json: bool,
 }
 
+/// `scree reproduce`'s options.
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
     /// The paper's case: drum-60, drum-100 or ledge.

@@ -6,7 +6,7 @@ use super::ReproduceArgs;
 use crate::analysis::paper::{Matrix, MatrixOptions, Report, run_matrix};
 use crate::error::{Error, failed};
 
-pub fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
+pub(crate) fn reproduce(a: &ReproduceArgs) -> Result<(), Error> {
     if let Some(n) = a.jobs {
         crate::driver::check_threads(n, "--jobs")?;
     }

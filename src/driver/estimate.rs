@@ -56,18 +56,25 @@ pub struct Estimate {
     /// Particles per group, the most each inflow adds during the run, and
     /// in all (outflows aside).
     pub per_group: Vec<u64>,
+    /// The most particles each inflow adds during the run.
     pub per_inflow: Vec<u64>,
+    /// Particles in all (outflows aside).
     pub particles: u64,
+    /// Time steps of the run.
     pub steps: u64,
     /// Peak memory (bytes) once the bed is packed, which refusals use, and
     /// while the particles are still as placed (inflows' counted packed).
     pub memory: u64,
+    /// Peak memory (bytes) while the particles are still as placed.
     pub memory_placed: u64,
     /// Frames written, and the bytes of the outputs: frames (particles and
     /// walls), `series.csv`, the checkpoints kept.
     pub frames: u64,
+    /// Bytes of the particle and wall frames.
     pub disk_frames: u64,
+    /// Bytes of `series.csv`.
     pub disk_series: u64,
+    /// Bytes of the checkpoints kept.
     pub disk_checkpoints: u64,
 }
 

@@ -168,7 +168,10 @@ pub enum Outcome {
     /// Reached the plan's last step.
     Finished,
     /// Stopped by this signal after a checkpoint at the current step.
-    Interrupted { signal: i32 },
+    Interrupted {
+        /// The signal's number (e.g. 2 for SIGINT).
+        signal: i32,
+    },
 }
 
 /// Why a run loop stopped early.

@@ -27,15 +27,19 @@ pub enum Rate {
 /// A disk or rectangle that particles enter through, moving along `normal`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Face {
+    /// Centre of the face (m).
     pub center: DVec3,
     /// Unit normal, the side particles enter on.
     pub normal: DVec3,
     /// In-plane unit directions.
     pub u: DVec3,
+    /// The second in-plane unit direction.
     pub v: DVec3,
+    /// Its outline.
     pub shape: FaceShape,
 }
 
+/// The outline of an inflow [`Face`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FaceShape {
     /// Radius (m).
@@ -87,6 +91,7 @@ impl Face {
 pub enum Source {
     /// Anywhere inside (the whole sphere).
     Region(Region),
+    /// On a face, moving along its normal.
     Face(Face),
 }
 
@@ -122,22 +127,28 @@ impl Source {
 /// An inflow as the scenario defines it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InflowSpec {
+    /// The inflow's name, unique among the inflows.
     pub name: String,
     /// Index into the scenario's materials.
     pub material: u16,
     /// Density (kg/m^3).
     pub density: f64,
+    /// How fast it adds particles.
     pub rate: Rate,
     /// Start and stop times (s); `stop` may be infinite.
     pub start: f64,
+    /// Stop time (s).
     pub stop: f64,
     /// Mass after which it stops (kg); may be infinite.
     pub total_mass: f64,
     /// Initial velocity (m/s) and the half width of its uniform spread per
     /// component (m/s).
     pub velocity: DVec3,
+    /// Half width of the velocity spread per component (m/s).
     pub spread: f64,
+    /// The radius distribution of its particles.
     pub radius: RadiusDist,
+    /// Where it places them.
     pub source: Source,
     /// Placement tries per particle and step.
     pub max_attempts: u64,
@@ -155,6 +166,7 @@ pub struct InflowState {
     pub next_radius: f64,
     /// Particles and mass (kg) put in.
     pub inserted: u64,
+    /// Mass put in (kg).
     pub mass: f64,
     /// Steps at which a particle was due and found no free place.
     pub blocked_steps: u64,
@@ -165,12 +177,15 @@ pub struct InflowState {
 /// An inflow: its definition, state and random stream.
 #[derive(Clone, Debug)]
 pub struct Inflow {
+    /// Its definition.
     pub spec: InflowSpec,
+    /// What it has done so far.
     pub state: InflowState,
     rng: ChaCha8Rng,
 }
 
 impl Inflow {
+    /// An inflow that has put nothing in yet, its random stream at the start.
     pub fn new(spec: InflowSpec) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let next_radius = spec.radius.sample(&mut rng);

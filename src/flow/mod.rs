@@ -46,12 +46,15 @@ pub struct Ledger {
     /// Particles and mass (kg) put in: placed at the start and added by
     /// inflows since.
     pub inserted: u64,
+    /// Mass put in (kg).
     pub mass_inserted: f64,
     /// Particles and mass (kg) deleted by outflows.
     pub deleted: u64,
+    /// Mass deleted (kg).
     pub mass_deleted: f64,
     /// Mass put in and deleted per material (kg).
     pub material_inserted: Vec<f64>,
+    /// Mass deleted per material (kg).
     pub material_deleted: Vec<f64>,
     /// Mechanical energy (J) that inflows brought in minus what outflows
     /// took out, for the energy audit.
@@ -61,15 +64,20 @@ pub struct Ledger {
 /// What a checkpoint carries of the flow.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FlowState {
+    /// The particles and mass that entered and left.
     pub ledger: Ledger,
+    /// Each inflow's state, in scenario order.
     pub inflows: Vec<InflowState>,
 }
 
 /// The inflows and outflows of a run.
 #[derive(Clone, Debug, Default)]
 pub struct Flow {
+    /// The inflows, in scenario order.
     pub inflows: Vec<Inflow>,
+    /// The outflows, in scenario order.
     pub outflows: Vec<Outflow>,
+    /// What entered and left so far.
     pub ledger: Ledger,
     /// The names of the scenario's `[[materials]]` (none without them).
     pub material_names: Vec<String>,
@@ -121,6 +129,7 @@ impl Flow {
         self.inflows.is_empty() && self.outflows.is_empty()
     }
 
+    /// What a checkpoint carries of the flow: the ledger and each inflow's state.
     pub fn state(&self) -> FlowState {
         FlowState {
             ledger: self.ledger.clone(),

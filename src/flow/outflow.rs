@@ -9,13 +9,20 @@ pub enum Drain {
     /// Centre inside the region.
     Region(Region),
     /// Centre behind the plane through `point`, against the unit `normal`.
-    Below { point: DVec3, normal: DVec3 },
+    Below {
+        /// A point on the plane (m).
+        point: DVec3,
+        /// Unit normal, pointing away from the deleting side.
+        normal: DVec3,
+    },
 }
 
 /// An outflow as the scenario defines it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outflow {
+    /// The outflow's name, unique among the outflows.
     pub name: String,
+    /// Where it deletes particles.
     pub drain: Drain,
     /// The orifice it drains (m), for the Beverloo comparison.
     pub orifice_diameter: Option<f64>,

@@ -70,7 +70,9 @@ pub fn colormap(t: f64) -> RGBColor {
 /// viewer looks along `up x right`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
+    /// Screen right as a world unit direction.
     pub right: DVec3,
+    /// Screen up as a world unit direction, normal to `right`.
     pub up: DVec3,
 }
 
@@ -92,11 +94,14 @@ impl View {
 /// A world rectangle in view coordinates (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
+    /// Smallest and largest horizontal view coordinate (m).
     pub x: [f64; 2],
+    /// Smallest and largest vertical view coordinate (m).
     pub y: [f64; 2],
 }
 
 impl Bounds {
+    /// Bounds holding nothing, to be grown.
     pub fn empty() -> Self {
         Bounds {
             x: [f64::INFINITY, f64::NEG_INFINITY],
@@ -180,12 +185,15 @@ fn clip(a: (f64, f64), b: (f64, f64), r: &Bounds) -> Option<((f64, f64), (f64, f
 /// Options of a [`picture`].
 #[derive(Clone, Debug)]
 pub struct PictureOptions {
+    /// The projection.
     pub view: View,
+    /// The part of the scene drawn (m).
     pub bounds: Bounds,
     /// W (rad/s) at the top of the colour scale.
     pub w_max: f64,
     /// Width of the scene in pixels (the colour bar is added to the right).
     pub width: u32,
+    /// Title drawn above the scene.
     pub title: String,
 }
 

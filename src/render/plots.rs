@@ -40,7 +40,9 @@ fn range(v: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// One named curve of a plot.
 pub struct Curve<'a> {
+    /// Legend label.
     pub name: &'a str,
+    /// The points `(x, y)`, in plot units.
     pub points: Vec<(f64, f64)>,
     /// Index into [`palette`].
     pub color: usize,
@@ -119,10 +121,15 @@ pub fn line_plot_at(
 
 /// One named histogram: counts of equal bins over `[lo, hi]`.
 pub struct Hist<'a> {
+    /// Legend label.
     pub name: &'a str,
+    /// Counts per bin.
     pub counts: Vec<usize>,
+    /// Lower edge of the first bin.
     pub lo: f64,
+    /// Upper edge of the last bin.
     pub hi: f64,
+    /// Index into [`palette`].
     pub color: usize,
 }
 

@@ -8,7 +8,9 @@ use toml::Value;
 /// One step of a key path: a table key or an array index.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Seg {
+    /// A table key.
     Key(String),
+    /// An array index (0-based).
     Index(usize),
 }
 
@@ -258,8 +260,11 @@ pub fn table_value(t: &toml::Table, path: &[Seg]) -> Option<Value> {
 /// A `--set KEY=VALUE` override.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Override {
+    /// The override as given.
     pub raw: String,
+    /// The key path.
     pub path: Vec<Seg>,
+    /// The value, parsed as TOML.
     pub value: Value,
 }
 

@@ -12,9 +12,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum WallKind {
+    /// `plane`: an infinite plane.
     Plane,
+    /// `plate`: a finite rectangle.
     Plate,
+    /// `cylinder`: a cylindrical shell, with optional end caps.
     Cylinder,
+    /// `mesh`: a triangle mesh read from a file.
     Mesh,
 }
 
@@ -22,9 +26,13 @@ pub enum WallKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MotionKind {
+    /// `spin`: rotation at a speed.
     Spin,
+    /// `angles`: rotation to angles by a program.
     Angles,
+    /// `velocity`: translation at a constant velocity.
     Velocity,
+    /// `path`: translation by a program of displacements.
     Path,
 }
 
@@ -32,7 +40,9 @@ pub enum MotionKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum RegionKind {
+    /// `box`: an axis-aligned box.
     Box,
+    /// `cylinder`: a solid circular cylinder.
     Cylinder,
 }
 
@@ -40,7 +50,9 @@ pub enum RegionKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FaceKind {
+    /// `disk`: a circular face.
     Disk,
+    /// `rectangle`: a rectangular face.
     Rectangle,
 }
 
@@ -48,9 +60,13 @@ pub enum FaceKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Distribution {
+    /// `fixed`: one radius.
     Fixed,
+    /// `uniform`: uniform between two radii.
     Uniform,
+    /// `normal`: normal, truncated.
     Normal,
+    /// `lognormal`: log-normal, truncated.
     Lognormal,
 }
 

@@ -12,14 +12,20 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// `[run]`: time stepping (duration, time step, seed, gravity).
     pub run: Run,
+    /// `[neighbor]`: the neighbour search.
     #[serde(default)]
     pub neighbor: Neighbor,
+    /// `[contact]`: the contact law and its coefficients.
     pub contact: Contact,
+    /// `[output]`: what is written and how often.
     #[serde(default)]
     pub output: Output,
+    /// `[[particles]]`: the groups placed at the start.
     #[serde(default)]
     pub particles: Vec<Insert>,
+    /// `[[walls]]`: the rigid walls.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
     /// The materials that particle groups, inflows and walls name.
@@ -31,8 +37,10 @@ pub struct Scenario {
     /// Where particles leave the run.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub outflows: Vec<OutflowSpec>,
+    /// `[checkpoint]`: when the run saves its complete state.
     #[serde(default)]
     pub checkpoint: CheckpointSpec,
+    /// `[checks]`: blow-up detection in the run loop.
     #[serde(default)]
     pub checks: Checks,
 }
@@ -299,7 +307,9 @@ pub struct Insert {
     /// Initial velocity (m/s).
     #[serde(default)]
     pub velocity: [f64; 3],
+    /// The radius distribution (m).
     pub radius: RadiusSpec,
+    /// Where the particles are placed.
     pub region: RegionSpec,
     /// Placement tries per particle before giving up.
     #[serde(default = "default_attempts")]
@@ -544,6 +554,7 @@ pub struct InflowSpec {
     /// `[-spread, spread]` (m/s); default 0.
     #[serde(default)]
     pub velocity_spread: f64,
+    /// The radius distribution of its particles (m).
     pub radius: RadiusSpec,
     /// A volume in which particles are placed (as for `[[particles]]`).
     pub region: Option<RegionSpec>,

@@ -7,6 +7,7 @@ use glam::DVec3;
 /// Segments used to draw curved surfaces.
 const SEGMENTS: usize = 64;
 
+/// A cylindrical shell, contacted from inside; open at both ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cylinder {
     /// Centre of the axis segment (m).
@@ -49,6 +50,7 @@ impl Cylinder {
         })
     }
 
+    /// The shell as quadrilaterals, for display.
     pub fn mesh(&self) -> Mesh {
         let (u, v) = self.axis.any_orthonormal_pair();
         let h = self.axis * self.half_length;
@@ -74,6 +76,7 @@ impl Cylinder {
     }
 }
 
+/// A flat circular disk of zero thickness, contacted on both faces and its rim.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disk {
     /// Centre (m).
@@ -85,6 +88,7 @@ pub struct Disk {
 }
 
 impl Disk {
+    /// Contact of a sphere (centre `x`, radius `r`) within `r + margin` of the disk.
     #[inline]
     pub fn hit(&self, x: DVec3, r: f64, margin: f64) -> Option<Hit> {
         let d = x - self.center;
@@ -118,6 +122,7 @@ impl Disk {
         })
     }
 
+    /// The disk as a polygon, for display.
     pub fn mesh(&self) -> Mesh {
         let (u, v) = self.normal.any_orthonormal_pair();
         let points = (0..SEGMENTS)

@@ -98,14 +98,20 @@ pub enum Motion {
     /// Rotation about a fixed axis to angles (rad) by a piecewise-linear
     /// program (`kind = "angles"`).
     Angles {
+        /// A point on the axis (m).
         point: DVec3,
+        /// Unit axis.
         axis: DVec3,
+        /// Angle (rad) against time (s).
         program: Program<f64>,
     },
     /// Translation at a constant velocity (m/s) from `start` to `stop` (s).
     Velocity {
+        /// Velocity (m/s).
         velocity: DVec3,
+        /// Start time (s).
         start: f64,
+        /// Stop time (s).
         stop: f64,
     },
     /// Translation by a piecewise-linear path of displacements (m).
@@ -117,8 +123,11 @@ pub enum Motion {
 /// `c + q (x - c)` does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
+    /// The rotation.
     pub q: DQuat,
+    /// The point rotated about, in the reference frame (m).
     pub pivot: DVec3,
+    /// The translation after the rotation (m).
     pub shift: DVec3,
 }
 
@@ -171,8 +180,11 @@ impl Pose {
 /// velocity `v_pivot` (m/s) of the body's point at the world pivot.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Kinematics {
+    /// The pose.
     pub pose: Pose,
+    /// Angular velocity (rad/s).
     pub omega: DVec3,
+    /// Velocity of the body's point at the world pivot (m/s).
     pub v_pivot: DVec3,
 }
 

@@ -3,6 +3,7 @@
 use super::{Hit, Mesh};
 use glam::DVec3;
 
+/// An infinite plane, contacted from the side its normal points to.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
     /// A point on the plane (m).

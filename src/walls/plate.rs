@@ -4,6 +4,7 @@
 use super::{Hit, Mesh};
 use glam::DVec3;
 
+/// A rectangle of zero thickness, contacted on both faces, its edges and corners.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plate {
     /// Centre (m).
@@ -17,6 +18,7 @@ pub struct Plate {
 }
 
 impl Plate {
+    /// The second in-plane unit axis, `normal x u`.
     pub fn v(&self) -> DVec3 {
         self.normal.cross(self.u)
     }
@@ -30,6 +32,7 @@ impl Plate {
         self.center + a * self.u + b * self.v()
     }
 
+    /// Contact of a sphere (centre `x`, radius `r`) within `r + margin` of the rectangle.
     #[inline]
     pub fn hit(&self, x: DVec3, r: f64, margin: f64) -> Option<Hit> {
         let q = self.closest(x);
@@ -52,6 +55,7 @@ impl Plate {
         })
     }
 
+    /// The rectangle, for display.
     pub fn mesh(&self) -> Mesh {
         let (u, v) = (self.u * self.half[0], self.v() * self.half[1]);
         let c = self.center;

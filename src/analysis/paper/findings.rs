@@ -7,8 +7,11 @@ use crate::analysis::stats;
 /// One checked finding of the paper.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Finding {
+    /// The paper's claim.
     pub statement: String,
+    /// What the runs must show for it to hold.
     pub criterion: String,
+    /// The measured numbers it was judged by.
     pub numbers: String,
     /// `holds`, `does not hold` or `undetermined`.
     pub verdict: String,

@@ -36,6 +36,7 @@ pub struct Combo {
     pub damping: &'static str,
     /// `ssr` or `rsr`.
     pub bending: &'static str,
+    /// Twisting friction on.
     pub twisting: bool,
     /// Rolling and twisting coefficients halved (the ledge's Fig. 4e).
     pub halved: bool,
@@ -100,9 +101,13 @@ pub fn combo_sets(base: &Loaded, c: &Combo) -> Vec<String> {
 
 /// The analysed result of one combination.
 pub struct Outcome {
+    /// The combination.
     pub combo: Combo,
+    /// Its run directory.
     pub run: RunDir,
+    /// Its metrics.
     pub metrics: Metrics,
+    /// Wall-clock time of its run (s); NaN when not known.
     pub wall_seconds: f64,
 }
 

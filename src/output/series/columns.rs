@@ -11,7 +11,9 @@ pub enum Owner {
     Fixed,
     /// `walls[k]`, `materials[k]`, `inflows[k]`.
     Wall(usize),
+    /// `materials[k]`.
     Material(usize),
+    /// `inflows[k]`.
     Inflow(usize),
 }
 

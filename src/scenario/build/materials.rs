@@ -21,6 +21,7 @@ pub const MAX_MATERIALS: usize = 256;
 /// of it ([`super::Setup::material_index`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct MaterialInfo {
+    /// The material's `name`.
     pub name: String,
     /// Density (kg/m^3); `None` for a material only walls use.
     pub density: Option<f64>,
@@ -39,6 +40,7 @@ pub enum Source {
 }
 
 impl Source {
+    /// The name `scree check` prints: `given`, `mixed` or `default`.
     pub fn name(self) -> &'static str {
         match self {
             Source::Given => "given",
@@ -54,9 +56,13 @@ pub struct PairRow {
     /// The particle material and the other body: a material's name, or
     /// `wall` for walls without a material.
     pub a: String,
+    /// The other body.
     pub b: String,
+    /// Coefficient of restitution.
     pub restitution: f64,
+    /// Sliding friction coefficient mu_s.
     pub mu_s: f64,
+    /// Where the coefficients come from.
     pub source: Source,
 }
 

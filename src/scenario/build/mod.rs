@@ -30,10 +30,13 @@ pub use materials::{MaterialInfo, PairRow, Source};
 /// Everything needed to start a simulation, before particles are placed.
 #[derive(Clone, Debug)]
 pub struct Setup {
+    /// The step's parameters (time step, gravity, neighbour skin).
     pub params: SimParams,
+    /// The contact law's choice of sub-models.
     pub law: ContactLaw,
     /// `[contact.pp]` and `[contact.wp]` (of material 0 on wall 0).
     pub pp: PairCoeffs,
+    /// The default wall-particle coefficients.
     pub wp: PairCoeffs,
     /// The pair tables of every material pair and wall kind.
     pub tables: Tables,
@@ -42,12 +45,17 @@ pub struct Setup {
     pub materials: Vec<MaterialInfo>,
     /// The pair table as `scree check` prints it.
     pub pair_rows: Vec<PairRow>,
+    /// The walls, in scenario order.
     pub walls: Vec<Wall>,
+    /// The `[[particles]]` groups placed at the start, in order.
     pub groups: Vec<Group>,
     /// Particles added during the run, and where they leave.
     pub inflows: Vec<InflowSpec>,
+    /// The outflows, in scenario order.
     pub outflows: Vec<Outflow>,
+    /// Simulated time to run (s).
     pub duration: f64,
+    /// Seed of the random streams.
     pub seed: u64,
     /// Skin was given explicitly (otherwise derived from the smallest radius).
     pub skin_given: bool,

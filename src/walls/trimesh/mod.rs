@@ -97,34 +97,67 @@ impl Default for MeshOptions {
 /// `<triangles>` for [`from_triangles`]) and what is wrong with it.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
+    /// The file could not be read.
     #[error("mesh file {}: cannot read: {source}", path.display())]
     Io {
+        /// The mesh file.
         path: PathBuf,
+        /// The read error.
         #[source]
         source: std::io::Error,
     },
     #[error("mesh file {}: the file is empty", path.display())]
-    Empty { path: PathBuf },
+    /// The file holds no bytes.
+    Empty {
+        /// The mesh file.
+        path: PathBuf,
+    },
     #[error("mesh file {}: unknown format: {why}", path.display())]
-    UnknownFormat { path: PathBuf, why: String },
+    /// The file is not a readable STL or OBJ file.
+    UnknownFormat {
+        /// The mesh file.
+        path: PathBuf,
+        /// What was expected and what the file looks like.
+        why: String,
+    },
+    /// The file's contents do not parse in its format.
     #[error("mesh file {}: parse error{}: {message}", path.display(), line.map(|l| format!(" at line {l}")).unwrap_or_default())]
     Parse {
+        /// The mesh file.
         path: PathBuf,
         /// 1-based line, where known.
         line: Option<usize>,
+        /// What does not parse.
         message: String,
     },
     #[error("mesh {}: triangle {triangle} (0-based, in input order) has a non-finite coordinate", path.display())]
-    NonFinite { path: PathBuf, triangle: usize },
+    /// A vertex coordinate is NaN or infinite.
+    NonFinite {
+        /// The mesh file.
+        path: PathBuf,
+        /// The triangle holding it (0-based, in input order).
+        triangle: usize,
+    },
+    /// No triangle is left after cleaning (or none was read).
     #[error("mesh {}: {}", path.display(), no_triangles(*read, *degenerate, *duplicate))]
     NoTriangles {
+        /// The mesh file.
         path: PathBuf,
+        /// Triangles in the input.
         read: usize,
+        /// Of them, dropped as degenerate.
         degenerate: usize,
+        /// Of them, dropped as duplicates.
         duplicate: usize,
     },
     #[error("mesh {}: bad options: {why}", path.display())]
-    BadOptions { path: PathBuf, why: String },
+    /// The mesh options are invalid.
+    BadOptions {
+        /// The mesh file.
+        path: PathBuf,
+        /// Which option and why.
+        why: String,
+    },
 }
 
 fn no_triangles(read: usize, degenerate: usize, duplicate: usize) -> String {
@@ -160,6 +193,7 @@ pub struct MeshReport {
     pub area: f64,
     /// Bounding box corners after cleaning (m).
     pub min: DVec3,
+    /// Highest corner of the bounding box (m).
     pub max: DVec3,
     /// Pieces far from the rest (a stray triangle), if any.
     pub far: Option<FarPieces>,
@@ -172,6 +206,7 @@ pub struct MeshReport {
 pub struct FarPieces {
     /// How many such pieces, and their triangles.
     pub pieces: usize,
+    /// Triangles in them.
     pub triangles: usize,
     /// The first of their triangles (0-based, in input order).
     pub first_triangle: usize,
@@ -204,6 +239,7 @@ pub struct MeshHit {
     pub overlap: f64,
     /// The closest surface point (m).
     pub p: DVec3,
+    /// The part of the surface the point lies on.
     pub feature: Feature,
 }
 
