@@ -55,7 +55,7 @@ impl Simulation {
             let s = if slot == NO_SLOT {
                 DVec3::ZERO
             } else {
-                self.nl.store.hist[slot as usize].s
+                self.nl.contacts.pairs.hist[slot as usize].s
             };
             out.push(PairContact {
                 ids: [p.id[a], p.id[b]],

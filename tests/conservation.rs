@@ -267,7 +267,7 @@ fn spring_energy_is_the_audits_stored_energy_with_meshes() {
             if stored > 0.0 {
                 compared += 1;
             }
-            if let Some(c) = sim.nl.mesh_slots.first() {
+            if let Some(c) = sim.nl.store().meshes().first() {
                 tangential = tangential.max(c.0[0].hist.s.length());
             }
         }

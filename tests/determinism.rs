@@ -80,7 +80,7 @@ fn run_with(
             for _ in 0..steps {
                 sim.step();
                 tested += sim.pairs_tested();
-                listed += sim.nl.pairs.len();
+                listed += sim.nl.pairs().len();
             }
         } else {
             // spans of `chunk` steps, each also stopped early by its callback
@@ -90,7 +90,7 @@ fn run_with(
                 let span = (steps - done).min(chunk) as u64;
                 done += sim.steps_while(span, |s| {
                     tested += s.pairs_tested();
-                    listed += s.nl.pairs.len();
+                    listed += s.nl.pairs().len();
                     !s.step.is_multiple_of(97)
                 }) as usize;
             }
@@ -98,7 +98,7 @@ fn run_with(
         let outcome = (
             state_bits(&sim),
             sim.contacts,
-            sim.nl.builds,
+            sim.nl.builds(),
             wall_bits(&sim),
         );
         (outcome, tested as f64 / listed as f64)
@@ -123,7 +123,7 @@ fn run_synchronized(threads: usize) -> Outcome {
         (
             state_bits(&sim),
             sim.contacts,
-            sim.nl.builds,
+            sim.nl.builds(),
             wall_bits(&sim),
         )
     })

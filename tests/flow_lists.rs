@@ -90,10 +90,10 @@ fn appended_lists_keep_the_bits(text: &str, threads: usize, contacts: usize, few
     assert!(ha.pairs.len() >= contacts, "{} contacts", ha.pairs.len());
     assert_eq!(ha, hb, "contact histories differ");
     assert!(
-        fewer * a.nl.builds < b.nl.builds,
+        fewer * a.nl.builds() < b.nl.builds(),
         "{} builds appending, {} building",
-        a.nl.builds,
-        b.nl.builds
+        a.nl.builds(),
+        b.nl.builds()
     );
 }
 

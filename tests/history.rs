@@ -6,7 +6,9 @@
 //! permutations leave the trajectory bit-identical to a single-build run
 //! (with the rebuilds and contacts really happening); a new simulation
 //! starts in cell order when re-ordering is on and keeps the given order
-//! when it is off.
+//! when it is off; contacts taken out of the store as plain data and put
+//! into a fresh one, after the storage is reversed, go on with the same
+//! bits.
 
 mod support;
 
@@ -15,6 +17,7 @@ use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use scree::contact::{ContactLaw, PairCoeffs};
+use scree::neighbor::{ContactKey, NeighborList};
 use scree::sim::Simulation;
 use support::*;
 
@@ -79,10 +82,16 @@ fn rebuilds_and_reordering_do_not_change_trajectory() {
     }
     println!(
         "history: builds (a) {} vs (b) {}, final contacts {}, steps with contacts {contact_steps}",
-        a.nl.builds, b.nl.builds, b.contacts
+        a.nl.builds(),
+        b.nl.builds(),
+        b.contacts
     );
-    assert_eq!(b.nl.builds, 1, "the large skin must never rebuild");
-    assert!(a.nl.builds > 1000, "only {} rebuilds in (a)", a.nl.builds);
+    assert_eq!(b.nl.builds(), 1, "the large skin must never rebuild");
+    assert!(
+        a.nl.builds() > 1000,
+        "only {} rebuilds in (a)",
+        a.nl.builds()
+    );
     assert!(
         b.contacts > 100,
         "too few contacts ({}) to test histories",
@@ -109,4 +118,75 @@ fn new_simulation_starts_in_cell_order_when_reordering_is_on() {
     );
     off.reorder();
     assert_ne!(ids(&off), given, "the lattice order is not cell order");
+}
+
+/// After 4000 steps of the frictional box: the contacts of its busiest
+/// particle come out of the store, exactly those involving it; then every
+/// other particle's, leaving the store empty. With the storage reversed
+/// and the lists built from a fresh store into which those contacts are
+/// put, the store holds the same contacts as before, and 1500 more steps
+/// agree bit for bit with a run left alone (checked every 50). A third
+/// run that loses the busiest particle's contacts diverges (the histories
+/// matter to this check).
+#[test]
+fn contacts_taken_out_and_put_into_a_fresh_store_keep_the_trajectory() {
+    let mut a = frictional_run(1e-3, 0);
+    let mut b = frictional_run(1e-3, 0);
+    let mut c = frictional_run(1e-3, 0);
+    for _ in 0..4000 {
+        a.step();
+        b.step();
+        c.step();
+    }
+    let before = b.nl.contacts();
+    let ids = b.particles.id.clone();
+    let count = |id: u32| before.iter().filter(|k| k.key.involves(id)).count();
+    let busy = *ids.iter().max_by_key(|&&id| count(id)).unwrap();
+    let walls = |v: &[scree::neighbor::Contact]| {
+        (v.iter())
+            .filter(|k| matches!(k.key, ContactKey::Wall { .. }))
+            .count()
+    };
+    assert!(
+        count(busy) >= 3,
+        "busiest particle has {} contacts",
+        count(busy)
+    );
+    assert!(walls(&before) > 5, "{} wall contacts", walls(&before));
+    let mut out = b.nl.take_contacts(busy);
+    assert_eq!(out.len(), count(busy));
+    assert!(out.iter().all(|k| k.key.involves(busy) && k.hist.started));
+    let rest = b.nl.contacts();
+    assert_eq!(rest.len() + out.len(), before.len());
+    assert!(rest.iter().all(|k| !k.key.involves(busy)));
+    for &id in &ids {
+        out.extend(b.nl.take_contacts(id));
+    }
+    assert!(b.nl.contacts().is_empty(), "contacts left in the store");
+    assert_eq!(out.len(), before.len());
+
+    let reversed: Vec<usize> = (0..b.particles.len()).rev().collect();
+    b.apply_order(&reversed);
+    let mut fresh = NeighborList::new(b.nl.skin());
+    fresh.put_contacts(&b.particles, &b.walls, &out);
+    b.nl = fresh;
+    assert_eq!(b.nl.contacts(), before, "the store holds what it held");
+    c.nl.take_contacts(busy);
+    for step in 1..=1500 {
+        a.step();
+        b.step();
+        c.step();
+        if step % CHECK_EVERY == 0 {
+            assert_same_bits(
+                &state_bits(&a),
+                &state_bits(&b),
+                &format!("diverged by step {step} after the contacts were put back"),
+            );
+        }
+    }
+    assert_ne!(
+        state_bits(&a),
+        state_bits(&c),
+        "dropping a particle's histories changed nothing"
+    );
 }

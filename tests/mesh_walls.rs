@@ -11,12 +11,14 @@
 //! sphere at its speed and a moving belt brings one to `2/7` of its speed;
 //! a tilt program holds its angles at the programmed times; a stray
 //! triangle 1,000 km off a shipped silo leaves its triangles as they were
-//! and `check` warns of it.
+//! and `check` warns of it; a mesh contact's history taken out of the
+//! store and put into a fresh one goes on with the same bits.
 
 mod support;
 
 use glam::{DQuat, DVec3};
 use scree::contact::{Damping, PairCoeffs};
+use scree::neighbor::{ContactKey, NeighborList};
 use scree::sim::Simulation;
 use scree::walls::{Motion, Plate, Program, Shape, Wall, WallSet, tessellate};
 use support::binary::{arg, scree_ok, write};
@@ -180,6 +182,54 @@ fn sphere_rolls_across_a_fine_irregular_floor_as_on_a_plane() {
         "it did roll: {}",
         mesh.particles.x[0]
     );
+}
+
+/// A sphere sliding across the fine irregular floor: after 3,000 steps
+/// its one mesh contact comes out of the store (key, started history,
+/// unit normal in the mesh frame), the store then empty; put into a fresh
+/// list's store, the next 3,000 steps agree bit for bit with a run left
+/// alone, and a run that lost the contact does not.
+#[test]
+fn a_mesh_contact_taken_out_and_put_back_keeps_the_trajectory() {
+    let c = hooke(KN, 0.3, 0.3, 0.05, 0.05, 0.3);
+    let m = sphere_mass(RADIUS, DENSITY);
+    let x0 = DVec3::new(-0.08, 0.003, RADIUS - m * G / KN);
+    let build = || {
+        SimBuilder::new()
+            .skin(0.2 * RADIUS)
+            .coeffs(c)
+            .sphere(x0, DVec3::new(0.3, 0.0, 0.0), DVec3::ZERO, RADIUS, DENSITY)
+            .walls(WallSet::new(vec![mesh_wall(
+                "floor",
+                &floor_triangles(0.1, 40, 0.3, 3, None),
+            )]))
+            .build()
+    };
+    let (mut a, mut b, mut lost) = (build(), build(), build());
+    for _ in 0..3000 {
+        a.step();
+        b.step();
+        lost.step();
+    }
+    let id = b.particles.id[0];
+    let out = b.nl.take_contacts(id);
+    assert_eq!(out.len(), 1, "{out:?}");
+    assert!(matches!(out[0].key, ContactKey::Mesh { id: 0, .. }));
+    assert!(out[0].hist.started && out[0].hist.s.length() > 0.0);
+    assert!((out[0].normal.length() - 1.0).abs() < 1e-12);
+    assert!(b.nl.contacts().is_empty());
+    let mut fresh = NeighborList::new(b.nl.skin());
+    fresh.put_contacts(&b.particles, &b.walls, &out);
+    b.nl = fresh;
+    assert_eq!(b.nl.contacts(), out);
+    lost.nl.take_contacts(id);
+    for k in 0..3000 {
+        a.step();
+        b.step();
+        lost.step();
+        assert_same_bits(&state_bits(&a), &state_bits(&b), &format!("step {k}"));
+    }
+    assert_ne!(state_bits(&a), state_bits(&lost), "the history mattered");
 }
 
 /// Rebound speed over approach speed of a head-on impact at 0.5 m/s, no

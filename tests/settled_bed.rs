@@ -63,7 +63,7 @@ fn settled_bed_stays_at_rest_over_rebuilds() {
     assert!(top < 0.09, "bed did not fall into place (top at {top} m)");
 
     sim.params.reorder_interval = 25;
-    let builds0 = sim.nl.builds;
+    let builds0 = sim.nl.builds();
     let x0 = sim.particles.x.clone();
     let ids0 = sim.particles.id.clone();
     let mut worst = 0.0f64;
@@ -77,7 +77,7 @@ fn settled_bed_stays_at_rest_over_rebuilds() {
         worst = worst.max(v);
         assert!(v < V_MAX, "step {k} after settling: max speed {v} m/s");
     }
-    let builds = sim.nl.builds - builds0;
+    let builds = sim.nl.builds() - builds0;
     // largest displacement since settling, matched by id
     let ix = sim.particles.index_by_id();
     let creep = ids0

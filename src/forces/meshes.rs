@@ -85,9 +85,12 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                 ms.slot_of.resize(ms.hits.len(), None);
                 let forget = |h: &History, overlap: f64, mech: &mut [BodyLoads]| {
                     if AUDIT {
-                        let t = sh.wall_table(k, surf.wall);
-                        let e = contact::audit::discarded(sh.law, t, h, r, overlap);
-                        mech[k - lo].own(&e);
+                        sh.forget(
+                            h,
+                            sh.wall_table(k, surf.wall),
+                            (r, overlap),
+                            &mut mech[k - lo],
+                        );
                     }
                 };
                 let kept = &mut slots[ci];

@@ -78,7 +78,7 @@ use sweep::{Range, RangeBuf};
 /// that a step allocates only the short list of per-range slices.
 #[derive(Clone, Debug, Default)]
 pub struct ForcePass {
-    /// `NeighborList::builds`, range count and particle count the
+    /// `NeighborList::generation`, range count and particle count the
     /// partition was made for.
     made_for: Option<(u64, usize, usize)>,
     /// Listed pairs the partition covers.
@@ -241,6 +241,20 @@ impl Shared<'_> {
         }
     }
 
+    /// The one forget path of a contact that ends, pair, wall or mesh:
+    /// the energy its springs held in `h` (of table `t`, rolling radius
+    /// `r_roll` (m), with `overlap` (m) where it ends still overlapping)
+    /// given to its body i's loads `m` as dissipated
+    /// ([`crate::contact::audit::discarded`]). The caller then drops the history
+    /// (a pair's slot released, a wall's or mesh's reset to the fresh one).
+    #[cold]
+    #[inline(never)]
+    fn forget(&self, h: &History, t: &PairTable, (r_roll, overlap): (f64, f64), m: &mut BodyLoads) {
+        m.own(&crate::contact::audit::discarded(
+            self.law, t, h, r_roll, overlap,
+        ));
+    }
+
     /// The table of particle `k` (storage index) on wall `wall`.
     #[inline(always)]
     fn wall_table(&self, k: usize, wall: u32) -> &PairTable {
@@ -349,6 +363,12 @@ pub fn compute(
     walls: &WallSet,
     wall_load: WallLoads,
 ) -> (usize, f64, Option<StepEnergy<f64>>) {
+    if nl.len() != p.len() {
+        // the sweeps index the particles by the lists, unchecked: lists of
+        // another count are built anew (a list built for these particles
+        // holds only indices below their count)
+        nl.build(p, walls);
+    }
     let threads = opt.team.map_or(1, Team::threads);
     let ranges = partition::range_count(threads, p.len(), opt.share_min);
     pass.partition(nl, (&p.x, &p.coordination), ranges, ranges == threads);
@@ -463,16 +483,17 @@ fn views<'a>(
         pairs: &nl.pairs,
         mesh_tris: &nl.mesh_tris,
         slot: &nl.slot,
-        pconst: &nl.store.pconst,
-        hist: Hist(nl.store.hist.as_mut_ptr()),
-        nslots: nl.store.hist.len(),
+        pconst: &nl.contacts.pairs.pconst,
+        hist: Hist(nl.contacts.pairs.hist.as_mut_ptr()),
+        nslots: nl.contacts.pairs.hist.len(),
     };
     let nranges = bounds.len() - 1;
     let mut ranges = Vec::with_capacity(nranges);
     let (mut f, mut t, mut coord) = (&mut f[..], &mut t[..], &mut coordination[..]);
-    let mut cands = &mut nl.walls[..];
+    let mut cands = &nl.walls[..];
+    let mut whist = &mut nl.contacts.walls[..];
     let mut mcands = &mut nl.meshes[..];
-    let mut mslots = &mut nl.mesh_slots[..];
+    let mut mslots = &mut nl.contacts.meshes[..];
     let mut mech = mech;
     for k in 0..nranges {
         let (lo, hi) = (bounds[k], bounds[k + 1]);
@@ -483,7 +504,8 @@ fn views<'a>(
             f: cut(&mut f, hi - lo),
             t: cut(&mut t, hi - lo),
             coord: cut(&mut coord, hi - lo),
-            cands: cut(&mut cands, nw),
+            cands: cut_ref(&mut cands, nw),
+            whist: cut(&mut whist, nw),
             mcands: cut(&mut mcands, nm),
             mslots: cut(&mut mslots, nm),
             closing: scratch.next(hi - lo),
@@ -511,6 +533,13 @@ fn energy_of(mech: &[BodyLoads]) -> StepEnergy<f64> {
         e += b.energy;
     }
     e
+}
+
+/// The first `k` items of `s`, leaving the rest in `s`.
+fn cut_ref<'a, T>(s: &mut &'a [T], k: usize) -> &'a [T] {
+    let (head, tail) = s.split_at(k);
+    *s = tail;
+    head
 }
 
 /// The first `k` items of `s`, leaving the rest in `s`.

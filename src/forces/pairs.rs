@@ -426,8 +426,7 @@ fn discard(sh: &Shared, (a, b): (usize, usize), slot: u32, m: &mut BodyLoads) {
     // touch, so no sweep writes it during the pass
     let h = unsafe { &*sh.hist.0.add(slot as usize) };
     let r_roll = sh.pconst[slot as usize].r_roll;
-    let t = sh.pair_table(a, b);
-    m.own(&contact::audit::discarded(sh.law, t, h, r_roll, 0.0));
+    sh.forget(h, sh.pair_table(a, b), (r_roll, 0.0), m);
 }
 
 impl RangeBuf {
@@ -456,7 +455,7 @@ impl RangeBuf {
 /// a slot and their first history (the slot a contact gets never enters
 /// the physics).
 pub(super) fn keep_histories(bufs: &[RangeBuf], nl: &mut NeighborList, p: &Particles) {
-    let store = &mut nl.store;
+    let store = &mut nl.contacts.pairs;
     for buf in bufs {
         for &(s, h) in &buf.deferred {
             store.hist[s as usize] = h;

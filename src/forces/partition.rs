@@ -55,12 +55,12 @@ impl ForcePass {
         balance: bool,
     ) {
         let n = coord.len();
-        let key = (nl.builds, ranges, n);
+        let key = (nl.generation, ranges, n);
         if self.made_for == Some(key) {
             return;
         }
-        if let Some((builds, r, n0)) = self.made_for
-            && builds == nl.builds
+        if let Some((made, r, n0)) = self.made_for
+            && nl.extended_from == Some(made)
             && r == ranges
             && n0 < n
         {
@@ -148,7 +148,7 @@ impl ForcePass {
         // write histories into the same cache lines. Regrouped thread by
         // thread, each in its list order: a faster pass on two threads
         // (docs/performance.md).
-        let mut order = Vec::with_capacity(nl.store.live());
+        let mut order = Vec::with_capacity(nl.contacts.pairs.live());
         for l in &self.lists {
             for &e in l.iter().filter(|&&e| e & SIDE_I != 0) {
                 let s = nl.slot[(e & INDEX) as usize];
@@ -157,8 +157,8 @@ impl ForcePass {
                 }
             }
         }
-        debug_assert_eq!(order.len(), nl.store.live());
-        let new_of = nl.store.permute(&order);
+        debug_assert_eq!(order.len(), nl.contacts.pairs.live());
+        let new_of = nl.contacts.pairs.permute(&order);
         for s in nl.slot.iter_mut().filter(|s| **s != NO_SLOT) {
             *s = new_of[*s as usize];
         }
@@ -198,7 +198,7 @@ impl ForcePass {
             self.near_from.extend_from_slice(&x[n0..]);
         }
         self.pairs_made = nl.pairs.len();
-        self.made_for = Some((nl.builds, ranges, n));
+        self.made_for = Some((nl.generation, ranges, n));
     }
 
     /// Moves the shares toward equal finishing times: thread `t` did weight

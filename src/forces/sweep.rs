@@ -23,7 +23,9 @@ pub(super) struct Range<'a> {
     pub(super) f: &'a mut [DVec3],
     pub(super) t: &'a mut [DVec3],
     pub(super) coord: &'a mut [u32],
-    pub(super) cands: &'a mut [WallCandidate],
+    pub(super) cands: &'a [WallCandidate],
+    /// Their histories.
+    pub(super) whist: &'a mut [History],
     pub(super) mcands: &'a mut [MeshCandidate],
     /// Their histories.
     pub(super) mslots: &'a mut [MeshSlots],
@@ -143,6 +145,7 @@ fn sweep<S: Simd, const AUDIT: bool>(
                 t,
                 coord,
                 cands,
+                whist,
                 mcands,
                 mslots,
                 closing,
@@ -153,8 +156,9 @@ fn sweep<S: Simd, const AUDIT: bool>(
             }
             let counts =
                 pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
+            let wall = (cands, whist);
             let counts =
-                walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
+                walls::sweep::<S, AUDIT>(simd, sh, wall, (lo, f, t, coord), mech, buf, counts);
             let (contacts, ratio) = if mcands.is_empty() {
                 counts
             } else {

@@ -1,7 +1,7 @@
 //! The wall sweep of one range: per particle its wall candidates in
 //! surface order, the touching ones evaluated [`LANES`] at a time through
 //! the packed kernel ([`batch::evaluate`]) with their histories kept in
-//! the candidates, each contact's force added to its particle and its load
+//! the store's wall region (by candidate), each contact's force added to its particle and its load
 //! on the wall listed; after the pass the loads are summed per wall in
 //! candidate order ([`add_loads`]), as on one thread.
 
@@ -27,7 +27,7 @@ use glam::DVec3;
 pub(super) fn sweep<S: Simd, const AUDIT: bool>(
     simd: S,
     sh: &Shared,
-    cands: &mut [WallCandidate],
+    (cands, hists): (&[WallCandidate], &mut [History]),
     (lo, f, t, coord): (usize, &mut [DVec3], &mut [DVec3], &mut [u32]),
     mech: &mut [BodyLoads],
     buf: &mut RangeBuf,
@@ -53,8 +53,9 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                 lo,
                 buf: &mut *buf,
             };
+            debug_assert!(hists.len() == cands.len());
             for ci in 0..cands.len() {
-                let c = &mut cands[ci];
+                let (c, h) = (&cands[ci], &mut hists[ci]);
                 let k = c.particle as usize;
                 // the rest of the body only for a candidate that touches
                 let rest = || (sh.vc[k], sh.wc[k], sh.m[k], sh.inertia[k]);
@@ -64,11 +65,11 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                         let hit = removed.and_then(|s| s.hit(sh.x[k], sh.r[k], 0.0));
                         let overlap = hit.map_or(0.0, |h| h.overlap);
                         let t = sh.wall_table(k, wall);
-                        let e = contact::audit::discarded(sh.law, t, h, sh.r[k], overlap);
-                        sums.mech[k - sums.lo].own(&e);
+                        sh.forget(h, t, (sh.r[k], overlap), &mut sums.mech[k - sums.lo]);
                     }
                 };
-                let Some((g, load)) = wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, c, forget)
+                let Some((g, load)) =
+                    wall_touch(sh.walls, (sh.x[k], sh.r[k]), rest, (c, h), forget)
                 else {
                     continue;
                 };
@@ -77,14 +78,14 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                 (wq.g[nq], wq.at[nq], wq.load[nq]) = (g, (k, ci), load);
                 nq += 1;
                 if nq == LANES {
-                    // the histories in place, in their candidates
-                    let base = cands.as_mut_ptr();
+                    // the histories in place, in the store
+                    let base = hists.as_mut_ptr();
                     let mut h: [&mut History; LANES] = std::array::from_fn(|l| {
                         let ci = wq.at[l].1;
-                        debug_assert!(ci < cands.len() && (l == 0 || wq.at[l - 1].1 < ci));
+                        debug_assert!(ci < hists.len() && (l == 0 || wq.at[l - 1].1 < ci));
                         // SAFETY: the batch's candidates are distinct (taken in
                         // increasing order) and in the range's slice
-                        unsafe { &mut (*base.add(ci)).hist }
+                        unsafe { &mut *base.add(ci) }
                     });
                     let mut spare = std::mem::MaybeUninit::uninit();
                     let out = batch::evaluate::<S, false, AUDIT>(
@@ -104,12 +105,12 @@ pub(super) fn sweep<S: Simd, const AUDIT: bool>(
                     }
                     nq = 0;
                 } else if !sh.batched {
-                    wall_one::<AUDIT>(sh, &wq, 0, &mut sums, cands);
+                    wall_one::<AUDIT>(sh, &wq, 0, &mut sums, hists);
                     nq = 0;
                 }
             }
             for l in 0..nq {
-                wall_one::<AUDIT>(sh, &wq, l, &mut sums, cands);
+                wall_one::<AUDIT>(sh, &wq, l, &mut sums, hists);
             }
             (contacts, ratio)
         },
@@ -254,9 +255,9 @@ fn wall_one<const AUDIT: bool>(
     q: &WallBatch,
     l: usize,
     sums: &mut WallSums,
-    cands: &mut [WallCandidate],
+    hists: &mut [History],
 ) {
-    let h = &mut cands[q.at[l].1].hist;
+    let h = &mut hists[q.at[l].1];
     let t = sh.wall_table(q.at[l].0, q.load[l].wall);
     let (o, e) = contact::evaluate_audited::<false, AUDIT>(sh.law, t, &q.g[l], h, sh.dt);
     sums.add(q, l, &o);
@@ -265,9 +266,9 @@ fn wall_one<const AUDIT: bool>(
     }
 }
 
-/// The geometry of a particle's wall candidate and what its load needs, if
-/// it touches; else forgets the candidate's history, after passing it to
-/// `forget` with the surface's shape if the surface was removed.
+/// The geometry of a particle's wall candidate `c` and what its load
+/// needs, if it touches; else forgets its history `h`, after passing it
+/// to `forget` with the surface's shape if the surface was removed.
 /// The particle's centre and radius decide; `rest` (velocity, angular
 /// velocity, mass, inertia) is read only for a candidate that touches.
 #[inline(always)]
@@ -275,7 +276,7 @@ fn wall_touch(
     walls: &WallSet,
     (x, radius): (DVec3, f64),
     rest: impl FnOnce() -> (DVec3, DVec3, f64, f64),
-    c: &mut WallCandidate,
+    (c, h): (&WallCandidate, &mut History),
     forget: impl FnOnce(&History, u32, Option<&Shape>),
 ) -> Option<(Geometry, WallLoad)> {
     let surf = &walls.surfaces[c.surface as usize];
@@ -285,9 +286,9 @@ fn wall_touch(
         None
     };
     let Some(hit) = hit else {
-        if c.hist.started {
-            forget(&c.hist, surf.wall, (!surf.active).then_some(&surf.shape));
-            c.hist = History::default();
+        if h.started {
+            forget(h, surf.wall, (!surf.active).then_some(&surf.shape));
+            *h = History::default();
         }
         return None;
     };

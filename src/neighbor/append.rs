@@ -111,6 +111,8 @@ impl NeighborList {
         self.x_build.extend_from_slice(&p.x[from..]);
         self.rmax = rmax;
         self.max_id = p.id[from..].iter().copied().max().or(self.max_id);
+        self.extended_from = Some(self.generation);
+        self.generation = super::next_generation();
         true
     }
 

@@ -4,6 +4,7 @@
 //! and particle re-ordering.
 
 mod append;
+pub mod contacts;
 pub mod grid;
 pub mod mesh;
 pub mod store;
@@ -16,6 +17,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
+pub use contacts::{Contact, ContactKey, ContactStore};
 pub use grid::CellGrid;
 pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
 pub use store::{NO_SLOT, PairStore};
@@ -23,7 +25,8 @@ pub use store::{NO_SLOT, PairStore};
 /// Listed pairs from which a list build sorts them in parallel.
 const PAR_SORT_MIN: usize = 1 << 16;
 
-/// A particle-wall-surface candidate with its history.
+/// A particle-wall-surface candidate; its history is the store's of the
+/// same index ([`ContactStore::walls`]).
 #[derive(Clone, Copy, Debug)]
 pub struct WallCandidate {
     /// Storage index of the particle.
@@ -32,37 +35,40 @@ pub struct WallCandidate {
     pub id: u32,
     /// Index into `WallSet::surfaces`.
     pub surface: u32,
-    pub hist: History,
 }
 
-/// Verlet lists and their contact histories.
+/// Verlet lists and the contact store they refer into.
+///
+/// Built only by [`Self::build`], [`Self::build_with`] and
+/// [`Self::append`], for the particles given: every index it holds is a
+/// storage index below that count ([`Self::len`]), or a slot of its own
+/// store; the force pass relies on both.
 #[derive(Clone, Debug, Default)]
 pub struct NeighborList {
     /// Skin (m): pairs closer than `R_i + R_j + skin` are listed.
-    pub skin: f64,
+    pub(crate) skin: f64,
     /// Pairs as storage indices, `[0]` the lower global id (body i):
     /// sorted by pair key, then those appended since the build
     /// ([`Self::append`]) in key order, so that each particle's pairs are
     /// in the order of their keys.
-    pub pairs: Vec<[u32; 2]>,
-    /// Slot in `store` of each pair in contact, [`NO_SLOT`] otherwise.
-    pub slot: Vec<u32>,
-    /// Histories and constants of the pairs in contact.
-    pub store: PairStore,
+    pub(crate) pairs: Vec<[u32; 2]>,
+    /// Slot in the store's pair region of each pair in contact,
+    /// [`NO_SLOT`] otherwise.
+    pub(crate) slot: Vec<u32>,
+    /// The contacts' histories.
+    pub(crate) contacts: ContactStore,
     /// Listed pairs of each particle (the force pass's cost model).
-    pub pair_count: Vec<u32>,
+    pub(crate) pair_count: Vec<u32>,
     /// Wall candidates sorted by (particle storage index, surface).
-    pub walls: Vec<WallCandidate>,
+    pub(crate) walls: Vec<WallCandidate>,
     /// For each particle, its slice of `walls`.
-    pub wall_start: Vec<u32>,
+    pub(crate) wall_start: Vec<u32>,
     /// Mesh candidates sorted by (particle storage index, surface).
-    pub meshes: Vec<MeshCandidate>,
-    /// Their contacts' histories, in the same order.
-    pub mesh_slots: Vec<MeshSlots>,
+    pub(crate) meshes: Vec<MeshCandidate>,
     /// For each particle, its slice of `meshes`.
-    pub mesh_start: Vec<u32>,
+    pub(crate) mesh_start: Vec<u32>,
     /// The mesh candidates' triangles (indices into their meshes).
-    pub mesh_tris: Vec<u32>,
+    pub(crate) mesh_tris: Vec<u32>,
     /// Positions at the last build, and of the particles appended since
     /// ([`Self::append`]) where they were placed.
     pub(crate) x_build: Vec<DVec3>,
@@ -77,15 +83,83 @@ pub struct NeighborList {
     /// Wall angles and poses at the last build.
     angle_build: Vec<(f64, Pose)>,
     /// Number of builds so far.
-    pub builds: u64,
+    pub(crate) builds: u64,
+    /// Which lists these are: unique to each build and each extension
+    /// (over all lists of the process), so that what a force pass keeps of
+    /// them ([`crate::forces::ForcePass`]) is never taken for another's.
+    pub(crate) generation: u64,
+    /// The generation these lists were extended from ([`Self::append`]).
+    pub(crate) extended_from: Option<u64>,
+}
+
+/// A generation not given before.
+fn next_generation() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
 impl NeighborList {
+    /// Empty lists of skin `skin` (m), built at the first step.
     pub fn new(skin: f64) -> Self {
         NeighborList {
             skin,
             ..Default::default()
         }
+    }
+
+    /// The skin (m).
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Particles the lists were built (or extended) for.
+    pub fn len(&self) -> usize {
+        self.x_build.len()
+    }
+
+    /// True before the first build (or after [`Self::invalidate`]).
+    pub fn is_empty(&self) -> bool {
+        self.x_build.is_empty()
+    }
+
+    /// Number of builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Listed pairs as storage indices, `[0]` the lower global id (body
+    /// i): sorted by pair key, then those appended since the build
+    /// ([`Self::append`]) in key order, so that each particle's pairs are
+    /// in the order of their keys.
+    pub fn pairs(&self) -> &[[u32; 2]] {
+        &self.pairs
+    }
+
+    /// Slot in the store's pair region ([`ContactStore::pairs`]) of each
+    /// listed pair in contact, [`NO_SLOT`] otherwise.
+    pub fn slots(&self) -> &[u32] {
+        &self.slot
+    }
+
+    /// The contact store.
+    pub fn store(&self) -> &ContactStore {
+        &self.contacts
+    }
+
+    /// Wall candidates sorted by (particle storage index, surface).
+    pub fn walls(&self) -> &[WallCandidate] {
+        &self.walls
+    }
+
+    /// Mesh candidates sorted by (particle storage index, surface).
+    pub fn meshes(&self) -> &[MeshCandidate] {
+        &self.meshes
+    }
+
+    /// The triangles of mesh candidate `c` (indices into its mesh).
+    pub fn mesh_tris(&self, c: &MeshCandidate) -> &[u32] {
+        &self.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize]
     }
 
     /// Positions at the last build (empty before the first), for the
@@ -118,7 +192,7 @@ impl NeighborList {
 
     /// Rebuilds both lists, carrying every history over by key.
     pub fn build(&mut self, p: &Particles, walls: &WallSet) {
-        let keys = self.store.started_keys();
+        let keys = self.contacts.pairs.started_keys();
         let old_walls = self.wall_histories();
         let old_meshes = self.mesh_histories();
         self.build_lists(p, walls, &keys, None, &old_walls);
@@ -201,15 +275,15 @@ impl NeighborList {
         }
         match loaded {
             None => {
-                self.store.permute(&kept);
+                self.contacts.pairs.permute(&kept);
             }
             Some(hist) => {
-                self.store.clear();
+                self.contacts.pairs.clear();
                 for (&(key, [a, b]), &s) in found.iter().zip(&self.slot) {
                     if s != NO_SLOT {
                         let h = hist[kept[s as usize] as usize];
                         let pc = pair_const((&p.radius, &p.mass, &p.inertia), a, b);
-                        self.store.push(key, h, pc);
+                        self.contacts.pairs.push(key, h, pc);
                     }
                 }
             }
@@ -236,6 +310,7 @@ impl NeighborList {
             })
             .collect();
         self.walls.clear();
+        self.contacts.walls.clear();
         self.wall_start.clear();
         self.wall_start.resize(n + 1, 0);
         for &(k, s) in &cands {
@@ -253,6 +328,8 @@ impl NeighborList {
         self.x_build.extend_from_slice(&p.x);
         self.angle_build = walls.surfaces.iter().map(|s| (s.angle, s.pose)).collect();
         self.builds += 1;
+        self.generation = next_generation();
+        self.extended_from = None;
     }
 
     /// Forces the next [`Self::needs_rebuild`] to say yes (after re-ordering).
@@ -285,10 +362,82 @@ impl NeighborList {
         self.build_meshes(p, walls, &old_meshes);
     }
 
+    /// Every started contact as plain data: pairs by key, then wall
+    /// contacts by key, then mesh contacts by key and slot.
+    pub fn contacts(&self) -> Vec<Contact> {
+        let h = self.histories();
+        (contacts::pair_contacts(&h.pairs))
+            .chain(contacts::wall_contacts(&h.walls))
+            .chain(contacts::mesh_contacts(&h.meshes))
+            .collect()
+    }
+
+    /// Takes every started contact of particle `id` out of the store (its
+    /// pairs, walls and meshes), as plain data in the order of
+    /// [`Self::contacts`]: the particle leaves with its histories, to an
+    /// owner or an image elsewhere. The lists stay valid: the pairs go
+    /// on as if they had never touched.
+    pub fn take_contacts(&mut self, id: u32) -> Vec<Contact> {
+        let mut out = Vec::new();
+        let mut taken = Vec::new();
+        for s in self.slot.iter_mut() {
+            if *s == NO_SLOT {
+                continue;
+            }
+            let key = self.contacts.pairs.key[*s as usize];
+            let c = ContactKey::pair((key >> 32) as u32, key as u32);
+            if c.involves(id) {
+                let h = self.contacts.pairs.hist[*s as usize];
+                if h.started {
+                    taken.push((key, h));
+                }
+                self.contacts.pairs.release(*s);
+                *s = NO_SLOT;
+            }
+        }
+        taken.sort_unstable_by_key(|e| e.0);
+        out.extend(contacts::pair_contacts(&taken));
+        for (c, h) in self.walls.iter().zip(&mut self.contacts.walls) {
+            if c.id == id && h.started {
+                out.push(Contact {
+                    key: ContactKey::Wall {
+                        id,
+                        surface: c.surface,
+                    },
+                    hist: *h,
+                    normal: DVec3::ZERO,
+                });
+                *h = History::default();
+            }
+        }
+        for (c, m) in self.meshes.iter_mut().zip(&mut self.contacts.meshes) {
+            if c.id == id {
+                contacts::take_mesh(m, id, c.surface, &mut out);
+                c.live = 0;
+            }
+        }
+        out
+    }
+
+    /// Puts `contacts` (from [`Self::take_contacts`] or [`Self::contacts`],
+    /// of this or another store) into the store and builds the lists for
+    /// `p` and `walls` with them and every history already held: each
+    /// contact whose particles are in `p` (by id) and within reach goes on
+    /// with its history unchanged, the others are dropped, as at a build.
+    /// A contact already held is replaced.
+    pub fn put_contacts(&mut self, p: &Particles, walls: &WallSet, contacts: &[Contact]) {
+        let mut h = self.histories();
+        let new = contacts::split(contacts);
+        merge(&mut h.pairs, new.pairs, |e| e.0);
+        merge(&mut h.walls, new.walls, |e| e.0);
+        merge(&mut h.meshes, new.meshes, |e| (e.0, e.1));
+        self.build_with(p, walls, &h.pairs, &h.walls, &h.meshes);
+    }
+
     /// The started histories by key, sorted, for checkpoints.
     pub fn histories(&self) -> Histories {
         Histories {
-            pairs: self.store.started_by_key(),
+            pairs: self.contacts.pairs.started_by_key(),
             walls: self.wall_histories(),
             meshes: self.mesh_histories(),
         }
@@ -297,7 +446,7 @@ impl NeighborList {
     /// The started mesh-contact histories, sorted by key and slot.
     fn mesh_histories(&self) -> Vec<MeshHistory> {
         let mut out = Vec::new();
-        for (c, s) in self.meshes.iter().zip(&self.mesh_slots) {
+        for (c, s) in self.meshes.iter().zip(&self.contacts.meshes) {
             s.histories(c.key(), &mut out);
         }
         out.sort_unstable_by_key(|e| (e.0, e.1));
@@ -310,7 +459,7 @@ impl NeighborList {
     fn build_meshes(&mut self, p: &Particles, walls: &WallSet, old: &[MeshHistory]) {
         let n = p.len();
         self.meshes.clear();
-        self.mesh_slots.clear();
+        self.contacts.meshes.clear();
         self.mesh_tris.clear();
         self.mesh_start.clear();
         self.mesh_start.resize(n + 1, 0);
@@ -346,8 +495,8 @@ impl NeighborList {
             particle: k,
             id,
             surface,
-            hist,
         });
+        self.contacts.walls.push(hist);
         self.wall_start[k as usize + 1] += 1;
     }
 
@@ -366,7 +515,7 @@ impl NeighborList {
                 tri_len: len,
                 live: slots.live(),
             });
-            self.mesh_slots.push(slots);
+            self.contacts.meshes.push(slots);
             at += len as usize;
             self.mesh_start[k as usize + 1] += 1;
         }
@@ -378,8 +527,9 @@ impl NeighborList {
         let mut w: Vec<(u64, History)> = self
             .walls
             .iter()
-            .filter(|c| c.hist.started)
-            .map(|c| (wall_key(c.id, c.surface), c.hist))
+            .zip(&self.contacts.walls)
+            .filter(|(_, h)| h.started)
+            .map(|(c, h)| (wall_key(c.id, c.surface), *h))
             .collect();
         w.sort_unstable_by_key(|e| e.0);
         w
@@ -392,7 +542,7 @@ impl NeighborList {
         }
         b(&self.pairs)
             + b(&self.slot)
-            + self.store.bytes()
+            + self.contacts.bytes()
             + b(&self.pair_count)
             + b(&self.grid.start)
             + b(&self.grid.items)
@@ -400,7 +550,6 @@ impl NeighborList {
             + b(&self.walls)
             + b(&self.wall_start)
             + b(&self.meshes)
-            + b(&self.mesh_slots)
             + b(&self.mesh_start)
             + b(&self.mesh_tris)
             + b(&self.x_build)
@@ -460,11 +609,24 @@ fn mesh_hits(
 /// A mesh surface's pose and triangles.
 type MeshShapeRef<'a> = (crate::walls::MeshShape, &'a crate::walls::trimesh::TriMesh);
 
+/// `old` (sorted by `key`, keys unique) with `new`'s entries put in,
+/// replacing those of the same key; sorted by `key` after.
+fn merge<T, K: Ord>(old: &mut Vec<T>, mut new: Vec<T>, key: impl Fn(&T) -> K) {
+    new.sort_by_key(&key);
+    new.dedup_by(|a, b| key(a) == key(b));
+    old.retain(|e| new.binary_search_by_key(&key(e), &key).is_err());
+    old.append(&mut new);
+    old.sort_by_key(key);
+}
+
 /// The started contact histories of a neighbour list, each sorted by key.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Histories {
+    /// Pair histories by [`pair_key`].
     pub pairs: Vec<(u64, History)>,
+    /// Wall-contact histories by [`wall_key`].
     pub walls: Vec<(u64, History)>,
+    /// Mesh-contact histories by [`wall_key`] and slot.
     pub meshes: Vec<MeshHistory>,
 }
 

@@ -70,7 +70,7 @@ impl Simulation {
                 hist: if slot == NO_SLOT {
                     History::default()
                 } else {
-                    self.nl.store.hist[slot as usize]
+                    self.nl.contacts.pairs.hist[slot as usize]
                 },
             });
         }
@@ -89,15 +89,15 @@ impl Simulation {
                 hist,
             }
         };
-        for c in &self.nl.walls {
+        for (c, h) in self.nl.walls.iter().zip(&self.nl.contacts.walls) {
             let k = c.particle as usize;
             let s = &self.walls.surfaces[c.surface as usize];
             if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
-                f(&wall_view(k, s.wall, hit.n, hit.p, hit.overlap, c.hist));
+                f(&wall_view(k, s.wall, hit.n, hit.p, hit.overlap, *h));
             }
         }
         let (mut scratch, mut hits) = (Scratch::default(), Vec::<MeshHit>::new());
-        for (c, kept) in self.nl.meshes.iter().zip(&self.nl.mesh_slots) {
+        for (c, kept) in self.nl.meshes.iter().zip(&self.nl.contacts.meshes) {
             let k = c.particle as usize;
             let s = &self.walls.surfaces[c.surface as usize];
             let (Shape::Mesh(m), true) = (s.shape, s.active) else {
