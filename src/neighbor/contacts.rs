@@ -18,10 +18,13 @@
 //! energy audit ([`crate::contact::audit::discarded`]) before the slot is
 //! given back or reset.
 
+use super::NeighborList;
 use super::mesh::{MESH_SLOTS, MeshHistory, MeshSlot, MeshSlots};
-use super::store::PairStore;
+use super::store::{NO_SLOT, PairStore};
 use crate::contact::History;
 use crate::contact::history::{pair_key, wall_key};
+use crate::state::Particles;
+use crate::walls::WallSet;
 use glam::DVec3;
 
 /// Key of a contact by global ids.
@@ -131,7 +134,7 @@ impl ContactStore {
 }
 
 /// The started histories of `pairs` (key order) as contacts.
-pub(super) fn pair_contacts(pairs: &[(u64, History)]) -> impl Iterator<Item = Contact> + '_ {
+fn pair_contacts(pairs: &[(u64, History)]) -> impl Iterator<Item = Contact> + '_ {
     pairs.iter().map(|&(k, hist)| Contact {
         key: ContactKey::from_pair_key(k),
         hist,
@@ -140,7 +143,7 @@ pub(super) fn pair_contacts(pairs: &[(u64, History)]) -> impl Iterator<Item = Co
 }
 
 /// The started wall histories (by [`wall_key`]) as contacts.
-pub(super) fn wall_contacts(walls: &[(u64, History)]) -> impl Iterator<Item = Contact> + '_ {
+fn wall_contacts(walls: &[(u64, History)]) -> impl Iterator<Item = Contact> + '_ {
     walls.iter().map(|&(k, hist)| Contact {
         key: ContactKey::Wall {
             id: (k >> 32) as u32,
@@ -152,7 +155,7 @@ pub(super) fn wall_contacts(walls: &[(u64, History)]) -> impl Iterator<Item = Co
 }
 
 /// The started mesh histories as contacts.
-pub(super) fn mesh_contacts(meshes: &[MeshHistory]) -> impl Iterator<Item = Contact> + '_ {
+fn mesh_contacts(meshes: &[MeshHistory]) -> impl Iterator<Item = Contact> + '_ {
     meshes.iter().map(|&(k, slot, n, hist)| Contact {
         key: ContactKey::Mesh {
             id: (k >> 32) as u32,
@@ -167,8 +170,8 @@ pub(super) fn mesh_contacts(meshes: &[MeshHistory]) -> impl Iterator<Item = Cont
 /// Contacts split by kind into the packed keys the list builds carry
 /// histories over by: pairs, walls, meshes. A mesh slot at or above
 /// [`MESH_SLOTS`] is dropped.
-pub(super) fn split(contacts: &[Contact]) -> super::Histories {
-    let mut h = super::Histories::default();
+fn split(contacts: &[Contact]) -> Histories {
+    let mut h = Histories::default();
     for c in contacts {
         match c.key {
             ContactKey::Pair { i, j } => h.pairs.push((pair_key(i, j), c.hist)),
@@ -185,7 +188,7 @@ pub(super) fn split(contacts: &[Contact]) -> super::Histories {
 
 /// Takes particle `id`'s started mesh contacts out of `slots` (of a
 /// candidate of surface `surface`) into `out`, leaving the slots empty.
-pub(super) fn take_mesh(slots: &mut MeshSlots, id: u32, surface: u32, out: &mut Vec<Contact>) {
+fn take_mesh(slots: &mut MeshSlots, id: u32, surface: u32, out: &mut Vec<Contact>) {
     for (s, slot) in slots.0.iter_mut().enumerate() {
         if slot.hist.started {
             out.push(Contact {
@@ -200,4 +203,131 @@ pub(super) fn take_mesh(slots: &mut MeshSlots, id: u32, surface: u32, out: &mut 
             *slot = MeshSlot::default();
         }
     }
+}
+
+impl NeighborList {
+    /// Every started contact as plain data: pairs by key, then wall
+    /// contacts by key, then mesh contacts by key and slot.
+    pub fn contacts(&self) -> Vec<Contact> {
+        let h = self.histories();
+        (pair_contacts(&h.pairs))
+            .chain(wall_contacts(&h.walls))
+            .chain(mesh_contacts(&h.meshes))
+            .collect()
+    }
+
+    /// Takes every started contact of particle `id` out of the store (its
+    /// pairs, walls and meshes), as plain data in the order of
+    /// [`Self::contacts`]: the particle leaves with its histories, to an
+    /// owner or an image elsewhere. The lists stay valid: the pairs go
+    /// on as if they had never touched.
+    pub fn take_contacts(&mut self, id: u32) -> Vec<Contact> {
+        let mut out = Vec::new();
+        let mut taken = Vec::new();
+        for s in self.slot.iter_mut() {
+            if *s == NO_SLOT {
+                continue;
+            }
+            let key = self.contacts.pairs.key[*s as usize];
+            let c = ContactKey::pair((key >> 32) as u32, key as u32);
+            if c.involves(id) {
+                let h = self.contacts.pairs.hist[*s as usize];
+                if h.started {
+                    taken.push((key, h));
+                }
+                self.contacts.pairs.release(*s);
+                *s = NO_SLOT;
+            }
+        }
+        taken.sort_unstable_by_key(|e| e.0);
+        out.extend(pair_contacts(&taken));
+        for (c, h) in self.walls.iter().zip(&mut self.contacts.walls) {
+            if c.id == id && h.started {
+                out.push(Contact {
+                    key: ContactKey::Wall {
+                        id,
+                        surface: c.surface,
+                    },
+                    hist: *h,
+                    normal: DVec3::ZERO,
+                });
+                *h = History::default();
+            }
+        }
+        for (c, m) in self.meshes.iter_mut().zip(&mut self.contacts.meshes) {
+            if c.id == id {
+                take_mesh(m, id, c.surface, &mut out);
+                c.live = 0;
+            }
+        }
+        out
+    }
+
+    /// Puts `contacts` (from [`Self::take_contacts`] or [`Self::contacts`],
+    /// of this or another store) into the store and builds the lists for
+    /// `p` and `walls` with them and every history already held: each
+    /// contact whose particles are in `p` (by id) and within reach goes on
+    /// with its history unchanged, the others are dropped, as at a build.
+    /// A contact already held is replaced.
+    pub fn put_contacts(&mut self, p: &Particles, walls: &WallSet, contacts: &[Contact]) {
+        let mut h = self.histories();
+        let new = split(contacts);
+        merge(&mut h.pairs, new.pairs, |e| e.0);
+        merge(&mut h.walls, new.walls, |e| e.0);
+        merge(&mut h.meshes, new.meshes, |e| (e.0, e.1));
+        self.build_with(p, walls, &h.pairs, &h.walls, &h.meshes);
+    }
+
+    /// The started histories by key, sorted, for checkpoints.
+    pub fn histories(&self) -> Histories {
+        Histories {
+            pairs: self.contacts.pairs.started_by_key(),
+            walls: self.wall_histories(),
+            meshes: self.mesh_histories(),
+        }
+    }
+
+    /// The started mesh-contact histories, sorted by key and slot.
+    pub(super) fn mesh_histories(&self) -> Vec<MeshHistory> {
+        let mut out = Vec::new();
+        for (c, s) in self.meshes.iter().zip(&self.contacts.meshes) {
+            s.histories(c.key(), &mut out);
+        }
+        out.sort_unstable_by_key(|e| (e.0, e.1));
+        out
+    }
+
+    /// The started wall-contact histories by key, sorted.
+    pub(super) fn wall_histories(&self) -> Vec<(u64, History)> {
+        let mut w: Vec<(u64, History)> = self
+            .walls
+            .iter()
+            .zip(&self.contacts.walls)
+            .filter(|(_, h)| h.started)
+            .map(|(c, h)| (wall_key(c.id, c.surface), *h))
+            .collect();
+        w.sort_unstable_by_key(|e| e.0);
+        w
+    }
+}
+
+/// `old` (sorted by `key`, keys unique) with `new`'s entries put in,
+/// replacing those of the same key; sorted by `key` after.
+fn merge<T, K: Ord>(old: &mut Vec<T>, mut new: Vec<T>, key: impl Fn(&T) -> K) {
+    new.sort_by_key(&key);
+    new.dedup_by(|a, b| key(a) == key(b));
+    old.retain(|e| new.binary_search_by_key(&key(e), &key).is_err());
+    old.append(&mut new);
+    old.sort_by_key(key);
+}
+
+/// The started contact histories of a neighbour list, each sorted by key.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Histories {
+    /// Pair histories by [`pair_key`].
+    pub pairs: Vec<(u64, History)>,
+    /// Wall-contact histories by [`wall_key`].
+    pub walls: Vec<(u64, History)>,
+    /// Mesh-contact histories by [`wall_key`] and slot.
+    pub meshes: Vec<MeshHistory>,
 }

@@ -17,7 +17,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
-pub use contacts::{Contact, ContactKey, ContactStore};
+pub use contacts::{Contact, ContactKey, ContactStore, Histories};
 pub use grid::CellGrid;
 pub use mesh::{MESH_SLOTS, MeshCandidate, MeshHistory, MeshSlot, MeshSlots};
 pub use store::{NO_SLOT, PairStore};
@@ -362,97 +362,6 @@ impl NeighborList {
         self.build_meshes(p, walls, &old_meshes);
     }
 
-    /// Every started contact as plain data: pairs by key, then wall
-    /// contacts by key, then mesh contacts by key and slot.
-    pub fn contacts(&self) -> Vec<Contact> {
-        let h = self.histories();
-        (contacts::pair_contacts(&h.pairs))
-            .chain(contacts::wall_contacts(&h.walls))
-            .chain(contacts::mesh_contacts(&h.meshes))
-            .collect()
-    }
-
-    /// Takes every started contact of particle `id` out of the store (its
-    /// pairs, walls and meshes), as plain data in the order of
-    /// [`Self::contacts`]: the particle leaves with its histories, to an
-    /// owner or an image elsewhere. The lists stay valid: the pairs go
-    /// on as if they had never touched.
-    pub fn take_contacts(&mut self, id: u32) -> Vec<Contact> {
-        let mut out = Vec::new();
-        let mut taken = Vec::new();
-        for s in self.slot.iter_mut() {
-            if *s == NO_SLOT {
-                continue;
-            }
-            let key = self.contacts.pairs.key[*s as usize];
-            let c = ContactKey::pair((key >> 32) as u32, key as u32);
-            if c.involves(id) {
-                let h = self.contacts.pairs.hist[*s as usize];
-                if h.started {
-                    taken.push((key, h));
-                }
-                self.contacts.pairs.release(*s);
-                *s = NO_SLOT;
-            }
-        }
-        taken.sort_unstable_by_key(|e| e.0);
-        out.extend(contacts::pair_contacts(&taken));
-        for (c, h) in self.walls.iter().zip(&mut self.contacts.walls) {
-            if c.id == id && h.started {
-                out.push(Contact {
-                    key: ContactKey::Wall {
-                        id,
-                        surface: c.surface,
-                    },
-                    hist: *h,
-                    normal: DVec3::ZERO,
-                });
-                *h = History::default();
-            }
-        }
-        for (c, m) in self.meshes.iter_mut().zip(&mut self.contacts.meshes) {
-            if c.id == id {
-                contacts::take_mesh(m, id, c.surface, &mut out);
-                c.live = 0;
-            }
-        }
-        out
-    }
-
-    /// Puts `contacts` (from [`Self::take_contacts`] or [`Self::contacts`],
-    /// of this or another store) into the store and builds the lists for
-    /// `p` and `walls` with them and every history already held: each
-    /// contact whose particles are in `p` (by id) and within reach goes on
-    /// with its history unchanged, the others are dropped, as at a build.
-    /// A contact already held is replaced.
-    pub fn put_contacts(&mut self, p: &Particles, walls: &WallSet, contacts: &[Contact]) {
-        let mut h = self.histories();
-        let new = contacts::split(contacts);
-        merge(&mut h.pairs, new.pairs, |e| e.0);
-        merge(&mut h.walls, new.walls, |e| e.0);
-        merge(&mut h.meshes, new.meshes, |e| (e.0, e.1));
-        self.build_with(p, walls, &h.pairs, &h.walls, &h.meshes);
-    }
-
-    /// The started histories by key, sorted, for checkpoints.
-    pub fn histories(&self) -> Histories {
-        Histories {
-            pairs: self.contacts.pairs.started_by_key(),
-            walls: self.wall_histories(),
-            meshes: self.mesh_histories(),
-        }
-    }
-
-    /// The started mesh-contact histories, sorted by key and slot.
-    fn mesh_histories(&self) -> Vec<MeshHistory> {
-        let mut out = Vec::new();
-        for (c, s) in self.meshes.iter().zip(&self.contacts.meshes) {
-            s.histories(c.key(), &mut out);
-        }
-        out.sort_unstable_by_key(|e| (e.0, e.1));
-        out
-    }
-
     /// Builds the mesh candidates: per particle and active mesh surface,
     /// the triangles within `radius + skin` (in the mesh's frame), with
     /// the histories of `old` (sorted by key and slot) carried over.
@@ -520,19 +429,6 @@ impl NeighborList {
             self.mesh_start[k as usize + 1] += 1;
         }
         self.mesh_tris.extend_from_slice(&tris);
-    }
-
-    /// The started wall-contact histories by key, sorted.
-    fn wall_histories(&self) -> Vec<(u64, History)> {
-        let mut w: Vec<(u64, History)> = self
-            .walls
-            .iter()
-            .zip(&self.contacts.walls)
-            .filter(|(_, h)| h.started)
-            .map(|(c, h)| (wall_key(c.id, c.surface), *h))
-            .collect();
-        w.sort_unstable_by_key(|e| e.0);
-        w
     }
 
     /// Bytes held by the lists and the contact store (capacity).
@@ -608,27 +504,6 @@ fn mesh_hits(
 
 /// A mesh surface's pose and triangles.
 type MeshShapeRef<'a> = (crate::walls::MeshShape, &'a crate::walls::trimesh::TriMesh);
-
-/// `old` (sorted by `key`, keys unique) with `new`'s entries put in,
-/// replacing those of the same key; sorted by `key` after.
-fn merge<T, K: Ord>(old: &mut Vec<T>, mut new: Vec<T>, key: impl Fn(&T) -> K) {
-    new.sort_by_key(&key);
-    new.dedup_by(|a, b| key(a) == key(b));
-    old.retain(|e| new.binary_search_by_key(&key(e), &key).is_err());
-    old.append(&mut new);
-    old.sort_by_key(key);
-}
-
-/// The started contact histories of a neighbour list, each sorted by key.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Histories {
-    /// Pair histories by [`pair_key`].
-    pub pairs: Vec<(u64, History)>,
-    /// Wall-contact histories by [`wall_key`].
-    pub walls: Vec<(u64, History)>,
-    /// Mesh-contact histories by [`wall_key`] and slot.
-    pub meshes: Vec<MeshHistory>,
-}
 
 /// Constants of the pair of storage indices `a`, `b`, from the radius,
 /// mass and inertia arrays.
