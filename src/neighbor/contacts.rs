@@ -331,3 +331,108 @@ pub struct Histories {
     /// Mesh-contact histories by [`wall_key`] and slot.
     pub meshes: Vec<MeshHistory>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn started(twist: f64) -> History {
+        History {
+            started: true,
+            twist,
+            ..Default::default()
+        }
+    }
+
+    /// A pair key is the same either way round and names both bodies only.
+    #[test]
+    fn pair_keys_are_symmetric() {
+        assert_eq!(ContactKey::pair(7, 3), ContactKey::Pair { i: 3, j: 7 });
+        assert_eq!(ContactKey::pair(3, 7), ContactKey::pair(7, 3));
+        let k = ContactKey::pair(3, 7);
+        assert!(k.involves(3) && k.involves(7) && !k.involves(5));
+        let w = ContactKey::Wall { id: 5, surface: 3 };
+        assert!(w.involves(5) && !w.involves(3));
+    }
+
+    /// Contacts split into the packed keys and back are what they were,
+    /// kind by kind; a mesh slot beyond the kept ones is dropped.
+    #[test]
+    fn contacts_round_trip_through_the_packed_keys() {
+        let n = DVec3::new(0.0, 0.6, -0.8);
+        let given = vec![
+            Contact {
+                key: ContactKey::pair(9, 2),
+                hist: started(1.0),
+                normal: DVec3::ZERO,
+            },
+            Contact {
+                key: ContactKey::Wall { id: 4, surface: 1 },
+                hist: started(2.0),
+                normal: DVec3::ZERO,
+            },
+            Contact {
+                key: ContactKey::Mesh {
+                    id: 4,
+                    surface: 2,
+                    slot: 3,
+                },
+                hist: started(3.0),
+                normal: n,
+            },
+        ];
+        let mut all = given.clone();
+        all.push(Contact {
+            key: ContactKey::Mesh {
+                id: 4,
+                surface: 2,
+                slot: MESH_SLOTS as u8,
+            },
+            hist: started(4.0),
+            normal: n,
+        });
+        let h = split(&all);
+        assert_eq!(h.pairs, vec![(pair_key(2, 9), started(1.0))]);
+        assert_eq!(h.meshes.len(), 1);
+        let back: Vec<Contact> = (pair_contacts(&h.pairs))
+            .chain(wall_contacts(&h.walls))
+            .chain(mesh_contacts(&h.meshes))
+            .collect();
+        assert_eq!(back, given);
+    }
+
+    /// Entries put in replace those of the same key; the rest stay, in key
+    /// order.
+    #[test]
+    fn merge_replaces_by_key() {
+        let mut old = vec![(1u64, 'a'), (3, 'b'), (5, 'c')];
+        merge(&mut old, vec![(4, 'x'), (3, 'y')], |e| e.0);
+        assert_eq!(old, vec![(1, 'a'), (3, 'y'), (4, 'x'), (5, 'c')]);
+    }
+
+    /// Taking a candidate's mesh contacts returns its started slots with
+    /// their normals and leaves every slot empty.
+    #[test]
+    fn taking_mesh_contacts_empties_the_slots() {
+        let mut slots = MeshSlots::default();
+        slots.0[2] = MeshSlot {
+            n: DVec3::Z,
+            hist: started(5.0),
+        };
+        slots.0[0].n = DVec3::X;
+        let mut out = Vec::new();
+        take_mesh(&mut slots, 8, 1, &mut out);
+        assert_eq!(out.len(), 1);
+        assert_eq!(
+            out[0].key,
+            ContactKey::Mesh {
+                id: 8,
+                surface: 1,
+                slot: 2
+            }
+        );
+        assert_eq!((out[0].normal, out[0].hist), (DVec3::Z, started(5.0)));
+        assert_eq!(slots.live(), 0);
+        assert_eq!(slots.0[2], MeshSlot::default());
+    }
+}

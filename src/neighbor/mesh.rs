@@ -33,7 +33,7 @@ pub struct MeshSlot {
 }
 
 /// A particle near a mesh surface. Its contacts' histories are in a
-/// parallel list ([`MeshSlots`], `NeighborList::mesh_slots`), read only
+/// parallel list of the store ([`MeshSlots`], `ContactStore::meshes`), read only
 /// when it touches or holds a history: a step walks the small candidates.
 #[derive(Clone, Copy, Debug)]
 pub struct MeshCandidate {

@@ -1,7 +1,7 @@
 //! Neighbour search: Verlet lists with a skin, built from a cell grid, for
-//! particle pairs and for particle-wall candidates; and the contact
-//! histories they carry, keyed by global ids so that they survive rebuilds
-//! and particle re-ordering.
+//! particle pairs and for particle-wall candidates; and the contact store
+//! they refer into ([`contacts`]), keyed by global ids so that histories
+//! survive rebuilds, particle re-ordering and moves between stores.
 
 mod append;
 pub mod contacts;
@@ -42,7 +42,13 @@ pub struct WallCandidate {
 /// Built only by [`Self::build`], [`Self::build_with`] and
 /// [`Self::append`], for the particles given: every index it holds is a
 /// storage index below that count ([`Self::len`]), or a slot of its own
-/// store; the force pass relies on both.
+/// store; the force pass relies on both. From outside the crate the
+/// lists are read only:
+///
+/// ```compile_fail
+/// let mut nl = scree::neighbor::NeighborList::new(1e-3);
+/// nl.pairs.push([u32::MAX, 0]);
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct NeighborList {
     /// Skin (m): pairs closer than `R_i + R_j + skin` are listed.
