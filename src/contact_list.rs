@@ -51,7 +51,7 @@ impl Simulation {
             let s = if slot == NO_SLOT {
                 DVec3::ZERO
             } else {
-                self.state.nl.store.hist[slot as usize].s
+                self.state.nl.contacts.pairs.hist[slot as usize].s
             };
             out.push(PairContact {
                 ids: [p.id[a], p.id[b]],

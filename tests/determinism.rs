@@ -82,7 +82,7 @@ fn run_with(
             for _ in 0..steps {
                 sim.step();
                 tested += sim.pairs_tested();
-                listed += sim.state.nl.pairs.len();
+                listed += sim.state.nl.pairs().len();
             }
         } else {
             // spans of `chunk` steps, each also stopped early by its callback
@@ -92,7 +92,7 @@ fn run_with(
                 let span = (steps - done).min(chunk) as u64;
                 done += sim.steps_while(span, |s| {
                     tested += s.pairs_tested();
-                    listed += s.state.nl.pairs.len();
+                    listed += s.state.nl.pairs().len();
                     !s.state.step.is_multiple_of(97)
                 }) as usize;
             }
@@ -100,7 +100,7 @@ fn run_with(
         let outcome = (
             state_bits(&sim),
             sim.last.contacts,
-            sim.state.nl.builds,
+            sim.state.nl.builds(),
             wall_bits(&sim),
         );
         (outcome, tested as f64 / listed as f64)
@@ -125,7 +125,7 @@ fn run_synchronized(threads: usize) -> Outcome {
         (
             state_bits(&sim),
             sim.last.contacts,
-            sim.state.nl.builds,
+            sim.state.nl.builds(),
             wall_bits(&sim),
         )
     })
@@ -275,7 +275,7 @@ fn dropping_the_workspace_changes_no_bit() {
         (
             state_bits(&sim),
             sim.last.contacts,
-            sim.state.nl.builds,
+            sim.state.nl.builds(),
             wall_bits(&sim),
         )
     });
@@ -304,7 +304,7 @@ fn the_tuned_thread_count_is_the_one_used() {
             let (mut tested, mut listed) = (0, 0);
             sim.steps_while(2000, |s| {
                 tested += s.pairs_tested();
-                listed += s.state.nl.pairs.len();
+                listed += s.state.nl.pairs().len();
                 true
             });
             (state_bits(&sim), tested, listed)

@@ -94,10 +94,10 @@ fn appended_lists_keep_the_bits(text: &str, threads: usize, contacts: usize, few
     assert!(ha.pairs.len() >= contacts, "{} contacts", ha.pairs.len());
     assert_eq!(ha, hb, "contact histories differ");
     assert!(
-        fewer * a.state.nl.builds < b.state.nl.builds,
+        fewer * a.state.nl.builds() < b.state.nl.builds(),
         "{} builds appending, {} building",
-        a.state.nl.builds,
-        b.state.nl.builds
+        a.state.nl.builds(),
+        b.state.nl.builds()
     );
 }
 

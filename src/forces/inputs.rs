@@ -37,8 +37,11 @@ pub(super) fn check(p: &Particles, nl: &NeighborList) {
          (build them first)"
     );
     assert!(
-        nl.slot.len() == nl.pairs.len() && nl.store.pconst.len() == nl.store.hist.len(),
-        "the force pass: the neighbour list's pairs, slots or store differ in length"
+        nl.slot.len() == nl.pairs.len()
+            && nl.contacts.pairs.pconst.len() == nl.contacts.pairs.hist.len()
+            && nl.contacts.walls.len() == nl.walls.len()
+            && nl.contacts.meshes.len() == nl.meshes.len(),
+        "the force pass: the neighbour list's pairs, slots or contact store differ in length"
     );
 }
 

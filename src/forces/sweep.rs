@@ -24,7 +24,9 @@ pub(super) struct Range<'a> {
     pub(super) f: &'a mut [DVec3],
     pub(super) t: &'a mut [DVec3],
     pub(super) coord: &'a mut [u32],
-    pub(super) cands: &'a mut [WallCandidate],
+    pub(super) cands: &'a [WallCandidate],
+    /// Their histories.
+    pub(super) whist: &'a mut [History],
     pub(super) mcands: &'a mut [MeshCandidate],
     /// Their histories.
     pub(super) mslots: &'a mut [MeshSlots],
@@ -148,6 +150,7 @@ fn sweep<S: Packed, const AUDIT: bool>(
                 t,
                 coord,
                 cands,
+                whist,
                 mcands,
                 mslots,
                 closing,
@@ -159,8 +162,9 @@ fn sweep<S: Packed, const AUDIT: bool>(
             let counts =
                 pairs::sweep::<S, AUDIT>(simd, sh, list, near, (lo, f, t, coord), mech, buf);
             let t1 = Instant::now();
+            let wall = (cands, whist);
             let counts =
-                walls::sweep::<S, AUDIT>(simd, sh, cands, (lo, f, t, coord), mech, buf, counts);
+                walls::sweep::<S, AUDIT>(simd, sh, wall, (lo, f, t, coord), mech, buf, counts);
             let t2 = Instant::now();
             let ((contacts, ratio), t3) = if mcands.is_empty() {
                 (counts, t2)
