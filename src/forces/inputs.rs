@@ -124,13 +124,15 @@ mod tests {
     }
 
     #[test]
-    fn lists_of_fewer_particles_panic() {
+    fn lists_of_fewer_particles_are_built_anew() {
         let mut p = two(-1e-5);
         let mut nl = built(&p);
-        let far = DVec3::new(1.0, 0.0, 0.0);
-        p.push_sphere(2, far, DVec3::ZERO, DVec3::ZERO, 1e-3, 2500.0);
-        let e = pass(&mut ForcePass::default(), &mut p, &mut nl).expect("a panic");
-        assert!(e.contains("built for 2 particles, not 3"), "{e}");
+        // a third sphere touching the second, which the lists do not hold
+        let x = DVec3::new(4e-3 - 2e-5, 0.0, 0.0);
+        p.push_sphere(2, x, DVec3::ZERO, DVec3::ZERO, 1e-3, 2500.0);
+        assert_eq!(pass(&mut ForcePass::default(), &mut p, &mut nl), None);
+        assert_eq!(nl.len(), 3);
+        assert!(p.f[2].x > 0.0, "the new sphere's contact: {:?}", p.f);
     }
 
     #[test]
@@ -139,17 +141,25 @@ mod tests {
         let mut nl = built(&p);
         nl.pairs.push([u32::MAX, 0]);
         let e = pass(&mut ForcePass::default(), &mut p, &mut nl).expect("a panic");
-        assert!(e.contains("pairs, slots or store differ in length"), "{e}");
+        assert!(
+            e.contains("pairs, slots or contact store differ in length"),
+            "{e}"
+        );
     }
 
     #[test]
-    fn a_pass_given_another_list_panics() {
+    fn a_pass_given_another_list_partitions_it() {
         let (mut p, mut apart) = (two(-1e-5), two(1e-2));
         let (mut nl, mut other) = (built(&p), built(&apart));
         assert_eq!((nl.pairs.len(), other.pairs.len()), (1, 0));
         let mut fp = ForcePass::default();
         assert_eq!(pass(&mut fp, &mut p, &mut nl), None);
-        let e = pass(&mut fp, &mut apart, &mut other).expect("a panic");
-        assert!(e.contains("partition is of another neighbour list"), "{e}");
+        // the same build count, another list: its own partition, no contact
+        assert_eq!(nl.builds(), other.builds());
+        assert_eq!(pass(&mut fp, &mut apart, &mut other), None);
+        assert_eq!(apart.f, vec![DVec3::ZERO; 2]);
+        // and back: the first list's contact again
+        assert_eq!(pass(&mut fp, &mut p, &mut nl), None);
+        assert!(p.f[0].x < 0.0 && p.f[1].x > 0.0, "{:?}", p.f);
     }
 }

@@ -242,13 +242,14 @@ impl Acc<'_, '_> {
         let (e, (a, b), slot) = (q.entry[l], q.ab[l], q.slot[l]);
         let n = self.f.len();
         debug_assert!(self.t.len() == n && self.coord.len() == n);
-        // body i is in the range: the entry's SIDE_I (`partition`), tested
-        // by the index itself (the same where the partition is of this
-        // list), which keeps the writes in bounds whatever the entry says
-        let i = a.wrapping_sub(self.lo);
-        if i < n {
-            // SAFETY: i < n (tested), and `t`, `coord` have the length n of
-            // `f` (`Acc`'s invariant)
+        if e & SIDE_I != 0 {
+            let i = a - self.lo;
+            debug_assert!(i < n);
+            // SAFETY: SIDE_I: body i is in the range, i < n (`partition`,
+            // which made the entries for this very list: its partition is
+            // keyed by the list's generation, unique in the process, and
+            // `compute` checked `pairs_made == pairs.len()`); `t`, `coord`
+            // have the length n of `f` (`Acc`'s invariant)
             unsafe {
                 *self.f.get_unchecked_mut(i) += o.force_i;
                 *self.t.get_unchecked_mut(i) += o.torque_i;
@@ -268,10 +269,10 @@ impl Acc<'_, '_> {
                 unsafe { *sh.hist.0.add(slot as usize) = *h };
             }
         }
-        // body j is in the range (SIDE_J), tested as body i
-        let j = b.wrapping_sub(self.lo);
-        if j < n {
-            // SAFETY: j < n (tested), and `t`, `coord` have the length n of `f`
+        if e & SIDE_J != 0 {
+            let j = b - self.lo;
+            debug_assert!(j < n);
+            // SAFETY: SIDE_J: body j is in the range, j < n, as for body i
             unsafe {
                 *self.f.get_unchecked_mut(j) -= o.force_i;
                 *self.t.get_unchecked_mut(j) += o.torque_j;
