@@ -41,6 +41,7 @@
 //! - `cli`: the `scree` command line (the default cargo feature `cli`).
 
 #![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
 
 pub mod analysis;
 pub mod bench;
