@@ -97,30 +97,34 @@ impl std::ops::AddAssign for StepEnergy<f64> {
 
 /// What the law computed in one step that the audit reads.
 pub struct Parts<R: Real> {
-    /// `|F_n|` with its dashpot, and the elastic part `k_n d` (N).
+    /// Normal force magnitude `|F_n|` with its dashpot (N).
     pub f_norm: R,
+    /// Elastic normal force magnitude `k_n d` (N), eq. 2.
     pub fn_el: R,
     /// Approach speed `v_n` (m/s).
     pub v_n: R,
     /// The normal model the law ran, whose spring holds
     /// [`NormalModel::spring_energy`].
     pub normal: NormalModel,
-    /// Tangential force on i (N) and relative tangential velocity (m/s).
+    /// Tangential force on i (N).
     pub f_t: V3<R>,
+    /// Relative tangential velocity at the contact point (m/s).
     pub v_t: V3<R>,
-    /// Tangential spring before and after (m), its stiffness before and
-    /// after (N/m).
+    /// Tangential spring displacement before and after the step (m).
     pub s: (V3<R>, V3<R>),
+    /// Tangential stiffness before and after the step (N/m).
     pub k_s: (R, R),
-    /// Rolling torques on i and j (N m); the rolling spring before and
-    /// after (m) and its stiffness (N/m), zero without one.
+    /// Rolling torques on i and j (N m).
     pub t_roll: (V3<R>, V3<R>),
+    /// Rolling spring displacement before and after the step (m).
     pub b: (V3<R>, V3<R>),
+    /// Rolling stiffness (N/m); zero without a rolling spring.
     pub k_r: R,
-    /// Twisting torque on i (N m); twist angle before and after (rad) and
-    /// the twisting stiffness (N m/rad), zero without twisting.
+    /// Twisting torque on i (N m).
     pub t_twist: V3<R>,
+    /// Twist angle before and after the step (rad).
     pub theta: (R, R),
+    /// Twisting stiffness (N m/rad); zero without twisting.
     pub k_t: R,
 }
 

@@ -18,33 +18,43 @@ use super::rolling;
 /// One contact's coefficients per lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coeffs<R> {
-    /// Hooke `k_n`, `k_s` (N/m), and `k_r` with its default `k_s`.
+    /// Hooke normal stiffness `k_n` (N/m).
     pub kn: R,
+    /// Hooke tangential stiffness `k_s` (N/m).
     pub ks: R,
+    /// Rolling stiffness `k_r` (N/m), `k_s` where not given.
     pub kr_or_ks: R,
     /// Given rolling stiffness `k_r` (N/m); `None`: the tangential stiffness.
     pub kr: Option<R>,
     /// Given twisting stiffness `k_t` (N m/rad); `None`: tangential stiffness times `R_r^2`.
     pub kt: Option<R>,
-    /// Hooke dashpots per `sqrt(m*)`: `2 beta sqrt(k_n)`, `2 beta sqrt(k_s)`,
-    /// `2 eta_r sqrt(1.4 k_r)` (`m_r* = 1.4 m*`, [`rolling::MASS_FACTOR`]), and per `sqrt(I_t*)`
-    /// `2 eta_r sqrt(k_t)` or `2 eta_r sqrt(k_s)` to be multiplied by `R_r`
-    /// when `k_t` is the default.
+    /// Hooke normal dashpot per `sqrt(m*)`: `2 beta sqrt(k_n)` (eq. 3).
     pub a_n: R,
+    /// Hooke tangential dashpot per `sqrt(m*)`: `2 beta sqrt(k_s)` (eq. 3).
     pub a_s: R,
+    /// Hooke rolling dashpot per `sqrt(m*)`: `2 eta_r sqrt(1.4 k_r)`
+    /// (`m_r* = 1.4 m*`, [`rolling::MASS_FACTOR`], eq. 12).
     pub a_r: R,
+    /// Hooke twisting dashpot per `sqrt(I_t*)`: `2 eta_r sqrt(k_t)`, or
+    /// `2 eta_r sqrt(k_s)` to be multiplied by `R_r` when `k_t` is the default.
     pub a_t: R,
-    /// Hertz: `2 E*`, `8 G*`, `4/3 E*` (Pa).
+    /// Hertz: `2 E*` (Pa).
     pub two_e_star: R,
+    /// Hertz: `8 G*` (Pa).
     pub eight_g_star: R,
+    /// Hertz: `4/3 E*` (Pa).
     pub four_thirds_e_star: R,
-    /// `2 beta` (eq. 3) and `2 eta_r`.
+    /// `2 beta`, `beta` the damping ratio (eq. 3).
     pub two_beta: R,
+    /// `2 eta_r`, `eta_r` the rolling and twisting damping ratio.
     pub two_eta_r: R,
-    /// Sliding, rolling and twisting friction; viscous rolling `mu_v` (s/m).
+    /// Sliding friction `mu_s`.
     pub mu_s: R,
+    /// Rolling friction `mu_r`.
     pub mu_r: R,
+    /// Twisting friction `mu_t`.
     pub mu_t: R,
+    /// Viscous rolling coefficient `mu_v` (s/m), eq. 7.
     pub mu_v: R,
     /// CDT threshold on `|w_rel|` (rad/s).
     pub cdt_threshold: R,

@@ -71,27 +71,42 @@ impl ContactLaw {
 pub struct Kin<R> {
     /// Unit normal from i towards j.
     pub n: V3<R>,
-    /// Branch vectors, read by the general (wall) form only.
+    /// Branch vector of i, `R_i n` (m); read by the general (wall) form only.
     pub r_i: V3<R>,
+    /// Branch vector of j (m): `-R_j n`, or `p - c_w` for a wall; read by the general (wall) form only.
     pub r_j: V3<R>,
+    /// Overlap `d` (m), positive in contact.
     pub overlap: R,
+    /// Radius of i (m).
     pub radius_i: R,
+    /// Radius of j (m); 0 for a wall.
     pub radius_j: R,
+    /// Rolling radius `R_r` (m), eq. 6.
     pub r_roll: R,
+    /// `sqrt(m*)` (kg^0.5).
     pub sqrt_m_eff: R,
+    /// `sqrt(I_t*)` (kg^0.5 m).
     pub sqrt_i_twist: R,
+    /// Velocity of i (m/s).
     pub v_i: V3<R>,
+    /// Translational velocity of j (m/s).
     pub v_j: V3<R>,
+    /// Angular velocity of i (rad/s).
     pub w_i: V3<R>,
+    /// Angular velocity of j (rad/s).
     pub w_j: V3<R>,
-    /// `m*`, `m_r*`, `I_t*`, `R*`: read by the Hertz law only.
+    /// Effective mass `m*` (kg); read by the Hertz law only.
     pub m_eff: R,
+    /// Effective rolling mass `m_r*` (kg), eq. 12; read by the Hertz law only.
     pub m_roll: R,
+    /// Effective twisting inertia `I_t*` (kg m^2); read by the Hertz law only.
     pub i_twist: R,
+    /// Hertz effective radius `R*` (m); read by the Hertz law only.
     pub r_eff: R,
 }
 
 impl Kin<f64> {
+    /// The one-lane kinematics of `g`.
     #[inline(always)]
     pub fn of(g: &Geometry) -> Self {
         Kin {
@@ -119,19 +134,28 @@ impl Kin<f64> {
 /// A contact's [`History`] per lane.
 #[derive(Clone, Copy, Debug)]
 pub struct State<R: Real> {
+    /// Tangential spring displacement `s` (m), eq. 1.
     pub s: V3<R>,
+    /// Bending displacement `b` (m), eq. 11.
     pub b: V3<R>,
+    /// Previous bending velocity `V_b` (m/s).
     pub vb_prev: V3<R>,
+    /// Previous bending acceleration `dV_b/dt` (m/s^2).
     pub ab_prev: V3<R>,
+    /// Twist angle `t` along `n` (rad), eq. 19.
     pub twist: R,
+    /// Previous twisting rate `w_t . n` (rad/s).
     pub wt_prev: R,
+    /// Previous twisting acceleration (rad/s^2).
     pub at_prev: R,
+    /// Previous tangential stiffness (N/m), read by the Mindlin law.
     pub k_tan_prev: R,
     /// Evaluated before (else the "previous" rates are unset).
     pub started: R::Mask,
 }
 
 impl State<f64> {
+    /// The one-lane state of `h`.
     #[inline(always)]
     pub fn of(h: &History) -> Self {
         State {
@@ -185,12 +209,15 @@ impl State<f64> {
 /// Where the law reads a contact's history from, each part when it needs
 /// it (so that a batch loads its lanes where they are used).
 pub trait Load<R: Real> {
+    /// Whether the contact was evaluated before.
     fn started(&self) -> R::Mask;
+    /// Tangential spring displacement `s` (m).
     fn s(&self) -> V3<R>;
     /// `b`, `vb_prev`, `ab_prev`.
     fn bending(&self) -> [V3<R>; 3];
     /// `twist`, `wt_prev`, `at_prev`.
     fn twisting(&self) -> [R; 3];
+    /// Previous tangential stiffness (N/m).
     fn k_tan_prev(&self) -> R;
 }
 
@@ -220,9 +247,13 @@ impl Load<f64> for History {
 /// What one contact gives its two bodies ([`super::ContactOut`] per lane).
 #[derive(Clone, Copy, Debug)]
 pub struct Out<R> {
+    /// Force on i (N); j gets the opposite.
     pub force_i: V3<R>,
+    /// Torque on i (N m).
     pub torque_i: V3<R>,
+    /// Torque on j (N m).
     pub torque_j: V3<R>,
+    /// Elastic normal force magnitude `|F_n|` (N).
     pub fn_el: R,
 }
 
@@ -369,7 +400,9 @@ pub fn contact<R: Real, const PAIR: bool, const ALL: bool, const AUDIT: bool>(
 /// What the law gives the energy audit ([`audit`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Audited<R> {
+    /// The step's energy terms of the contact (J).
     pub energy: StepEnergy<R>,
+    /// The forces and torques of each dissipating mechanism (N, N m).
     pub mechanisms: Mechanisms<R>,
 }
 

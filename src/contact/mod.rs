@@ -89,10 +89,15 @@ pub enum Bending {
 /// Which sub-model runs at each stage of the pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ContactLaw {
+    /// Normal force model (Hooke eq. 2, or Hertz).
     pub normal: NormalModel,
+    /// Normal damping: returning (eq. 26) or non-returning (eq. 27).
     pub damping: Damping,
+    /// Rolling resistance model (eqs. 4-16).
     pub rolling: Rolling,
+    /// Bending velocity kinematics (eqs. 10, 23).
     pub bending: Bending,
+    /// Twisting resistance (eqs. 17-22) on or off.
     pub twisting: bool,
 }
 
@@ -152,7 +157,9 @@ pub struct Geometry {
     pub r_i: DVec3,
     /// Branch vector of j: `-R_j n` for a particle, `p - c_w` for a wall (m).
     pub r_j: DVec3,
+    /// Velocity of i (m/s).
     pub v_i: DVec3,
+    /// Angular velocity of i (rad/s).
     pub w_i: DVec3,
     /// Translational velocity of j (m/s); a wall's, without its rotation.
     pub v_j: DVec3,
@@ -172,8 +179,9 @@ pub struct Geometry {
     pub radius_i: f64,
     /// Radius of j (m); 0 for a wall.
     pub radius_j: f64,
-    /// `sqrt(m*)`, `sqrt(I_t*)`: every dashpot of the linear law is a constant times one of them.
+    /// `sqrt(m*)` (kg^0.5): every translational dashpot of the linear law is a constant times it.
     pub sqrt_m_eff: f64,
+    /// `sqrt(I_t*)` (kg^0.5 m): the twisting dashpot is a constant times it.
     pub sqrt_i_twist: f64,
 }
 
@@ -181,10 +189,15 @@ pub struct Geometry {
 /// (cached per listed pair: it costs three divisions and two square roots).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PairConst {
+    /// Rolling radius `R_r` (m), eq. 6.
     pub r_roll: f64,
+    /// Effective mass `m*` (kg).
     pub m_eff: f64,
+    /// Effective twisting inertia `I_t*` (kg m^2).
     pub i_twist: f64,
+    /// `sqrt(m*)` (kg^0.5).
     pub sqrt_m_eff: f64,
+    /// `sqrt(I_t*)` (kg^0.5 m).
     pub sqrt_i_twist: f64,
 }
 
@@ -302,12 +315,14 @@ pub struct ContactOut {
 /// so a contact costs two square roots (`m*`, `I_t*`) instead of four.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairTable {
+    /// The pair kind's coefficients as derived at set-up.
     pub c: PairCoeffs,
     /// What the law reads ([`Coeffs::of`]).
     pub k: Coeffs<f64>,
 }
 
 impl PairTable {
+    /// The table of the pair kind with coefficients `c`.
     pub fn new(c: &PairCoeffs) -> Self {
         PairTable {
             c: *c,

@@ -25,16 +25,21 @@ pub trait Real:
     type Mask: Copy;
     /// The same value in every lane.
     fn splat(v: f64) -> Self;
+    /// Square root per lane.
     fn sqrt(self) -> Self;
+    /// Absolute value per lane.
     fn abs(self) -> Self;
     /// `f64::max(self, 0.0)` (NaN gives 0).
     fn max0(self) -> Self;
     /// `f64::copysign(self, sign)`.
     fn copysign_of(self, sign: Self) -> Self;
+    /// `self > b` per lane.
     fn gt(self, b: Self) -> Self::Mask;
+    /// `self < b` per lane.
     fn lt(self, b: Self) -> Self::Mask;
     /// `self == 0.0` (true for both zeros).
     fn eq0(self) -> Self::Mask;
+    /// `a && b` per lane.
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// `a` where `m`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
@@ -147,12 +152,16 @@ impl Real for f64 {
 /// A 3-vector of [`Real`]; its products keep glam's association.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct V3<R> {
+    /// x component.
     pub x: R,
+    /// y component.
     pub y: R,
+    /// z component.
     pub z: R,
 }
 
 impl<R: Real> V3<R> {
+    /// The zero vector.
     #[inline(always)]
     pub fn zero() -> Self {
         let z = R::splat(0.0);
@@ -163,6 +172,7 @@ impl<R: Real> V3<R> {
     pub fn dot(self, b: Self) -> R {
         self.x * b.x + self.y * b.y + self.z * b.z
     }
+    /// `v . v`.
     #[inline(always)]
     pub fn length_squared(self) -> R {
         self.dot(self)
@@ -197,6 +207,7 @@ impl<R: Real> V3<R> {
 }
 
 impl V3<f64> {
+    /// As a glam vector.
     #[inline(always)]
     pub fn to_dvec3(self) -> DVec3 {
         DVec3::new(self.x, self.y, self.z)
