@@ -30,7 +30,8 @@ fn export_lammps(
     lammps::export(&sim, &path, &title)
 }
 
-pub fn bench(a: &super::BenchArgs) -> Result<(), Error> {
+/// `scree bench`: times the benchmark cases and prints a row each.
+pub(crate) fn bench(a: &super::BenchArgs) -> Result<(), Error> {
     for &t in &a.threads {
         crate::driver::check_threads(t, "--threads")?;
     }

@@ -10,7 +10,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::time::Instant;
 
-pub fn run(a: &RunArgs) -> Result<(), Error> {
+/// `scree run`: places the particles and runs the scenario into its directory.
+pub(crate) fn run(a: &RunArgs) -> Result<(), Error> {
     // its threads start before anything is written
     let pool = driver::pool_for(a.threads, "--threads")?;
     let loaded = Loaded::from_file(&a.scenario.scenario, &a.scenario.set)?;
@@ -40,7 +41,8 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
     go(&mut run, &pool, a.quiet)
 }
 
-pub fn resume(a: &ResumeArgs) -> Result<(), Error> {
+/// `scree resume`: continues a run from one of its checkpoints.
+pub(crate) fn resume(a: &ResumeArgs) -> Result<(), Error> {
     let moved_meshes = a
         .mesh
         .iter()

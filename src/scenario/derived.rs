@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 /// A rotating cylinder's regime numbers.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct DrumInfo {
+    /// The wall's name in the scenario.
     pub wall: String,
     /// Prescribed speed (rev/min).
     pub rpm: f64,
@@ -24,7 +25,9 @@ pub struct DrumInfo {
 /// A mesh wall's triangles as read (m, after scale and placement).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct MeshInfo {
+    /// The wall's name in the scenario.
     pub wall: String,
+    /// The mesh file as the scenario names it.
     pub file: String,
     /// Triangles after cleaning.
     pub triangles: usize,
@@ -39,11 +42,15 @@ pub struct MeshInfo {
 /// What `scree check` prints.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Derived {
+    /// Particles placed at the start.
     pub particles: usize,
     /// Total particle mass (kg).
     pub total_mass: f64,
+    /// Smallest particle radius (m), inflows included.
     pub radius_min: f64,
+    /// Largest particle radius (m), inflows included.
     pub radius_max: f64,
+    /// Mean radius (m) of the particles placed at the start.
     pub radius_mean: f64,
     /// Normal contact duration (s) of the two smallest particles, the
     /// shortest over every material pair and wall kind
@@ -61,20 +68,31 @@ pub struct Derived {
     pub dt_fraction: f64,
     /// Largest allowed `dt` (s): `run.max_dt_fraction * critical_time`.
     pub dt_max: f64,
+    /// Neighbour list skin (m).
     pub skin: f64,
+    /// Each rotating cylinder's regime numbers.
     pub drums: Vec<DrumInfo>,
+    /// Each mesh wall's triangles and the checks on them.
     pub meshes: Vec<MeshInfo>,
     /// The `[[materials]]` (name, density in kg/m^3; none without them), and
     /// the restitution and sliding friction of each pair of bodies (`-` the
     /// one material of a scenario without them, `wall` a wall without one),
     /// with where they come from (`given`, `mixed`, `default`).
     pub materials: Vec<MaterialInfo>,
+    /// The restitution and sliding friction of each pair of bodies.
     pub pairs: Vec<PairRow>,
     /// Notes on the model combination.
     pub notes: Vec<String>,
 }
 
-pub fn derive(setup: &Setup, p: &Particles, max_dt_fraction: f64, reference_speed: f64) -> Derived {
+/// What `scree check` prints for `setup` with particles `p` placed;
+/// `reference_speed` (m/s) sets the Hertz contact duration.
+pub(crate) fn derive(
+    setup: &Setup,
+    p: &Particles,
+    max_dt_fraction: f64,
+    reference_speed: f64,
+) -> Derived {
     let n = p.len();
     // the inflows' smallest and largest particles count as well
     let sphere = |r: f64, density: f64| density * 4.0 / 3.0 * PI * r.powi(3);
