@@ -10,11 +10,17 @@ use std::time::Instant;
 /// One measured row.
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchRow {
+    /// The benchmark case's name.
     pub case: String,
+    /// Worker threads of the step.
     pub threads: usize,
+    /// Particles in the case.
     pub particles: usize,
+    /// Steps in the timed window.
     pub steps: u64,
+    /// Wall-clock seconds of the timed window (s).
     pub wall_seconds: f64,
+    /// Particles times steps per wall-clock second.
     pub particle_steps_per_second: f64,
     /// CPU seconds of all threads in the timed window.
     pub cpu_seconds: f64,
@@ -22,6 +28,7 @@ pub struct BenchRow {
     pub particle_steps_per_cpu_second: f64,
     /// Wall time per contact evaluated (pairs and walls in contact), ns.
     pub ns_per_contact: f64,
+    /// Contacts in overlap (pairs and walls), mean over the window.
     pub contacts_mean: f64,
     /// Listed pairs (contacts plus skin candidates), mean over the window.
     pub pairs_listed_mean: f64,
@@ -30,10 +37,12 @@ pub struct BenchRow {
     /// Near skin / Verlet skin at the end of the window (tuned unless
     /// `--near-fraction` fixed it; 0: near lists off).
     pub near_fraction: f64,
+    /// Neighbour list rebuilds per 1000 steps in the window.
     pub rebuilds_per_1000_steps: f64,
     /// Seconds of `wall_seconds` spent in each stage of the steps
     /// ([`crate::stage`]; no output is written, so `output` is 0).
     pub stage_seconds: StageSeconds,
+    /// The process's peak resident memory (bytes) over the window.
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
     pub bytes_per_particle: f64,

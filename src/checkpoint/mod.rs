@@ -56,9 +56,13 @@ pub struct Meta {
     pub step: u64,
     /// Simulated time (s).
     pub time: f64,
+    /// Particles held.
     pub particles: u64,
+    /// Started particle-pair contact histories held.
     pub pair_histories: u64,
+    /// Started wall-contact histories held.
     pub wall_histories: u64,
+    /// Started mesh-contact histories held.
     pub mesh_histories: u64,
 }
 
@@ -83,6 +87,7 @@ pub struct Body {
     pub last: LastEvaluation,
     /// The inflows' state and the ledger of what entered and left.
     pub flow: FlowState,
+    /// What the output files held when the checkpoint was taken.
     pub outputs: OutputState,
     /// The resolved scenario (TOML) the run was started with.
     pub scenario: String,
@@ -121,6 +126,7 @@ impl<'a> BodyRef<'a> {
 /// A simulation's state ready to be written, borrowing the particle arrays
 /// (a 2M-particle run must not hold a second copy of them to checkpoint).
 pub struct Snapshot<'a> {
+    /// The header written before the body.
     pub meta: Meta,
     particles: &'a Particles,
     pair_hist: Vec<(u64, History)>,
@@ -271,7 +277,9 @@ fn encode_to<W: Write>(meta: &Meta, body: &BodyRef<'_>, mut w: W) -> io::Result<
 /// A decoded checkpoint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Checkpoint {
+    /// The header: versions, scenario hash, step, time, counts.
     pub meta: Meta,
+    /// The complete state.
     pub body: Body,
 }
 
@@ -282,16 +290,20 @@ pub enum CheckpointError {
     Damaged(String),
     /// Written by another format version.
     Format {
+        /// The format version the file holds.
         found: u32,
     },
     /// Written by another scree version.
     Version {
+        /// The scree version that wrote the file.
         found: String,
     },
     /// Written for another scenario; the keys that differ.
     Scenario {
+        /// The keys whose values differ.
         differences: Vec<String>,
     },
+    /// Reading or writing the file failed; the system's message.
     Io(String),
 }
 

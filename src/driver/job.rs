@@ -16,10 +16,15 @@ use std::time::Instant;
 
 /// A run being written into its directory.
 pub struct Run {
+    /// The scenario it runs.
     pub loaded: Loaded,
+    /// The simulation being advanced.
     pub sim: Simulation,
+    /// The output files being written.
     pub out: OutputDir,
+    /// The run directory.
     pub dir: PathBuf,
+    /// Output cadence in steps.
     pub plan: Plan,
     /// The resolved scenario text of `DIR/scenario.toml` and the checkpoints.
     pub scenario_text: String,
@@ -58,7 +63,9 @@ pub struct ResumeOptions {
 pub struct Resumed {
     /// The checkpoint file.
     pub path: PathBuf,
+    /// The step the checkpoint was taken at.
     pub step: u64,
+    /// Simulated time (s) the checkpoint was taken at.
     pub time: f64,
 }
 

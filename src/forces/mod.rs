@@ -1,5 +1,5 @@
 //! The force pass of a step: every touching particle pair (the packed
-//! kernel, [`LANES`](batch::LANES) at a time), then per particle its wall
+//! kernel, [`LANES`] at a time), then per particle its wall
 //! contacts in surface order (touching ones through the packed kernel
 //! too), its mesh contacts (`meshes`), then gravity; then, if asked ([`PassOptions::kick`],
 //! [`PassOptions::drift`]), the step's closing kick and the next step's

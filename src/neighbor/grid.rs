@@ -5,8 +5,11 @@ use glam::DVec3;
 /// Particles binned into cubic cells, stored as a counting sort.
 #[derive(Clone, Debug, Default)]
 pub struct CellGrid {
+    /// The grid's lowest corner (m).
     pub origin: DVec3,
+    /// Cell edge length (m).
     pub cell: f64,
+    /// Cells along x, y and z.
     pub dims: [usize; 3],
     /// `start[c]..start[c + 1]` indexes `items` for cell `c`.
     pub start: Vec<u32>,
@@ -62,6 +65,7 @@ impl CellGrid {
         grid
     }
 
+    /// The cell coordinates of `p` (m), clamped into the grid.
     #[inline]
     pub fn coords(&self, p: DVec3) -> [usize; 3] {
         let r = (p - self.origin) / self.cell;
@@ -85,6 +89,7 @@ impl CellGrid {
         (c[slow] * self.dims[mid] + c[mid]) * self.dims[fast] + c[fast]
     }
 
+    /// The index of `p`'s cell, x fastest, z slowest.
     #[inline]
     pub fn cell_index(&self, p: DVec3) -> usize {
         let c = self.coords(p);

@@ -44,6 +44,7 @@ impl PairStore {
         self.key.len()
     }
 
+    /// Whether no slot is allocated.
     pub fn is_empty(&self) -> bool {
         self.key.is_empty()
     }

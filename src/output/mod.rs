@@ -46,8 +46,13 @@ pub struct OutputState {
 /// Why the output could not be written; every message names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The output directory holds files and `--force` was not given.
     #[error("output directory {} already exists and is not empty ; pass --force to replace scree's own files in it (other files are kept)", path.display())]
-    NotEmpty { path: PathBuf },
+    NotEmpty {
+        /// The output directory.
+        path: PathBuf,
+    },
+    /// `--force` would overwrite one of the run's own inputs.
     #[error("--force would replace {}, which is {what} of this run; copy it out of {} or write to another --out", file.display(), dir.display())]
     WouldReplaceInput {
         /// The run directory.
@@ -57,12 +62,20 @@ pub enum OutputError {
         /// Which input, in words: "the scenario file", "the mesh of wall `silo`".
         what: String,
     },
+    /// The output path exists and is not a directory.
     #[error("output path {} exists and is not a directory", path.display())]
-    NotADirectory { path: PathBuf },
+    NotADirectory {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// An I/O operation on a path failed.
     #[error("cannot {action} {}: {source}", path.display())]
     Io {
+        /// What was being done, in words ("create", "write").
         action: &'static str,
+        /// The path it was done on.
         path: PathBuf,
+        /// The system's error.
         #[source]
         source: io::Error,
     },

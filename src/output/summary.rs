@@ -9,6 +9,7 @@ use std::path::Path;
 /// Run totals, written once at the end of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// Particles at the end of the run.
     pub particles: usize,
     /// Steps of the run from its start, those before a resume included.
     pub steps: u64,
@@ -41,11 +42,17 @@ pub struct Summary {
 /// (placed at the start and by inflows), deleted by outflows, in the run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FlowTotals {
+    /// Particles put in, at the start and by inflows.
     pub particles_inserted: u64,
+    /// Particles deleted by outflows.
     pub particles_deleted: u64,
+    /// Particles in the run at the end.
     pub particles_in_system: u64,
+    /// Mass put in (kg), at the start and by inflows.
     pub mass_inserted: f64,
+    /// Mass deleted by outflows (kg).
     pub mass_deleted: f64,
+    /// Mass in the run at the end (kg).
     pub mass_in_system: f64,
     /// Per material (kg), by name; empty without `[[materials]]`.
     pub mass_in_system_by_material: std::collections::BTreeMap<String, f64>,

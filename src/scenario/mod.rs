@@ -24,11 +24,15 @@ use load::Seg;
 pub struct Loaded {
     /// Display name of the source (the file path).
     pub name: String,
+    /// The file's text as read.
     pub text: String,
+    /// The command line's overrides, in the order given.
     pub overrides: Vec<Override>,
+    /// The scenario after overrides, parsed.
     pub scenario: Scenario,
     /// The scenario after overrides, as TOML (for summaries and checkpoints).
     pub resolved: toml::Table,
+    /// Everything needed to start the simulation, before particles are placed.
     pub setup: Setup,
     /// The file it was read from ([`Self::from_file`]).
     pub source: Option<std::path::PathBuf>,
@@ -269,8 +273,11 @@ impl Loaded {
 /// A simulation ready to run, with what insertion placed.
 #[derive(Clone, Debug)]
 pub struct Prepared {
+    /// The simulation at time 0, particles placed.
     pub sim: Simulation,
+    /// What insertion placed, per `[[particles]]` group.
     pub reports: Vec<GroupReport>,
+    /// What `scree check` prints.
     pub derived: Derived,
     /// Set when dt is too large but `run.allow_large_dt` let it through.
     pub dt_warning: Option<String>,

@@ -22,6 +22,7 @@ pub enum Between {
 /// One contact as the positions and histories give it now.
 #[derive(Clone, Copy, Debug)]
 pub struct ContactView<'a> {
+    /// The two bodies in contact.
     pub between: Between,
     /// Overlap (m), > 0 (or NaN, for a pair of a blown-up state).
     pub overlap: f64,

@@ -63,7 +63,9 @@ pub fn time_of(steps: u64, dt: f64) -> f64 {
 /// counters.
 #[derive(Clone, Debug)]
 pub struct SimState {
+    /// The particles, a structure of arrays in storage order.
     pub particles: Particles,
+    /// The walls and their motion.
     pub walls: WallSet,
     /// Inflows and outflows, and the ledger of what entered and left.
     pub flow: Flow,
