@@ -42,7 +42,8 @@ pub struct BenchRow {
     /// Seconds of `wall_seconds` spent in each stage of the steps
     /// ([`crate::stage`]; no output is written, so `output` is 0).
     pub stage_seconds: StageSeconds,
-    /// The process's peak resident memory (bytes) over the window.
+    /// Peak resident set size of the process (bytes) at the end of the
+    /// window, since the last [`reset_peak_rss`].
     pub peak_rss_bytes: u64,
     /// State bytes per particle (particle arrays + its share of lists and histories).
     pub bytes_per_particle: f64,

@@ -73,7 +73,8 @@ pub struct Kin<R> {
     pub n: V3<R>,
     /// Branch vector of i, `R_i n` (m); read by the general (wall) form only.
     pub r_i: V3<R>,
-    /// Branch vector of j (m): `-R_j n`, or `p - c_w` for a wall; read by the general (wall) form only.
+    /// Branch vector of j (m): `-R_j n`, or `p - c_w` for a wall; read by
+    /// the general (wall) form only.
     pub r_j: V3<R>,
     /// Overlap `d` (m), positive in contact.
     pub overlap: R,
@@ -144,7 +145,7 @@ pub struct State<R: Real> {
     pub ab_prev: V3<R>,
     /// Twist angle `t` along `n` (rad), eq. 19.
     pub twist: R,
-    /// Previous twisting rate `w_t . n` (rad/s).
+    /// Previous twisting rate `(w_i - w_j) . n` (rad/s), eq. 18.
     pub wt_prev: R,
     /// Previous twisting acceleration (rad/s^2).
     pub at_prev: R,

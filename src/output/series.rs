@@ -75,7 +75,7 @@ pub const ENERGY_TAIL: [&str; 5] = [
 /// What `series.csv` has columns for, beyond the fixed ones.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Layout {
-    /// The walls' names, in wall order (a force column each).
+    /// The walls' names, in wall order (the [`WALL_COLUMNS`] of each).
     pub walls: Vec<String>,
     /// The energy audit's columns.
     pub audit: bool,
