@@ -387,7 +387,7 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             sim.step();
         }
         at = steps;
-        let Shape::Mesh(m) = sim.state.walls.surfaces[0].shape else {
+        let Shape::Mesh(m) = &sim.state.walls.surfaces[0].shape else {
             panic!("a mesh surface")
         };
         let q = DQuat::from_axis_angle(DVec3::X, f64::to_radians(angle));

@@ -89,6 +89,17 @@ impl NormalModel {
         self.spring_energy(self.spring(c, d, r_eff).fn_el, d)
     }
 
+    /// The overlap (m) at which the normal spring holds the energy `u` (J),
+    /// the inverse of [`Self::stored_energy`] for `u >= 0`: Hooke `d =
+    /// sqrt(2 u / k_n)`; Hertz `d = (15 u / (8 E* sqrt(R*)))^(2/5)`.
+    pub fn overlap_at_energy(self, c: &Coeffs<f64>, u: f64, r_eff: f64) -> f64 {
+        let ratio = self.energy_ratio();
+        match self {
+            NormalModel::Hooke => (u / (ratio * c.kn)).sqrt(),
+            NormalModel::Hertz => (u / (ratio * c.four_thirds_e_star * r_eff.sqrt())).powf(0.4),
+        }
+    }
+
     /// The tangential stiffness (N/m) at which a contact's tangential,
     /// rolling and twisting springs hold the history `h` after its last
     /// step: Hooke `k_s`; Hertz the `S_t` of that step (`k_tan_prev`).

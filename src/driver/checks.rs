@@ -269,30 +269,23 @@ pub(super) fn impact_note(sim: &Simulation, limit: f64) -> Option<String> {
     let (c, _) = deepest(sim)?;
     let (m, d, r) = (c.m_eff, c.overlap, c.radius);
     let hold = limit * r;
-    let (v, delta, law, need) = match sim.law.normal {
-        NormalModel::Hooke => {
-            let k = c.table.c.kn;
-            let v = (c.approach * c.approach + k / m * d * d).sqrt();
-            let need = m * (v / hold).powi(2);
-            (
-                v,
-                v * (m / k).sqrt(),
-                format!("k_n = {k} N/m"),
-                format!("k_n >= {need:.4e} N/m"),
-            )
-        }
-        NormalModel::Hertz => {
-            let (e, rs) = (c.table.c.e_star, c.r_eff.sqrt());
-            let v = (c.approach * c.approach + 16.0 / 15.0 * e * rs * d.powf(2.5) / m).sqrt();
-            let delta = (15.0 * m * v * v / (16.0 * e * rs)).powf(0.4);
-            let need = 15.0 * m * v * v / (16.0 * rs * hold.powf(2.5));
-            (
-                v,
-                delta,
-                format!("E* = {e:.4e} Pa, R* = {:.4e} m", c.r_eff),
-                format!("E* >= {need:.4e} Pa"),
-            )
-        }
+    let normal = sim.law.normal;
+    let (k, pc) = (&c.table.k, &c.table.c);
+    // the kinetic energy at closing is the approach's plus what the spring holds
+    let u = 0.5 * m * c.approach * c.approach + normal.stored_energy(k, d, c.r_eff);
+    let v = (2.0 * u / m).sqrt();
+    let delta = normal.overlap_at_energy(k, u, c.r_eff);
+    // the stored energy is linear in the stiffness: scale it to hold `u` at `hold`
+    let scale = u / normal.stored_energy(k, hold, c.r_eff);
+    let (law, need) = match normal {
+        NormalModel::Hooke => (
+            format!("k_n = {} N/m", pc.kn),
+            format!("k_n >= {:.4e} N/m", pc.kn * scale),
+        ),
+        NormalModel::Hertz => (
+            format!("E* = {:.4e} Pa, R* = {:.4e} m", pc.e_star, c.r_eff),
+            format!("E* >= {:.4e} Pa", pc.e_star * scale),
+        ),
     };
     if !(v.is_finite() && delta.is_finite() && delta > hold) {
         return None;

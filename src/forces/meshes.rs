@@ -65,14 +65,10 @@ pub(super) fn sweep<S: Packed, const AUDIT: bool>(
                 let k = c.particle as usize;
                 let (x, r) = (sh.x[k], sh.r[k]);
                 let surf = &sh.walls.surfaces[c.surface as usize];
-                let Shape::Mesh(m) = surf.shape else {
+                let Shape::Mesh(m) = &surf.shape else {
                     unreachable!("mesh candidates are of mesh surfaces")
                 };
-                let mesh = &sh.walls.walls[surf.wall as usize]
-                    .mesh
-                    .as_ref()
-                    .expect("a mesh surface's wall holds its mesh")
-                    .mesh;
+                let mesh = &m.mesh;
                 let tris = &sh.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
                 mesh.contacts(tris, m.to_mesh(x), r, &mut ms.tri, &mut ms.hits);
                 if ms.hits.is_empty() && c.live == 0 {

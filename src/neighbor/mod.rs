@@ -476,12 +476,10 @@ fn wall_hits(walls: &WallSet, x: DVec3, r: f64, margin: f64) -> impl Iterator<It
 fn mesh_surfaces(walls: &WallSet) -> Vec<(u32, MeshShapeRef<'_>)> {
     (walls.surfaces.iter().enumerate())
         .filter(|(_, s)| s.active)
-        .filter_map(
-            |(k, s)| match (&s.shape, &walls.walls[s.wall as usize].mesh) {
-                (Shape::Mesh(m), Some(d)) => Some((k as u32, (*m, &*d.mesh))),
-                _ => None,
-            },
-        )
+        .filter_map(|(k, s)| match &s.shape {
+            Shape::Mesh(m) => Some((k as u32, m)),
+            _ => None,
+        })
         .collect()
 }
 
@@ -495,7 +493,8 @@ fn mesh_hits(
     reach: f64,
     (out, tris): (&mut Vec<(u32, u32, u32)>, &mut Vec<u32>),
 ) {
-    for &(s, (m, mesh)) in surfaces {
+    for &(s, m) in surfaces {
+        let mesh = &m.mesh;
         let xb = m.to_mesh(x);
         if (xb - m.center).length() >= m.radius + reach {
             continue;
@@ -508,8 +507,8 @@ fn mesh_hits(
     }
 }
 
-/// A mesh surface's pose and triangles.
-type MeshShapeRef<'a> = (crate::walls::MeshShape, &'a crate::walls::trimesh::TriMesh);
+/// A mesh surface's triangles in their pose.
+type MeshShapeRef<'a> = &'a crate::walls::MeshShape;
 
 /// Constants of the pair of storage indices `a`, `b`, from the radius,
 /// mass and inertia arrays.

@@ -142,7 +142,7 @@ impl Bounds {
     /// Adds the outline of every active surface; of an infinite plane, only its reference point.
     pub fn add_walls(&mut self, walls: &WallSet, view: &View) {
         for s in walls.surfaces.iter().filter(|s| s.active) {
-            let points = match s.shape {
+            let points = match &s.shape {
                 crate::walls::Shape::Plane(p) => vec![p.point],
                 shape => shape.mesh(0.0).points,
             };

@@ -112,15 +112,12 @@ impl Simulation {
         {
             let k = c.particle as usize;
             let s = &self.state.walls.surfaces[c.surface as usize];
-            let (Shape::Mesh(m), true) = (s.shape, s.active) else {
-                continue;
-            };
-            let Some(data) = &self.state.walls.walls[s.wall as usize].mesh else {
+            let (Shape::Mesh(m), true) = (&s.shape, s.active) else {
                 continue;
             };
             let tris =
                 &self.state.nl.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
-            data.mesh.contacts(
+            m.mesh.contacts(
                 tris,
                 m.to_mesh(p.x[k]),
                 p.radius[k],

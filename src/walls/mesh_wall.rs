@@ -1,4 +1,4 @@
-//! A mesh wall's triangles, shared between copies of the wall set, and
+//! A mesh wall's triangles, shared between copies of the wall set, in
 //! their pose: the [`Shape::Mesh`] of a `kind = "mesh"` wall.
 
 use super::trimesh::TriMesh;
@@ -6,15 +6,28 @@ use super::{Mesh, Shape};
 use glam::{DQuat, DVec3};
 use std::sync::Arc;
 
-/// Where a mesh wall's triangles are: `x -> q x + t` from the mesh's
-/// reference frame, and the reference ball that holds them.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A mesh wall's triangles and where they are: `x -> q x + t` from the
+/// mesh's reference frame, and the reference ball that holds them. The
+/// triangles are shared (cloning the shape to move it copies no triangle).
+#[derive(Clone, Debug)]
 pub struct MeshShape {
+    /// The triangles, in the mesh's reference frame.
+    pub mesh: Arc<TriMesh>,
+    /// Rotation from the reference frame to the world.
     pub q: DQuat,
+    /// Translation (m) from the reference frame to the world.
     pub t: DVec3,
     /// Centre (m, reference frame) and radius (m) of a ball holding the mesh.
     pub center: DVec3,
     pub radius: f64,
+}
+
+impl PartialEq for MeshShape {
+    /// The same triangles (the same shared mesh) in the same pose.
+    fn eq(&self, o: &Self) -> bool {
+        Arc::ptr_eq(&self.mesh, &o.mesh)
+            && (self.q, self.t, self.center, self.radius) == (o.q, o.t, o.center, o.radius)
+    }
 }
 
 impl MeshShape {
@@ -67,6 +80,7 @@ impl MeshData {
     pub fn shape(&self) -> Shape {
         let (center, radius) = self.mesh.bounding_sphere();
         Shape::Mesh(MeshShape {
+            mesh: Arc::clone(&self.mesh),
             q: DQuat::IDENTITY,
             t: DVec3::ZERO,
             center,
@@ -82,8 +96,9 @@ impl PartialEq for MeshData {
 }
 
 impl MeshShape {
-    /// The triangles of `mesh` in this pose, for display.
-    pub fn triangles(&self, mesh: &TriMesh) -> Mesh {
+    /// The triangles in this pose, for display.
+    pub fn triangles(&self) -> Mesh {
+        let mesh = &self.mesh;
         Mesh {
             points: mesh.vertices.iter().map(|&v| self.to_world(v)).collect(),
             polys: mesh.triangles.iter().map(|t| t.to_vec()).collect(),

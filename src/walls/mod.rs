@@ -42,13 +42,13 @@ pub struct Mesh {
 }
 
 /// One contact surface of a wall.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     Plane(Plane),
     Plate(Plate),
     Cylinder(Cylinder),
     Disk(Disk),
-    /// A triangle mesh (its wall's [`Wall::mesh`]) in a pose; its contacts
+    /// A triangle mesh in a pose; its contacts
     /// come from [`trimesh::TriMesh::contacts`], not from [`Shape::hit`].
     Mesh(MeshShape),
 }
@@ -68,23 +68,23 @@ impl Shape {
     /// The shape rotated by `q` about the point `c`.
     pub fn rotated(&self, q: DQuat, c: DVec3) -> Shape {
         let p = |x: DVec3| c + q * (x - c);
-        match *self {
-            Shape::Plane(s) => Shape::Plane(Plane {
+        match self {
+            &Shape::Plane(s) => Shape::Plane(Plane {
                 point: p(s.point),
                 normal: q * s.normal,
             }),
-            Shape::Plate(s) => Shape::Plate(Plate {
+            &Shape::Plate(s) => Shape::Plate(Plate {
                 center: p(s.center),
                 normal: q * s.normal,
                 u: q * s.u,
                 half: s.half,
             }),
-            Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
+            &Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
                 center: p(s.center),
                 axis: q * s.axis,
                 ..s
             }),
-            Shape::Disk(s) => Shape::Disk(Disk {
+            &Shape::Disk(s) => Shape::Disk(Disk {
                 center: p(s.center),
                 normal: q * s.normal,
                 ..s
@@ -92,7 +92,7 @@ impl Shape {
             Shape::Mesh(s) => Shape::Mesh(MeshShape {
                 q: q * s.q,
                 t: p(s.t),
-                ..s
+                ..s.clone()
             }),
         }
     }
@@ -109,24 +109,27 @@ impl Shape {
 
     /// The shape shifted by `d` (m).
     pub fn translated(&self, d: DVec3) -> Shape {
-        match *self {
-            Shape::Plane(s) => Shape::Plane(Plane {
+        match self {
+            &Shape::Plane(s) => Shape::Plane(Plane {
                 point: s.point + d,
                 ..s
             }),
-            Shape::Plate(s) => Shape::Plate(Plate {
+            &Shape::Plate(s) => Shape::Plate(Plate {
                 center: s.center + d,
                 ..s
             }),
-            Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
+            &Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
                 center: s.center + d,
                 ..s
             }),
-            Shape::Disk(s) => Shape::Disk(Disk {
+            &Shape::Disk(s) => Shape::Disk(Disk {
                 center: s.center + d,
                 ..s
             }),
-            Shape::Mesh(s) => Shape::Mesh(MeshShape { t: s.t + d, ..s }),
+            Shape::Mesh(s) => Shape::Mesh(MeshShape {
+                t: s.t + d,
+                ..s.clone()
+            }),
         }
     }
 
@@ -205,7 +208,8 @@ pub struct Wall {
     /// Programmed motion, composed in order ([`motion::compose`]); empty
     /// for a wall at rest.
     pub motion: Vec<Motion>,
-    /// A mesh wall's triangles (its one shape is a [`Shape::Mesh`]).
+    /// A mesh wall's digest and source file (its one shape is a
+    /// [`Shape::Mesh`], which holds the same triangles).
     pub mesh: Option<MeshData>,
     /// Time (s) from which the wall no longer exists.
     pub remove_at: Option<f64>,
@@ -281,7 +285,7 @@ impl Wall {
 }
 
 /// A surface of the flattened wall list, in its current pose.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Surface {
     /// Index of the owning wall.
     pub wall: u32,
@@ -368,8 +372,8 @@ impl WallSet {
                 };
                 surfaces.push(Surface {
                     wall: k as u32,
-                    shape: *s,
-                    reference: *s,
+                    shape: s.clone(),
+                    reference: s.clone(),
                     active: true,
                     angle: 0.0,
                     pose: Pose::default(),
@@ -440,11 +444,8 @@ impl WallSet {
             .filter(|s| s.active)
             .any(|s| match &s.shape {
                 Shape::Mesh(m) => {
-                    let Some(data) = &self.walls[s.wall as usize].mesh else {
-                        return false;
-                    };
                     scratch.clear();
-                    data.mesh.near(m.to_mesh(x), r, scratch);
+                    m.mesh.near(m.to_mesh(x), r, scratch);
                     !scratch.is_empty()
                 }
                 shape => shape.hit(x, r, 0.0).is_some(),
@@ -462,10 +463,10 @@ impl WallSet {
             let shape = if s.invariant && s.pose != Pose::default() {
                 s.reference.moved(&s.pose)
             } else {
-                s.shape
+                s.shape.clone()
             };
-            let mesh = match (&shape, &self.walls[s.wall as usize].mesh) {
-                (Shape::Mesh(m), Some(data)) => m.triangles(&data.mesh),
+            let mesh = match &shape {
+                Shape::Mesh(m) => m.triangles(),
                 _ => shape.mesh(plane_half),
             };
             out.push((s.wall, mesh));

@@ -188,13 +188,14 @@ fn same_bits_in_every_branch<const PAIR: bool>(
                 engaged[0] += 1;
             }
             if law.twisting
-                && (hs.twist * t.c.kt.unwrap_or(t.c.ks * g[k].r_roll * g[k].r_roll)).abs()
+                && (hs.twist * crate::contact::twisting::stiffness(t.c.kt, t.c.ks, g[k].r_roll))
+                    .abs()
                     >= t.c.mu_t * g[k].r_roll * fn_el * (1.0 - 1e-12)
             {
                 engaged[1] += 1;
             }
             if law.rolling == Rolling::Epsd && hs.b.length() > 0.0 {
-                let kr = t.c.kr.unwrap_or(t.c.ks);
+                let kr = crate::contact::rolling::stiffness(t.c.kr, t.c.ks);
                 let arm = if law.bending == Bending::Objective {
                     g[k].r_roll
                 } else {

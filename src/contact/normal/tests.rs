@@ -254,3 +254,16 @@ fn critical_time_is_the_tangential_half_period_of_a_stiff_tangential_spring() {
     }
     panic!("the tangential spring did not return");
 }
+
+#[test]
+fn overlap_at_energy_inverts_stored_energy() {
+    for normal in [NormalModel::Hooke, NormalModel::Hertz] {
+        let t = PairTable::new(&coeffs(normal, 0.8));
+        for d in [1e-7, 3e-5, 2e-4] {
+            let u = normal.stored_energy(&t.k, d, 0.5 * R);
+            assert!(u > 0.0, "{normal:?} at {d} m");
+            let back = normal.overlap_at_energy(&t.k, u, 0.5 * R);
+            close(back, d, 1e-12, &format!("{normal:?} overlap at {u} J"));
+        }
+    }
+}
