@@ -168,13 +168,17 @@ pub struct Springs<R> {
     pub fn_el: R,
     /// Tangential stiffness (N/m).
     pub k_tan: R,
-    /// Rolling stiffness `k_r` (N/m) and twisting stiffness `k_t` (N m/rad).
+    /// Rolling stiffness `k_r` (N/m; [`crate::contact::rolling::stiffness`]).
     pub k_r: R,
+    /// Twisting stiffness `k_t` (N m/rad; [`crate::contact::twisting::stiffness`]).
     pub k_t: R,
-    /// Normal, tangential, rolling and twisting dashpots.
+    /// Normal dashpot coefficient (N s/m; eqs. 3, 26-27).
     pub nu_n: R,
+    /// Tangential (sliding) dashpot coefficient (N s/m).
     pub nu_s: R,
+    /// Rolling dashpot coefficient (N m s/rad).
     pub nu_r: R,
+    /// Twisting dashpot coefficient (N m s/rad).
     pub nu_t: R,
 }
 

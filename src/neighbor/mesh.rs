@@ -29,6 +29,7 @@ const MATCH_COS: f64 = 0.5;
 pub struct MeshSlot {
     /// Unit normal from the sphere towards the surface, in the mesh frame.
     pub n: DVec3,
+    /// The contact's history (tangential, rolling and twisting springs).
     pub hist: History,
 }
 
@@ -43,8 +44,9 @@ pub struct MeshCandidate {
     pub id: u32,
     /// Index into `WallSet::surfaces`.
     pub surface: u32,
-    /// The candidate's triangles: `NeighborList::mesh_tris[start..start + len]`.
+    /// Start of the candidate's triangles in `NeighborList::mesh_tris`.
     pub tri_start: u32,
+    /// Number of the candidate's triangles there.
     pub tri_len: u32,
     /// Bit `s` set if slot `s` of its [`MeshSlots`] holds a started history.
     pub live: u8,

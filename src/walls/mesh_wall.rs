@@ -17,8 +17,9 @@ pub struct MeshShape {
     pub q: DQuat,
     /// Translation (m) from the reference frame to the world.
     pub t: DVec3,
-    /// Centre (m, reference frame) and radius (m) of a ball holding the mesh.
+    /// Centre (m, reference frame) of a ball holding the mesh.
     pub center: DVec3,
+    /// Radius (m) of that ball.
     pub radius: f64,
 }
 
@@ -49,6 +50,7 @@ impl MeshShape {
 /// mesh).
 #[derive(Clone, Debug)]
 pub struct MeshData {
+    /// The triangles, in the mesh's reference frame (shared with its shape).
     pub mesh: Arc<TriMesh>,
     /// CRC-32 of the vertices' and triangles' bytes.
     pub digest: u32,
@@ -57,6 +59,7 @@ pub struct MeshData {
 }
 
 impl MeshData {
+    /// The mesh read from `source`, with its digest.
     pub fn new(mesh: TriMesh, source: String) -> Self {
         let mut h = crc32fast::Hasher::new();
         for v in &mesh.vertices {

@@ -29,24 +29,33 @@ use glam::{DQuat, DVec3};
 /// surface, overlap (m, positive in contact) and the surface point `p`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
+    /// Unit normal from the sphere centre towards the surface.
     pub n: DVec3,
+    /// Overlap (m), positive in contact.
     pub overlap: f64,
+    /// The surface point nearest the sphere centre (m).
     pub p: DVec3,
 }
 
 /// Polygons for display (points in m).
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
+    /// Vertices (m).
     pub points: Vec<DVec3>,
+    /// Polygons as indices into `points`.
     pub polys: Vec<Vec<u32>>,
 }
 
 /// One contact surface of a wall.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
+    /// An infinite plane.
     Plane(Plane),
+    /// A rectangle of zero thickness, contacted on both faces and its edges.
     Plate(Plate),
+    /// A cylindrical shell, contacted from inside, open at both ends.
     Cylinder(Cylinder),
+    /// A flat circular disk of zero thickness, contacted on both faces and its rim.
     Disk(Disk),
     /// A triangle mesh in a pose; its contacts
     /// come from [`trimesh::TriMesh::contacts`], not from [`Shape::hit`].
@@ -54,6 +63,9 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// The contact of a sphere at `x` (m) of radius `r` (m) with an
+    /// analytic surface if its gap is below `margin` (m); `None` for a mesh,
+    /// whose contacts come from its triangles.
     #[inline(always)]
     pub fn hit(&self, x: DVec3, r: f64, margin: f64) -> Option<Hit> {
         match self {
@@ -187,6 +199,8 @@ impl Shape {
         }
     }
 
+    /// Polygons to draw the surface, an infinite plane as a square of
+    /// half-side `plane_half` (m); empty for a mesh ([`WallSet::meshes`]).
     pub fn mesh(&self, plane_half: f64) -> Mesh {
         match self {
             Shape::Plane(s) => s.mesh(plane_half),
@@ -202,6 +216,7 @@ impl Shape {
 /// One rigid wall.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall {
+    /// The wall's name in the scenario (column prefix in `series.csv`).
     pub name: String,
     /// Surfaces in the reference (t <= start) configuration.
     pub shapes: Vec<Shape>,
@@ -216,6 +231,7 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// True while the wall exists at time `t` (s).
     pub fn active(&self, t: f64) -> bool {
         self.remove_at.is_none_or(|r| t < r)
     }
@@ -289,9 +305,11 @@ impl Wall {
 pub struct Surface {
     /// Index of the owning wall.
     pub wall: u32,
+    /// The shape in its current pose.
     pub shape: Shape,
     /// The shape in the wall's reference configuration.
     pub reference: Shape,
+    /// False once the wall is removed (`remove_at`).
     pub active: bool,
     /// Angle of a wall turning about one axis when this pose was computed
     /// (rad); 0 for other walls.
@@ -351,13 +369,16 @@ impl WallMotion {
 /// All walls and their surfaces at the current time.
 #[derive(Clone, Debug, Default)]
 pub struct WallSet {
+    /// The walls, in scenario order.
     pub walls: Vec<Wall>,
+    /// Every wall's surfaces, flattened, in their current pose.
     pub surfaces: Vec<Surface>,
     /// Each wall's motion at the current time.
     pub motion: Vec<WallMotion>,
 }
 
 impl WallSet {
+    /// The set of `walls` in their reference configuration.
     pub fn new(walls: Vec<Wall>) -> Self {
         let mut surfaces = Vec::new();
         for (k, w) in walls.iter().enumerate() {

@@ -29,7 +29,7 @@ const SNAP: f64 = 1e-9;
 /// places them), with the same cleaning as [`super::load`]:
 ///
 /// - a non-finite coordinate is an error naming the triangle (0-based);
-/// - two corners closer than `1e-6` ([`MERGE`]) of the shortest edge meeting
+/// - two corners closer than `1e-6` (`MERGE`) of the shortest edge meeting
 ///   at either are merged into one vertex, the lowest-numbered one kept
 ///   (so a triangle soup gets its topology back): a tolerance of each
 ///   vertex's own edges, so that far pieces do not coarsen it;
