@@ -1,45 +1,9 @@
 //! The typed parts of a refused scenario: where each problem is (file
 //! line and column, override, job), its key and the value found there.
 
-use super::{Loaded, Location, ScenarioErrors};
+use super::Location;
+use super::tests::{BOX, refused_errors as refused};
 use toml::Value;
-
-const BOX: &str = r#"[run]
-duration = 0.02
-dt = 2e-5
-
-[contact]
-kn = 1.0e4
-ks = 3.0e3
-
-[contact.pp]
-restitution = 0.5
-mu_s = 0.5
-
-[contact.wp]
-restitution = 0.5
-mu_s = 0.5
-
-[[particles]]
-count = 40
-density = 2500.0
-radius = { distribution = "uniform", min = 0.004, max = 0.005 }
-region = { kind = "box", min = [0.0, 0.0, 0.0], max = [0.1, 0.1, 0.1] }
-
-[[walls]]
-name = "floor"
-kind = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-"#;
-
-fn refused(text: &str, sets: &[&str]) -> ScenarioErrors {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    match Loaded::from_text("s.toml", text, &sets) {
-        Ok(_) => panic!("accepted: {sets:?}"),
-        Err(e) => e,
-    }
-}
 
 /// 1-based line and column of the first `needle` in `text`, plus `skip`
 /// characters.

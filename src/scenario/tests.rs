@@ -1,11 +1,11 @@
 //! Messages of refused scenarios: the key, the value, what is allowed and
 //! where, from the file or from `--set`.
 
-use super::Loaded;
+use super::{Loaded, ScenarioErrors};
 use crate::contact::ContactLaw;
 
 /// A small box of spheres over a floor.
-const BOX: &str = r#"[run]
+pub(super) const BOX: &str = r#"[run]
 duration = 0.02
 dt = 2e-5
 
@@ -34,13 +34,18 @@ point = [0.0, 0.0, 0.0]
 normal = [0.0, 0.0, 1.0]
 "#;
 
-/// The error text of `text` with `sets`, which must be refused.
-fn refused(text: &str, sets: &[&str]) -> String {
+/// The errors of `text` (as `s.toml`) with `sets`, which must be refused.
+pub(super) fn refused_errors(text: &str, sets: &[&str]) -> ScenarioErrors {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     match Loaded::from_text("s.toml", text, &sets) {
         Ok(_) => panic!("accepted: {sets:?}"),
-        Err(e) => e.to_string(),
+        Err(e) => e,
     }
+}
+
+/// The error text of `text` with `sets`, which must be refused.
+fn refused(text: &str, sets: &[&str]) -> String {
+    refused_errors(text, sets).to_string()
 }
 
 /// BOX with `from` replaced by `to`, and `file:line:col` of where `to` starts
