@@ -20,7 +20,7 @@ use glam::{DQuat, DVec3};
 use scree::contact::{Damping, PairCoeffs};
 use scree::neighbor::{ContactKey, NeighborList};
 use scree::sim::Simulation;
-use scree::walls::{Motion, Plate, Program, Shape, Wall, WallSet, tessellate};
+use scree::walls::{Motion, Plate, Program, Wall, WallSet, tessellate};
 use support::binary::{arg, scree_ok, write};
 use support::*;
 
@@ -387,9 +387,7 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             sim.step();
         }
         at = steps;
-        let Shape::Mesh(m) = &sim.state.walls.surfaces[0].shape else {
-            panic!("a mesh surface")
-        };
+        let m = &sim.state.walls.meshes[0].shape;
         let q = DQuat::from_axis_angle(DVec3::X, f64::to_radians(angle));
         let corner = DVec3::new(0.05, 0.05, 0.0);
         let d = (m.to_world(corner) - q * corner).length();
@@ -398,7 +396,7 @@ fn tilt_program_reaches_its_angles_at_the_programmed_times() {
             "t = {t} s: {d} m off the programmed {angle} degrees"
         );
         // walls.pvd draws the triangles where they are
-        let drawn = sim.state.walls.meshes(0.1);
+        let drawn = sim.state.walls.drawn(0.1);
         assert_eq!((drawn.len(), drawn[0].1.polys.len()), (1, 2));
         let off = (drawn[0].1.points.iter())
             .map(|p| (*p - q * corner).length())

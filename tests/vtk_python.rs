@@ -117,7 +117,7 @@ fn expected_frame(sim: &Simulation, plane_half: f64) -> Value {
             (p.id[k].to_string(), e)
         })
         .collect();
-    let meshes = sim.state.walls.meshes(plane_half);
+    let meshes = sim.state.walls.drawn(plane_half);
     let mut wall = Vec::new();
     let mut cell_sizes = Vec::new();
     for (w, m) in &meshes {

@@ -13,7 +13,7 @@ mod support;
 use glam::DVec3;
 use scree::contact::{Damping, PairCoeffs};
 use scree::sim::Simulation;
-use scree::walls::{Cylinder, Motion, Plate, Rotation, Shape, WallSet};
+use scree::walls::{Analytic, Cylinder, Motion, Plate, Rotation, Shape, WallSet};
 use support::*;
 
 const KN: f64 = 1.0e4;
@@ -97,7 +97,7 @@ fn plate_corner_and_edge_normals() {
     let dir = DVec3::new(1.0, 2.0, 1.5).normalize();
     let d = 0.01 * RADIUS;
     let x = corner + (RADIUS - d) * dir;
-    let hit = Shape::Plate(plate())
+    let hit = Analytic::Plate(plate())
         .hit(x, RADIUS, 0.0)
         .expect("corner contact");
     println!(
@@ -115,7 +115,7 @@ fn plate_corner_and_edge_normals() {
 
     // an edge: beyond x = 0.03 only; the normal has no y component
     let xe = DVec3::new(0.03, 0.01, 0.0) + (RADIUS - d) * DVec3::new(0.6, 0.0, 0.8);
-    let he = Shape::Plate(plate())
+    let he = Analytic::Plate(plate())
         .hit(xe, RADIUS, 0.0)
         .expect("edge contact");
     assert!(
@@ -182,7 +182,7 @@ fn drum_wall_drags_resting_sphere_along_surface_velocity() {
     while sim.time() < 0.05 {
         sim.step();
         let x = sim.state.particles.x[0];
-        let hit = sim.state.walls.surfaces[0]
+        let hit = sim.state.walls.analytic[0]
             .shape
             .hit(x, RADIUS, 0.0)
             .expect("left the drum wall");

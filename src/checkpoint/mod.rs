@@ -35,7 +35,7 @@ pub use files::{dir_of, file_name, list, write_rotating};
 /// The file's first bytes.
 pub const MAGIC: &[u8; 8] = b"SCREECKP";
 /// Version of the layout above and of [`Meta`] / [`Body`].
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Bytes before the meta block.
 pub const PREFIX: usize = 28;
 /// Largest meta block accepted (bytes).

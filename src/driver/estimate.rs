@@ -184,7 +184,7 @@ fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
     let s = &loaded.scenario;
     let frames = written(plan.frame_every, from, to);
     let walls = WallSet::new(setup.walls.clone());
-    let wall_frame = vtu::walls_frame_bytes(&walls.meshes(s.output.plane_display_half));
+    let wall_frame = vtu::walls_frame_bytes(&walls.drawn(s.output.plane_display_half));
     // two index entries of about 100 bytes per frame
     let per_frame = vtu::particle_frame_bytes(n)
         .saturating_add(wall_frame)

@@ -14,8 +14,8 @@ use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::{MeshCandidate, MeshSlots};
+use crate::walls::Hit;
 use crate::walls::trimesh::{MeshHit, Scratch};
-use crate::walls::{Hit, Shape};
 use glam::DVec3;
 
 /// A range's scratch for its mesh contacts.
@@ -64,10 +64,8 @@ pub(super) fn sweep<S: Packed, const AUDIT: bool>(
             for (ci, c) in cands.iter_mut().enumerate() {
                 let k = c.particle as usize;
                 let (x, r) = (sh.x[k], sh.r[k]);
-                let surf = &sh.walls.surfaces[c.surface as usize];
-                let Shape::Mesh(m) = &surf.shape else {
-                    unreachable!("mesh candidates are of mesh surfaces")
-                };
+                let surf = &sh.walls.meshes[c.surface as usize];
+                let m = &surf.shape;
                 let mesh = &m.mesh;
                 let tris = &sh.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
                 mesh.contacts(tris, m.to_mesh(x), r, &mut ms.tri, &mut ms.hits);

@@ -12,7 +12,7 @@ use crate::contact::{self, Audited, ContactOut, Geometry, History};
 use crate::energy::BodyLoads;
 use crate::integrate;
 use crate::neighbor::WallCandidate;
-use crate::walls::{Hit, Shape, WallSet};
+use crate::walls::{Analytic, Hit, WallSet};
 use glam::DVec3;
 
 /// The range's wall contacts in candidate order (by particle, then
@@ -59,7 +59,7 @@ pub(super) fn sweep<S: Packed, const AUDIT: bool>(
                 let k = c.particle as usize;
                 // the rest of the body only for a candidate that touches
                 let rest = || (sh.vc[k], sh.wc[k], sh.m[k], sh.inertia[k]);
-                let forget = |h: &History, wall: u32, removed: Option<&Shape>| {
+                let forget = |h: &History, wall: u32, removed: Option<&Analytic>| {
                     if AUDIT {
                         // a removed surface still overlapping takes its normal spring too
                         let hit = removed.and_then(|s| s.hit(sh.x[k], sh.r[k], 0.0));
@@ -280,9 +280,9 @@ fn wall_touch(
     (x, radius): (DVec3, f64),
     rest: impl FnOnce() -> (DVec3, DVec3, f64, f64),
     (c, h): (&WallCandidate, &mut History),
-    forget: impl FnOnce(&History, u32, Option<&Shape>),
+    forget: impl FnOnce(&History, u32, Option<&Analytic>),
 ) -> Option<(Geometry, WallLoad)> {
-    let surf = &walls.surfaces[c.surface as usize];
+    let surf = &walls.analytic[c.surface as usize];
     let hit = if surf.active {
         surf.shape.hit(x, radius, 0.0)
     } else {

@@ -38,7 +38,7 @@ pub enum ContactKey {
         j: u32,
     },
     /// A particle and an analytic wall surface (an index into
-    /// `WallSet::surfaces`).
+    /// `WallSet::analytic`).
     Wall {
         /// The particle's id.
         id: u32,
@@ -51,7 +51,7 @@ pub enum ContactKey {
     Mesh {
         /// The particle's id.
         id: u32,
-        /// The mesh surface (an index into `WallSet::surfaces`).
+        /// The mesh surface (an index into `WallSet::meshes`).
         surface: u32,
         /// The kept contact, below [`MESH_SLOTS`].
         slot: u8,

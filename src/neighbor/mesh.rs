@@ -42,7 +42,7 @@ pub struct MeshCandidate {
     pub particle: u32,
     /// Global id of the particle (the history key).
     pub id: u32,
-    /// Index into `WallSet::surfaces`.
+    /// Index into `WallSet::meshes`.
     pub surface: u32,
     /// Start of the candidate's triangles in `NeighborList::mesh_tris`.
     pub tri_start: u32,

@@ -12,7 +12,7 @@ pub mod store;
 use crate::contact::history::{pair_key, wall_key};
 use crate::contact::{History, PairConst};
 use crate::state::Particles;
-use crate::walls::{Pose, Shape, WallSet};
+use crate::walls::{Pose, WallSet};
 use glam::DVec3;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
@@ -33,7 +33,7 @@ pub struct WallCandidate {
     pub particle: u32,
     /// Global id of the particle (the history key).
     pub id: u32,
-    /// Index into `WallSet::surfaces`.
+    /// Index into `WallSet::analytic`.
     pub surface: u32,
 }
 
@@ -180,20 +180,13 @@ impl NeighborList {
     /// largest squared displacement, m^2), or a wall surface did
     /// ([`crate::walls::Surface::moved_since`]).
     pub fn needs_rebuild(&self, moved2: f64, n: usize, walls: &WallSet) -> bool {
-        if self.x_build.len() != n || self.angle_build.len() != walls.surfaces.len() {
+        if self.x_build.len() != n || self.angle_build.len() != walls.surface_count() {
             return true;
         }
         if moved2 > 0.25 * self.skin * self.skin {
             return true;
         }
-        walls
-            .surfaces
-            .iter()
-            .zip(&self.angle_build)
-            .any(|(s, (a, pose))| {
-                let single = walls.motion[s.wall as usize].axis.is_some();
-                s.moved_since(*a, pose, single) > 0.5 * self.skin
-            })
+        walls.moved_beyond(&self.angle_build, 0.5 * self.skin)
     }
 
     /// Rebuilds both lists, carrying every history over by key.
@@ -332,7 +325,7 @@ impl NeighborList {
 
         self.x_build.clear();
         self.x_build.extend_from_slice(&p.x);
-        self.angle_build = walls.surfaces.iter().map(|s| (s.angle, s.pose)).collect();
+        self.angle_build = walls.poses();
         self.builds += 1;
         self.generation = next_generation();
         self.extended_from = None;
@@ -463,23 +456,20 @@ impl NeighborList {
 /// and their triangles in that order.
 type ChunkMeshes = (Vec<(u32, u32, u32)>, Vec<u32>);
 
-/// The active surfaces (indices into `WallSet::surfaces`) within `margin`
-/// (m) of a sphere of radius `r` at `x`, in surface order (mesh surfaces
-/// are searched by [`mesh_hits`]).
+/// The active analytic surfaces (indices into `WallSet::analytic`)
+/// within `margin` (m) of a sphere of radius `r` at `x`, in surface order.
 fn wall_hits(walls: &WallSet, x: DVec3, r: f64, margin: f64) -> impl Iterator<Item = u32> + '_ {
-    (walls.surfaces.iter().enumerate())
+    (walls.analytic.iter().enumerate())
         .filter(move |(_, s)| s.active && s.shape.hit(x, r, margin).is_some())
         .map(|(s, _)| s as u32)
 }
 
-/// The active mesh surfaces with their meshes.
+/// The active mesh surfaces (indices into `WallSet::meshes`) with their
+/// meshes.
 fn mesh_surfaces(walls: &WallSet) -> Vec<(u32, MeshShapeRef<'_>)> {
-    (walls.surfaces.iter().enumerate())
+    (walls.meshes.iter().enumerate())
         .filter(|(_, s)| s.active)
-        .filter_map(|(k, s)| match &s.shape {
-            Shape::Mesh(m) => Some((k as u32, m)),
-            _ => None,
-        })
+        .map(|(k, s)| (k as u32, &s.shape))
         .collect()
 }
 

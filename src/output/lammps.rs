@@ -34,7 +34,7 @@ pub fn export(sim: &Simulation, path: &Path, title: &str) -> Result<String, Erro
     let p = &sim.state.particles;
     let rmax = p.radius.iter().fold(0.0f64, |a, &b| a.max(b));
     let (plo, phi) = bounds(p.x.iter().copied(), 0.0);
-    let meshes = sim.state.walls.meshes((phi - plo).max_element().max(1e-3));
+    let meshes = sim.state.walls.drawn((phi - plo).max_element().max(1e-3));
     let points = meshes.iter().flat_map(|(_, m)| m.points.iter().copied());
     let (lo, hi) = bounds(p.x.iter().copied().chain(points), 4.0 * rmax);
     if let Some(dir) = path.parent()

@@ -197,7 +197,7 @@ impl OutputDir {
         let p_path = self.dir.join(&p_rel);
         let w_path = self.dir.join(&w_rel);
         ctx(vtu::write_particles(&p_path, particles), "write", &p_path)?;
-        let meshes = walls.meshes(self.plane_half);
+        let meshes = walls.drawn(self.plane_half);
         ctx(vtu::write_walls(&w_path, &meshes), "write", &w_path)?;
         self.frames += 1;
         ctx(

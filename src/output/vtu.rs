@@ -235,7 +235,7 @@ pub fn write_particles(path: &Path, p: &Particles) -> io::Result<()> {
 }
 
 /// Writes wall polygons (`(wall index, mesh)` as from
-/// [`crate::walls::WallSet::meshes`]) atomically, with cell data `wall`.
+/// [`crate::walls::WallSet::drawn`]) atomically, with cell data `wall`.
 pub fn write_walls(path: &Path, meshes: &[(u32, Mesh)]) -> io::Result<()> {
     walls_file(meshes, |g| g.write_file(path))
 }

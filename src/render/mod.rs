@@ -141,14 +141,15 @@ impl Bounds {
 
     /// Adds the outline of every active surface; of an infinite plane, only its reference point.
     pub fn add_walls(&mut self, walls: &WallSet, view: &View) {
-        for s in walls.surfaces.iter().filter(|s| s.active) {
-            let points = match &s.shape {
-                crate::walls::Shape::Plane(p) => vec![p.point],
-                shape => shape.mesh(0.0).points,
-            };
-            for p in points {
-                self.add(p.dot(view.right), p.dot(view.up), 0.0);
-            }
+        use crate::walls::{Analytic, Placed};
+        let analytic = (walls.analytic.iter().filter(|s| s.active)).map(|s| match s.shape {
+            Analytic::Plane(p) => vec![p.point],
+            shape => shape.polygons(0.0).points,
+        });
+        let meshes =
+            (walls.meshes.iter().filter(|s| s.active)).map(|s| s.shape.polygons(0.0).points);
+        for p in analytic.chain(meshes).flatten() {
+            self.add(p.dot(view.right), p.dot(view.up), 0.0);
         }
     }
 }
@@ -249,7 +250,7 @@ pub fn picture(
         x: [b.x[0], b.x[1]],
         y: [b.y[0], b.y[1]],
     };
-    for (_, mesh) in walls.meshes(2.0 * bw.max(bh)) {
+    for (_, mesh) in walls.drawn(2.0 * bw.max(bh)) {
         for poly in &mesh.polys {
             let pts: Vec<DVec3> = poly.iter().map(|&i| mesh.points[i as usize]).collect();
             if pts.len() >= 3 {

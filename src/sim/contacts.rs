@@ -6,7 +6,6 @@
 use super::Simulation;
 use crate::contact::{History, PairTable};
 use crate::neighbor::NO_SLOT;
-use crate::walls::Shape;
 use crate::walls::trimesh::{MeshHit, Scratch};
 use glam::DVec3;
 
@@ -98,7 +97,7 @@ impl Simulation {
             .zip(&self.state.nl.contacts.walls)
         {
             let k = c.particle as usize;
-            let s = &self.state.walls.surfaces[c.surface as usize];
+            let s = &self.state.walls.analytic[c.surface as usize];
             if let Some(hit) = s.shape.hit(p.x[k], p.radius[k], 0.0).filter(|_| s.active) {
                 f(&wall_view(k, s.wall, hit.n, hit.p, hit.overlap, *h));
             }
@@ -112,10 +111,11 @@ impl Simulation {
             .zip(&self.state.nl.contacts.meshes)
         {
             let k = c.particle as usize;
-            let s = &self.state.walls.surfaces[c.surface as usize];
-            let (Shape::Mesh(m), true) = (&s.shape, s.active) else {
+            let s = &self.state.walls.meshes[c.surface as usize];
+            if !s.active {
                 continue;
-            };
+            }
+            let m = &s.shape;
             let tris =
                 &self.state.nl.mesh_tris[c.tri_start as usize..(c.tri_start + c.tri_len) as usize];
             m.mesh.contacts(

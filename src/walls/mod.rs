@@ -14,6 +14,7 @@ pub mod mesh_wall;
 pub mod motion;
 pub mod plane;
 pub mod plate;
+pub mod shape;
 pub mod tessellate;
 pub mod trimesh;
 
@@ -22,196 +23,9 @@ pub use mesh_wall::{MeshData, MeshShape};
 pub use motion::{Kinematics, Motion, Pose, Program, Rotation};
 pub use plane::Plane;
 pub use plate::Plate;
+pub use shape::{Analytic, Hit, Kind, Mesh, Placed, Shape};
 
 use glam::{DQuat, DVec3};
-
-/// A sphere-surface contact: unit normal from the sphere centre towards the
-/// surface, overlap (m, positive in contact) and the surface point `p`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    /// Unit normal from the sphere centre towards the surface.
-    pub n: DVec3,
-    /// Overlap (m), positive in contact.
-    pub overlap: f64,
-    /// The surface point nearest the sphere centre (m).
-    pub p: DVec3,
-}
-
-/// Polygons for display (points in m).
-#[derive(Clone, Debug, Default)]
-pub struct Mesh {
-    /// Vertices (m).
-    pub points: Vec<DVec3>,
-    /// Polygons as indices into `points`.
-    pub polys: Vec<Vec<u32>>,
-}
-
-/// One contact surface of a wall.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shape {
-    /// An infinite plane.
-    Plane(Plane),
-    /// A rectangle of zero thickness, contacted on both faces and its edges.
-    Plate(Plate),
-    /// A cylindrical shell, contacted from inside, open at both ends.
-    Cylinder(Cylinder),
-    /// A flat circular disk of zero thickness, contacted on both faces and its rim.
-    Disk(Disk),
-    /// A triangle mesh in a pose; its contacts
-    /// come from [`trimesh::TriMesh::contacts`], not from [`Shape::hit`].
-    Mesh(MeshShape),
-}
-
-impl Shape {
-    /// The contact of a sphere at `x` (m) of radius `r` (m) with an
-    /// analytic surface if its gap is below `margin` (m); `None` for a mesh,
-    /// whose contacts come from its triangles.
-    #[inline(always)]
-    pub fn hit(&self, x: DVec3, r: f64, margin: f64) -> Option<Hit> {
-        match self {
-            Shape::Plane(s) => s.hit(x, r, margin),
-            Shape::Plate(s) => s.hit(x, r, margin),
-            Shape::Cylinder(s) => s.hit(x, r, margin),
-            Shape::Disk(s) => s.hit(x, r, margin),
-            Shape::Mesh(_) => None,
-        }
-    }
-
-    /// The shape rotated by `q` about the point `c`.
-    pub fn rotated(&self, q: DQuat, c: DVec3) -> Shape {
-        let p = |x: DVec3| c + q * (x - c);
-        match self {
-            &Shape::Plane(s) => Shape::Plane(Plane {
-                point: p(s.point),
-                normal: q * s.normal,
-            }),
-            &Shape::Plate(s) => Shape::Plate(Plate {
-                center: p(s.center),
-                normal: q * s.normal,
-                u: q * s.u,
-                half: s.half,
-            }),
-            &Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
-                center: p(s.center),
-                axis: q * s.axis,
-                ..s
-            }),
-            &Shape::Disk(s) => Shape::Disk(Disk {
-                center: p(s.center),
-                normal: q * s.normal,
-                ..s
-            }),
-            Shape::Mesh(s) => Shape::Mesh(MeshShape {
-                q: q * s.q,
-                t: p(s.t),
-                ..s.clone()
-            }),
-        }
-    }
-
-    /// The shape carried by the rigid pose `p`.
-    pub fn moved(&self, p: &Pose) -> Shape {
-        let rotated = self.rotated(p.q, p.pivot);
-        if p.shift == DVec3::ZERO {
-            rotated
-        } else {
-            rotated.translated(p.shift)
-        }
-    }
-
-    /// The shape shifted by `d` (m).
-    pub fn translated(&self, d: DVec3) -> Shape {
-        match self {
-            &Shape::Plane(s) => Shape::Plane(Plane {
-                point: s.point + d,
-                ..s
-            }),
-            &Shape::Plate(s) => Shape::Plate(Plate {
-                center: s.center + d,
-                ..s
-            }),
-            &Shape::Cylinder(s) => Shape::Cylinder(Cylinder {
-                center: s.center + d,
-                ..s
-            }),
-            &Shape::Disk(s) => Shape::Disk(Disk {
-                center: s.center + d,
-                ..s
-            }),
-            Shape::Mesh(s) => Shape::Mesh(MeshShape {
-                t: s.t + d,
-                ..s.clone()
-            }),
-        }
-    }
-
-    /// A ball (centre, radius in m) holding the surface; infinite for a plane.
-    pub fn bounding_sphere(&self) -> (DVec3, f64) {
-        match self {
-            Shape::Plane(s) => (s.point, f64::INFINITY),
-            Shape::Plate(s) => (s.center, s.half[0].hypot(s.half[1])),
-            Shape::Cylinder(s) => (s.center, s.half_length.hypot(s.radius)),
-            Shape::Disk(s) => (s.center, s.radius),
-            Shape::Mesh(s) => (s.to_world(s.center), s.radius),
-        }
-    }
-
-    /// Reference point for a static wall's torque.
-    pub fn center(&self) -> DVec3 {
-        match self {
-            Shape::Plane(s) => s.point,
-            Shape::Plate(s) => s.center,
-            Shape::Cylinder(s) => s.center,
-            Shape::Disk(s) => s.center,
-            Shape::Mesh(s) => s.to_world(s.center),
-        }
-    }
-
-    /// True if rotating about (`c`, `axis`) leaves the surface in place.
-    pub fn invariant_under(&self, c: DVec3, axis: DVec3) -> bool {
-        let on_axis = |x: DVec3| {
-            let d = x - c;
-            (d - d.dot(axis) * axis).length() <= 1e-12 * (1.0 + d.length())
-        };
-        let parallel = |a: DVec3| a.cross(axis).length() <= 1e-12;
-        match self {
-            Shape::Plane(s) => parallel(s.normal),
-            Shape::Plate(_) => false,
-            Shape::Cylinder(s) => parallel(s.axis) && on_axis(s.center),
-            Shape::Disk(s) => parallel(s.normal) && on_axis(s.center),
-            // facets are never invariant under a rotation
-            Shape::Mesh(_) => false,
-        }
-    }
-
-    /// Largest distance of any surface point from the axis (m); infinite for a plane.
-    pub fn reach_from_axis(&self, c: DVec3, axis: DVec3) -> f64 {
-        let off = |x: DVec3| {
-            let d = x - c;
-            (d - d.dot(axis) * axis).length()
-        };
-        match self {
-            Shape::Plane(_) => f64::INFINITY,
-            Shape::Plate(s) => off(s.center) + s.half[0].hypot(s.half[1]),
-            Shape::Cylinder(s) => off(s.center) + s.half_length.hypot(s.radius),
-            Shape::Disk(s) => off(s.center) + s.radius,
-            Shape::Mesh(s) => off(s.to_world(s.center)) + s.radius,
-        }
-    }
-
-    /// Polygons to draw the surface, an infinite plane as a square of
-    /// half-side `plane_half` (m); empty for a mesh ([`WallSet::meshes`]).
-    pub fn mesh(&self, plane_half: f64) -> Mesh {
-        match self {
-            Shape::Plane(s) => s.mesh(plane_half),
-            Shape::Plate(s) => s.mesh(),
-            Shape::Cylinder(s) => s.mesh(),
-            Shape::Disk(s) => s.mesh(),
-            // drawn from the triangles by `WallSet::meshes`
-            Shape::Mesh(_) => Mesh::default(),
-        }
-    }
-}
 
 /// One rigid wall.
 #[derive(Clone, Debug, PartialEq)]
@@ -300,15 +114,16 @@ impl Wall {
     }
 }
 
-/// A surface of the flattened wall list, in its current pose.
+/// A wall surface of one kind (`S`: [`Analytic`] or [`MeshShape`]), in
+/// its current pose.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Surface {
+pub struct Surface<S> {
     /// Index of the owning wall.
     pub wall: u32,
     /// The shape in its current pose.
-    pub shape: Shape,
+    pub shape: S,
     /// The shape in the wall's reference configuration.
-    pub reference: Shape,
+    pub reference: S,
     /// False once the wall is removed (`remove_at`).
     pub active: bool,
     /// Angle of a wall turning about one axis when this pose was computed
@@ -323,7 +138,29 @@ pub struct Surface {
     pub reach: f64,
 }
 
-impl Surface {
+impl<S: Placed> Surface<S> {
+    /// The surface `shape` of wall `k` (`w`) at rest.
+    fn new(k: usize, w: &Wall, shape: S) -> Self {
+        let (invariant, reach) = match (w.single_axis(), w.motion.is_empty()) {
+            (_, true) => (true, 0.0),
+            (Some((point, axis)), _) => (
+                shape.invariant_under(point, axis),
+                shape.reach_from_axis(point, axis),
+            ),
+            (None, _) => (false, 0.0),
+        };
+        Surface {
+            wall: k as u32,
+            shape: shape.clone(),
+            reference: shape,
+            active: true,
+            angle: 0.0,
+            pose: Pose::default(),
+            invariant,
+            reach,
+        }
+    }
+
     /// A bound (m) on how far this surface moved from the pose `then`
     /// (`angle_then` for a wall turning about one axis) to now.
     pub fn moved_since(&self, angle_then: f64, then: &Pose, single_axis: bool) -> f64 {
@@ -336,6 +173,44 @@ impl Surface {
             self.pose.moved_since(then, c, r)
         }
     }
+
+    /// Poses the surface as its wall is `now`.
+    fn pose_at(&mut self, now: &WallNow) {
+        self.active = now.active;
+        if let Some(pose) = now.turned {
+            if !self.invariant && self.angle != now.angle {
+                self.shape = self.reference.rotated(pose.q, pose.pivot);
+            }
+            self.pose = pose;
+        } else if let Some(pose) = now.moved {
+            if self.pose != pose {
+                self.shape = self.reference.moved(&pose);
+            }
+            self.pose = pose;
+        }
+        self.angle = now.angle;
+    }
+
+    /// The polygons to draw it; an invariant surface in its true pose, so
+    /// the motion shows.
+    fn drawn(&self, plane_half: f64) -> Mesh {
+        if self.invariant && self.pose != Pose::default() {
+            self.reference.moved(&self.pose).polygons(plane_half)
+        } else {
+            self.shape.polygons(plane_half)
+        }
+    }
+}
+
+/// A wall's state at the current time, as its surfaces take it.
+struct WallNow {
+    active: bool,
+    /// The turn's angle (rad) of a wall turning about one axis.
+    angle: f64,
+    /// The pose of a wall turning about one axis.
+    turned: Option<Pose>,
+    /// The pose of a wall with any other motion.
+    moved: Option<Pose>,
 }
 
 /// What the force pass needs of each wall's motion at the current time.
@@ -367,12 +242,20 @@ impl WallMotion {
 }
 
 /// All walls and their surfaces at the current time.
+///
+/// The surfaces are kept by kind, each list in scenario order (wall by
+/// wall, shape by shape): a wall contact's surface
+/// ([`crate::neighbor::ContactKey::Wall`]) indexes `analytic`, a mesh
+/// contact's ([`crate::neighbor::ContactKey::Mesh`]) indexes `meshes`.
 #[derive(Clone, Debug, Default)]
 pub struct WallSet {
     /// The walls, in scenario order.
     pub walls: Vec<Wall>,
-    /// Every wall's surfaces, flattened, in their current pose.
-    pub surfaces: Vec<Surface>,
+    /// The analytic surfaces (planes, plates, cylinders, disks), in their
+    /// current pose.
+    pub analytic: Vec<Surface<Analytic>>,
+    /// The mesh surfaces, in their current pose.
+    pub meshes: Vec<Surface<MeshShape>>,
     /// Each wall's motion at the current time.
     pub motion: Vec<WallMotion>,
 }
@@ -380,33 +263,20 @@ pub struct WallSet {
 impl WallSet {
     /// The set of `walls` in their reference configuration.
     pub fn new(walls: Vec<Wall>) -> Self {
-        let mut surfaces = Vec::new();
+        let (mut analytic, mut meshes) = (Vec::new(), Vec::new());
         for (k, w) in walls.iter().enumerate() {
             for s in &w.shapes {
-                let (invariant, reach) = match (w.single_axis(), w.motion.is_empty()) {
-                    (_, true) => (true, 0.0),
-                    (Some((point, axis)), _) => (
-                        s.invariant_under(point, axis),
-                        s.reach_from_axis(point, axis),
-                    ),
-                    (None, _) => (false, 0.0),
-                };
-                surfaces.push(Surface {
-                    wall: k as u32,
-                    shape: s.clone(),
-                    reference: s.clone(),
-                    active: true,
-                    angle: 0.0,
-                    pose: Pose::default(),
-                    invariant,
-                    reach,
-                });
+                match s.kind() {
+                    Kind::Analytic(a) => analytic.push(Surface::new(k, w, a)),
+                    Kind::Mesh(m) => meshes.push(Surface::new(k, w, m.clone())),
+                }
             }
         }
         let mut set = WallSet {
             motion: vec![WallMotion::default(); walls.len()],
             walls,
-            surfaces,
+            analytic,
+            meshes,
         };
         set.update(0.0);
         set
@@ -414,7 +284,7 @@ impl WallSet {
 
     /// Poses, activity and velocities at time `t` (s).
     pub fn update(&mut self, t: f64) {
-        let mut idx = 0;
+        let (mut ia, mut im) = (0, 0);
         for (k, w) in self.walls.iter().enumerate() {
             let single = w.single_axis();
             let kin = match single {
@@ -429,69 +299,79 @@ impl WallSet {
                 v_reference: kin.map_or(DVec3::ZERO, |k| k.velocity_at(reference)),
                 axis: single,
             };
-            let active = w.active(t);
             let angle = single.map_or(0.0, |_| w.motion[0].angle(t));
-            // one turn about one axis: the pose about its point
-            let turned = single.map(|(point, axis)| Pose {
-                q: DQuat::from_axis_angle(axis, angle),
-                pivot: point,
-                shift: DVec3::ZERO,
-            });
-            for _ in &w.shapes {
-                let surf = &mut self.surfaces[idx];
-                surf.active = active;
-                if let Some(pose) = turned {
-                    if !surf.invariant && surf.angle != angle {
-                        surf.shape = surf.reference.rotated(pose.q, pose.pivot);
-                    }
-                    surf.pose = pose;
-                } else if let Some(kin) = kin {
-                    if surf.pose != kin.pose {
-                        surf.shape = surf.reference.moved(&kin.pose);
-                    }
-                    surf.pose = kin.pose;
-                }
-                surf.angle = angle;
-                idx += 1;
+            let now = WallNow {
+                active: w.active(t),
+                angle,
+                // one turn about one axis: the pose about its point
+                turned: single.map(|(point, axis)| Pose {
+                    q: DQuat::from_axis_angle(axis, angle),
+                    pivot: point,
+                    shift: DVec3::ZERO,
+                }),
+                moved: kin.map(|k| k.pose),
+            };
+            // each list holds the walls' surfaces in wall order
+            while let Some(s) = self.analytic.get_mut(ia).filter(|s| s.wall as usize == k) {
+                s.pose_at(&now);
+                ia += 1;
+            }
+            while let Some(s) = self.meshes.get_mut(im).filter(|s| s.wall as usize == k) {
+                s.pose_at(&now);
+                im += 1;
             }
         }
+    }
+
+    /// Every surface's angle and pose, analytic then mesh, for a
+    /// neighbour list to measure the surfaces' motion against.
+    pub fn poses(&self) -> Vec<(f64, Pose)> {
+        let a = self.analytic.iter().map(|s| (s.angle, s.pose));
+        a.chain(self.meshes.iter().map(|s| (s.angle, s.pose)))
+            .collect()
+    }
+
+    /// True if some surface may have moved more than `limit` (m) since
+    /// `then` ([`Self::poses`] of that time; [`Surface::moved_since`]).
+    pub fn moved_beyond(&self, then: &[(f64, Pose)], limit: f64) -> bool {
+        let single = |s: u32| self.motion[s as usize].axis.is_some();
+        let (ta, tm) = then.split_at(self.analytic.len().min(then.len()));
+        let a = (self.analytic.iter().zip(ta))
+            .any(|(s, (a, p))| s.moved_since(*a, p, single(s.wall)) > limit);
+        a || (self.meshes.iter().zip(tm))
+            .any(|(s, (a, p))| s.moved_since(*a, p, single(s.wall)) > limit)
+    }
+
+    /// The number of surfaces, of both kinds.
+    pub fn surface_count(&self) -> usize {
+        self.analytic.len() + self.meshes.len()
     }
 
     /// True if a sphere (centre `x`, radius `r`, m) overlaps an active
     /// surface; `scratch` holds a mesh query's triangles.
     pub fn overlaps(&self, x: DVec3, r: f64, scratch: &mut Vec<u32>) -> bool {
-        self.surfaces
-            .iter()
-            .filter(|s| s.active)
-            .any(|s| match &s.shape {
-                Shape::Mesh(m) => {
-                    scratch.clear();
-                    m.mesh.near(m.to_mesh(x), r, scratch);
-                    !scratch.is_empty()
-                }
-                shape => shape.hit(x, r, 0.0).is_some(),
+        let analytic = (self.analytic.iter()).any(|s| s.active && s.shape.hit(x, r, 0.0).is_some());
+        analytic
+            || (self.meshes.iter()).filter(|s| s.active).any(|s| {
+                let m = &s.shape;
+                scratch.clear();
+                m.mesh.near(m.to_mesh(x), r, scratch);
+                !scratch.is_empty()
             })
     }
 
-    /// Meshes of the active walls in their current pose, with wall index.
-    pub fn meshes(&self, plane_half: f64) -> Vec<(u32, Mesh)> {
-        // invariant surfaces are drawn in their true pose so the motion shows
-        let mut out = Vec::new();
-        for s in &self.surfaces {
-            if !s.active {
-                continue;
-            }
-            let shape = if s.invariant && s.pose != Pose::default() {
-                s.reference.moved(&s.pose)
-            } else {
-                s.shape.clone()
-            };
-            let mesh = match &shape {
-                Shape::Mesh(m) => m.triangles(),
-                _ => shape.mesh(plane_half),
-            };
-            out.push((s.wall, mesh));
-        }
+    /// Meshes of the active walls' surfaces in their current pose, with
+    /// wall index, in scenario order.
+    pub fn drawn(&self, plane_half: f64) -> Vec<(u32, Mesh)> {
+        let a = (self.analytic.iter())
+            .filter(|s| s.active)
+            .map(|s| (s.wall, s.drawn(plane_half)));
+        let m = (self.meshes.iter())
+            .filter(|s| s.active)
+            .map(|s| (s.wall, s.drawn(plane_half)));
+        let mut out: Vec<_> = a.chain(m).collect();
+        // stable: each wall's surfaces keep their order within a kind
+        out.sort_by_key(|(w, _)| *w);
         out
     }
 }
