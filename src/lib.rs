@@ -56,6 +56,7 @@ pub mod error;
 pub mod files;
 pub mod flow;
 pub mod forces;
+pub mod furnace;
 pub mod insert;
 pub mod integrate;
 pub mod isa;

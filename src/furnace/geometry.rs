@@ -1,0 +1,1 @@
+//! The chute trough and other generated furnace meshes.

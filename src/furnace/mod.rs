@@ -1,0 +1,75 @@
+//! The blast-furnace charging case: bell-less top charging through a
+//! rotating, tilting chute (the paper's introduction and Fig. 18).
+//!
+//! The furnace's axis is the z axis through the origin, up is +z (a
+//! furnace scenario's gravity points along -z). A scenario's `[furnace]`
+//! table ([`spec`]) names the throat, the chute, the feeder tube and the
+//! charging program; [`expand`] turns it into ordinary walls and inflows,
+//! with the chute's triangles generated from its parameters
+//! ([`geometry`]), so a user changes a number, not a CAD file. [`Layout`]
+//! is what the analysis reads back. [`trajectory`] is the point-mass model
+//! of a particle's path down the chute and through the air. docs/furnace.md
+//! states the conventions and every metric.
+
+pub mod geometry;
+pub mod trajectory;
+
+use glam::DVec3;
+
+/// A furnace scenario as the analysis needs it, resolved from its
+/// `[furnace]` table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Height (m) of the initial, flat burden surface (the stock level).
+    pub stock_level: f64,
+    /// Radius (m) of the throat wall.
+    pub throat_radius: f64,
+    /// The chute's hinge point (m), on the furnace axis.
+    pub pivot: DVec3,
+    /// Length (m) of the chute's trough along its axis.
+    pub chute_length: f64,
+    /// The chute wall's name (its `series.csv` columns).
+    pub chute_wall: String,
+    /// The chute's rotation speed about +z (rev/min, signed).
+    pub rpm: f64,
+    /// The batches in charging order.
+    pub batches: Vec<BatchInfo>,
+}
+
+/// One batch of a charging program, resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchInfo {
+    /// The batch's name (its inflow's name, `series.csv` columns).
+    pub name: String,
+    /// Index of its material (the particle frames' `material`).
+    pub material: u16,
+    /// The material's name.
+    pub material_name: String,
+    /// Mass charged (kg).
+    pub mass: f64,
+    /// Time (s) the feed starts at the feeder's top.
+    pub feed_start: f64,
+    /// Time (s) the feed ends.
+    pub feed_end: f64,
+    /// The rings, in order.
+    pub rings: Vec<Ring>,
+}
+
+/// One ring of a batch: the chute at one tilt for a number of rotations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ring {
+    /// The chute's tilt from the vertical (degrees).
+    pub tilt_deg: f64,
+    /// Chute rotations at this tilt.
+    pub rotations: f64,
+    /// Time (s) the chute reaches this tilt.
+    pub start: f64,
+    /// Time (s) the chute leaves it.
+    pub end: f64,
+}
+
+/// The furnace of a scenario that has a `[furnace]` table, resolved.
+pub fn layout(loaded: &crate::scenario::Loaded) -> Option<Layout> {
+    let _ = loaded;
+    None
+}

@@ -1,0 +1,1 @@
+//! The point-mass model of the chute.
