@@ -12,7 +12,11 @@
 //! states the conventions and every metric.
 
 pub mod geometry;
+pub mod program;
+pub mod spec;
 pub mod trajectory;
+
+pub use spec::FurnaceSpec;
 
 use glam::DVec3;
 
@@ -68,8 +72,28 @@ pub struct Ring {
     pub end: f64,
 }
 
-/// The furnace of a scenario that has a `[furnace]` table, resolved.
+/// The furnace of a scenario that has a valid `[furnace]` table.
 pub fn layout(loaded: &crate::scenario::Loaded) -> Option<Layout> {
-    let _ = loaded;
-    None
+    let f = loaded.scenario.furnace.as_ref()?;
+    let r = crate::scenario::build::furnace::resolve(&loaded.scenario)?;
+    let batches = (f.batches.iter().zip(r.timeline.batches))
+        .map(|(b, t)| BatchInfo {
+            name: b.name.clone(),
+            material: loaded.setup.material_index(&b.material).unwrap_or(0),
+            material_name: b.material.clone(),
+            mass: b.mass,
+            feed_start: t.feed_start,
+            feed_end: t.feed_end,
+            rings: t.rings,
+        })
+        .collect();
+    Some(Layout {
+        stock_level: f.stock_level,
+        throat_radius: f.throat_radius,
+        pivot: DVec3::new(0.0, 0.0, r.pivot_z),
+        chute_length: f.chute.length,
+        chute_wall: crate::scenario::build::furnace::WALLS[3].to_string(),
+        rpm: f.chute.rpm,
+        batches,
+    })
 }

@@ -43,6 +43,10 @@ pub struct Scenario {
     /// `[checks]`: blow-up detection in the run loop.
     #[serde(default)]
     pub checks: Checks,
+    /// `[furnace]`: a blast furnace's throat, chute and charging program,
+    /// which add walls and inflows (docs/furnace.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub furnace: Option<crate::furnace::FurnaceSpec>,
 }
 
 /// `[checkpoint]`: when a run saves its complete state (docs/checkpoints.md).
@@ -412,6 +416,11 @@ pub struct WallSpec {
     /// of `[contact]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
+    /// A mesh generated in place of a `file` (triangles in m, before the
+    /// placement keys), for the walls a `[furnace]` table adds; never read
+    /// from or written to a scenario file.
+    #[serde(skip)]
+    pub triangles: Option<std::sync::Arc<Vec<[glam::DVec3; 3]>>>,
 }
 
 /// `[walls.rotation]`: rotation about a fixed axis.

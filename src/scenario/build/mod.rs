@@ -7,6 +7,7 @@
 mod check;
 mod contact;
 mod flow;
+pub mod furnace;
 mod materials;
 mod mesh;
 mod motion;
@@ -182,6 +183,9 @@ fn series_names(c: &mut Check, s: &Scenario) {
 /// Checks every value and converts. All problems are returned at once.
 pub fn build(s: &Scenario) -> Result<Setup, Vec<Issue>> {
     let mut c = Check::default();
+    // a furnace adds its walls and inflows, then all is checked as one
+    let expanded = furnace::expand(&mut c, s);
+    let s = expanded.as_ref().unwrap_or(s);
     let run = sections::run(&mut c, &s.run);
     sections::neighbor(&mut c, &s.neighbor);
     let contact = contact::contact(&mut c, &s.contact);
