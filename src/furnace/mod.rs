@@ -97,3 +97,30 @@ pub fn layout(loaded: &crate::scenario::Loaded) -> Option<Layout> {
         batches,
     })
 }
+
+/// The charging program in words, a line per batch and per ring, as
+/// `scree check` prints it.
+pub fn program_lines(f: &Layout) -> Vec<String> {
+    let mut out = vec![format!(
+        "furnace: throat radius {} m, stock level z = {} m, chute `{}` {} m long hinged at z = {} m, {} rpm",
+        f.throat_radius, f.stock_level, f.chute_wall, f.chute_length, f.pivot.z, f.rpm
+    )];
+    for b in &f.batches {
+        out.push(format!(
+            "batch `{}`: {} kg of {}, fed from {:.3} s to {:.3} s at {:.4} kg/s",
+            b.name,
+            b.mass,
+            b.material_name,
+            b.feed_start,
+            b.feed_end,
+            b.mass / (b.feed_end - b.feed_start)
+        ));
+        for r in &b.rings {
+            out.push(format!(
+                "  ring: tilt {} degrees, {} rotations, from {:.3} s to {:.3} s at the chute",
+                r.tilt_deg, r.rotations, r.start, r.end
+            ));
+        }
+    }
+    out
+}

@@ -53,6 +53,11 @@ pub fn text(loaded: &Loaded, prep: &Prepared) -> String {
             f.name, f.start, f.density
         ));
     }
+    if let Some(f) = crate::furnace::layout(loaded) {
+        for l in crate::furnace::program_lines(&f) {
+            line(l);
+        }
+    }
     for (k, o) in s.outflows.iter().enumerate() {
         let orifice = o
             .orifice_diameter
