@@ -100,3 +100,76 @@ pub fn box_with(edits: &[(&str, &str)]) -> String {
         .iter()
         .fold(BOX.to_string(), |t, (from, to)| edit(&t, from, to))
 }
+
+/// A small furnace: a 0.1 m throat charged with a coke batch then an ore
+/// batch, two rings each, through a 0.08 m chute at 120 rpm (0.5 s a turn).
+pub const FURNACE: &str = r#"[run]
+duration = 1.5
+dt = 8e-6
+seed = 2
+
+[contact]
+kn = 2.0e4
+ks = 5.7e3
+
+[contact.pp]
+restitution = 0.4
+mu_s = 0.6
+mu_r = 0.1
+mu_t = 0.1
+
+[contact.wp]
+restitution = 0.4
+mu_s = 0.5
+mu_r = 0.1
+mu_t = 0.1
+
+[output]
+series_interval = 0.05
+frame_interval = 0.25
+
+[[materials]]
+name = "coke"
+density = 1050.0
+
+[[materials]]
+name = "ore"
+density = 3500.0
+
+[[materials]]
+name = "steel"
+
+[furnace]
+throat_radius = 0.1
+throat_height = 0.1
+material = "steel"
+
+[furnace.chute]
+length = 0.08
+width = 0.045
+pivot_height = 0.16
+rpm = 120.0
+azimuth = 30.0
+tilt_speed = 100.0
+material = "steel"
+
+[furnace.feeder]
+radius = 0.018
+length = 0.04
+gap = 0.01
+
+[[furnace.batches]]
+name = "coke"
+material = "coke"
+mass = 0.03
+radius = { distribution = "uniform", min = 0.003, max = 0.0035 }
+rings = [{ tilt = 40.0, rotations = 0.5 }, { tilt = 30.0, rotations = 0.5 }]
+
+[[furnace.batches]]
+name = "ore"
+material = "ore"
+mass = 0.05
+radius = { distribution = "uniform", min = 0.0025, max = 0.003 }
+gap = 0.05
+rings = [{ tilt = 35.0, rotations = 0.5 }, { tilt = 25.0, rotations = 0.5 }]
+"#;

@@ -1,0 +1,188 @@
+//! The furnace case as a scenario: the `[furnace]` table expands into a
+//! chute that turns about the furnace axis and tilts ring by ring about
+//! its hinge, batches whose mass is all accounted for per material, the
+//! same bits on one and two threads and across a resume in mid-charge, and
+//! bad keys refused by name.
+
+mod support;
+
+use glam::DVec3;
+use scree::scenario::Loaded;
+use support::binary::*;
+use support::scenarios::{FURNACE, edit};
+
+fn loaded(text: &str, sets: &[&str]) -> Loaded {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Loaded::from_text("furnace.toml", text, &sets).expect("the scenario is valid")
+}
+
+/// The chute's tip, the end of its trough's axis, is where the program
+/// puts it: `pivot + L (sin a cos psi, sin a sin psi, -cos a)` with the
+/// tilt `a` of the ring and the azimuth `psi = psi_0 + omega t`, to
+/// rounding, at times inside two rings and during a move between them.
+#[test]
+fn the_chute_turns_about_the_axis_and_tilts_about_its_hinge() {
+    let l = loaded(FURNACE, &[]);
+    let layout = scree::furnace::layout(&l).expect("a furnace");
+    let mut walls = scree::walls::WallSet::new(l.setup.walls.clone());
+    let k = walls.walls.iter().position(|w| w.name == "chute").unwrap();
+    let s = walls
+        .meshes
+        .iter()
+        .position(|s| s.wall as usize == k)
+        .unwrap();
+    let (zp, len) = (layout.pivot.z, layout.chute_length);
+    assert!((zp - 0.16).abs() < 1e-15);
+    let omega = 120.0 * std::f64::consts::TAU / 60.0;
+    let ring = |b: usize, j: usize| &layout.batches[b].rings[j];
+    // 0.5 s into the first ring; halfway through the move from 40 to 30
+    // degrees (100 degrees/s); inside the ore's second ring
+    let mid_move = 0.5 * (ring(0, 0).end + ring(0, 1).start);
+    for (t, tilt) in [
+        (ring(0, 0).start + 0.1, 40.0),
+        (mid_move, 35.0),
+        (0.5 * (ring(1, 1).start + ring(1, 1).end), 25.0),
+    ] {
+        walls.update(t);
+        let m = &walls.meshes[s].shape;
+        let tip = m.to_world(DVec3::new(0.0, 0.0, zp - len));
+        let (a, psi) = (f64::to_radians(tilt), 30f64.to_radians() + omega * t);
+        let want = DVec3::new(0.0, 0.0, zp)
+            + len * DVec3::new(a.sin() * psi.cos(), a.sin() * psi.sin(), -a.cos());
+        assert!(
+            (tip - want).length() < 1e-12,
+            "t = {t}: tip {tip}, want {want}"
+        );
+    }
+}
+
+/// Every kilogram charged is in the furnace, per material, exactly: each
+/// material's particles, summed in id order (the order they came in),
+/// give the ledger's charged mass to the bit, and each batch charged its
+/// mass to within one particle.
+#[test]
+fn the_mass_charged_is_in_the_furnace_per_material() {
+    let l = loaded(FURNACE, &[]);
+    let mut sim = l.prepare().unwrap().sim;
+    let steps = (1.5 / sim.params.dt).round() as u64;
+    sim.steps_while(steps, |_| true);
+    let p = &sim.state.particles;
+    let mut order: Vec<usize> = (0..p.len()).collect();
+    order.sort_by_key(|&k| p.id[k]);
+    let led = &sim.state.flow.ledger;
+    assert_eq!(led.deleted, 0);
+    for (m, batch, mass, r_max) in [(0u16, "coke", 0.03, 0.0035), (1, "ore", 0.05, 0.003)] {
+        let in_furnace = order
+            .iter()
+            .filter(|&&k| p.material[k] == m)
+            .fold(0.0, |a, &k| a + p.mass[k]);
+        assert_eq!(in_furnace, led.material_inserted[m as usize], "{batch}");
+        let density = if m == 0 { 1050.0 } else { 3500.0 };
+        let one = support::sphere_mass(r_max, density);
+        assert!(
+            in_furnace <= mass && mass - in_furnace < one,
+            "{batch}: {in_furnace} kg charged of {mass} kg"
+        );
+        // nothing escaped the throat: every particle is above the stock level
+        assert!(order.iter().all(|&k| p.x[k].z > 0.0));
+    }
+}
+
+/// The same bits on one and two threads, and a resume from a checkpoint
+/// in the middle of the ore batch continues to the same series and frames.
+#[test]
+fn furnace_bits_do_not_depend_on_threads_or_a_resume() {
+    let dir = tmpdir("furnace", "bits");
+    let scenario = write(&dir, "furnace.toml", FURNACE);
+    let run = |name: &str, threads: &str| {
+        let out = dir.join(name);
+        scree_ok(&[
+            "run",
+            arg(&scenario),
+            "--out",
+            arg(&out),
+            "-q",
+            "--threads",
+            threads,
+            "--set",
+            "checkpoint.interval=0.5",
+            "--set",
+            "checkpoint.keep=5",
+        ]);
+        out
+    };
+    let (a, b) = (run("a", "2"), run("b", "1"));
+    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
+    for k in 0..=6 {
+        let f = format!("frames/particles_{k:06}.vtu");
+        assert_eq!(read(&a, &f), read(&b, &f), "{f}");
+    }
+    // t = 1.0 s: the ore's second ring is being charged
+    let from = "checkpoint-000000125000.bin";
+    std::fs::remove_file(b.join("frames/particles_000006.vtu")).unwrap();
+    scree_ok(&["resume", arg(&b), "--from", from, "-q", "--threads", "2"]);
+    assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
+    for k in 4..=6 {
+        let f = format!("frames/particles_{k:06}.vtu");
+        assert_eq!(read(&a, &f), read(&b, &f), "{f} after the resume");
+    }
+}
+
+/// A bad `[furnace]` value is refused on its key with its line, and
+/// `scree check` exits with status 2.
+#[test]
+fn bad_furnace_keys_are_named() {
+    let dir = tmpdir("furnace", "keys");
+    for (from, to, expect) in [
+        (
+            "width = 0.045",
+            "width = 0.045\nprofile = \"vee\"",
+            "`furnace.chute.profile`: value \"vee\" is not allowed; allowed: \"semicircle\", \"rectangle\"",
+        ),
+        (
+            "radius = 0.018",
+            "radius = 0.03",
+            "`furnace.feeder.radius`: value 0.03 m must be below half the chute's width",
+        ),
+        (
+            "throat_radius = 0.1",
+            "throat_radius = 0.06",
+            "`furnace.batches[0].rings[0].tilt`: the chute's tip would reach 0.0687 m from the axis",
+        ),
+        (
+            "gap = 0.05",
+            "start = 0.3",
+            "`furnace.batches[1].start`: value 0.3 s comes before the previous batch's feed ends",
+        ),
+        (
+            "material = \"ore\"\nmass",
+            "material = \"sinter\"\nmass",
+            "`furnace.batches[1].material`: value \"sinter\" is not a [[materials]] name",
+        ),
+        (
+            "rpm = 120.0",
+            "rpm = 0.0",
+            "`furnace.chute.rpm`: value 0 is not allowed",
+        ),
+        (
+            "seed = 2",
+            "seed = 2\ngravity = [0.0, -9.81, 0.0]",
+            "`run.gravity`: value [0.0, -9.81, 0.0]: a [furnace] needs gravity along -z",
+        ),
+    ] {
+        let text = edit(FURNACE, from, to);
+        let f = write(&dir, "bad.toml", &text);
+        let o = scree(&["check", arg(&f)]);
+        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains(expect), "{to}: {e}");
+        assert!(e.contains("bad.toml:"), "the message names the place: {e}");
+    }
+    let clash = format!(
+        "{FURNACE}\n[[walls]]\nname = \"chute\"\nkind = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n"
+    );
+    let f = write(&dir, "clash.toml", &clash);
+    let e = failed_with(&scree(&["check", arg(&f)]), 2);
+    assert!(e.contains("walls[0] is also named \"chute\""), "{e}");
+}
