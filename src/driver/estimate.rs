@@ -62,6 +62,10 @@ pub struct Estimate {
     pub particles: u64,
     /// Time steps of the run.
     pub steps: u64,
+    /// Particle-steps of the run: each group's particles for every step,
+    /// each inflow's for the steps after they come in (fed at its rate
+    /// from its start until its mass or stop), outflows aside.
+    pub particle_steps: f64,
     /// Peak memory (bytes) once the bed is packed, which refusals use, and
     /// while the particles are still as placed (inflows' counted packed).
     pub memory: u64,
@@ -146,20 +150,33 @@ fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
             Target::Mass(m) => count_of(m, mean_mass(&g.radius, g.density)),
         })
         .collect();
-    let per_inflow: Vec<u64> = setup
+    let t_from = crate::sim::time_of(from, dt);
+    // (particles, particle-seconds from t_from to the end) per inflow
+    let (per_inflow, inflow_seconds): (Vec<u64>, Vec<f64>) = setup
         .inflows
         .iter()
         .map(|f| {
             let elapsed = (f.stop.min(duration) - f.start).max(0.0);
             let each = mean_mass(&f.radius, f.density);
             let by_mass = count_of(f.total_mass, each);
-            let by_rate = match f.rate {
-                Rate::Mass(r) => count_of(r * elapsed, each),
-                Rate::Particles(r) => whole((r * elapsed).ceil()),
+            let (by_rate, per_second) = match f.rate {
+                Rate::Mass(r) => (count_of(r * elapsed, each), r / each),
+                Rate::Particles(r) => (whole((r * elapsed).ceil()), r),
             };
-            by_rate.min(by_mass)
+            let n = by_rate.min(by_mass);
+            // fed evenly over `feeding` seconds from its start
+            let feeding = (n as f64 / per_second).min(elapsed).max(1e-300);
+            let present = |t: f64| {
+                let u = (t - f.start).max(0.0);
+                if u <= feeding {
+                    0.5 * u * u / feeding
+                } else {
+                    u - 0.5 * feeding
+                }
+            };
+            (n, n as f64 * (present(duration) - present(t_from)).max(0.0))
         })
-        .collect();
+        .unzip();
     let n = per_group
         .iter()
         .chain(&per_inflow)
@@ -210,11 +227,14 @@ fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
     } else {
         0
     };
+    let group_steps = per_group.iter().sum::<u64>() as f64 * (to - from) as f64;
+    let particle_steps = group_steps + inflow_seconds.iter().sum::<f64>() / dt;
     Estimate {
         per_group,
         per_inflow,
         particles: n,
         steps: to - from,
+        particle_steps,
         memory: BASE_MEMORY.saturating_add(packed(n)),
         memory_placed,
         frames,
@@ -229,12 +249,12 @@ fn span(loaded: &Loaded, from: u64, plan: &super::Plan) -> Estimate {
 /// give 8.1e6 and 9.4e6 (Zen 2); the lower is taken.
 const RATE_PER_PROBE: f64 = 8.0e6;
 
-/// The projected run time (s) on one thread of this machine, from a
-/// clock probe (a few milliseconds); two threads take 0.6-0.7 of it on
-/// the drum.
+/// The projected run time (s) on one thread of this machine, from its
+/// particle-steps and a clock probe (a few milliseconds); two threads take
+/// 0.6-0.7 of it on the drum.
 pub fn projected_seconds(e: &Estimate) -> f64 {
     let probe = crate::machine::clock_probe();
-    e.particles as f64 * e.steps as f64 / (RATE_PER_PROBE * probe)
+    e.particle_steps / (RATE_PER_PROBE * probe)
 }
 
 /// Seconds as `3.2 s`, `4 min`, `2.5 h`, `3 days`.
@@ -247,9 +267,13 @@ pub fn duration(s: f64) -> String {
     }
 }
 
-/// The estimate as lines for `scree check` and the start of `scree run`.
+/// The estimate as lines for `scree check` and the start of `scree run`;
+/// a run of more than a day on one thread also gets the time at ideal
+/// scaling on 16, 128 and 1024 cores (its particle-steps shared evenly),
+/// the least a run on that many cores or MPI ranks can take.
 pub fn lines(e: &Estimate) -> Vec<String> {
-    vec![
+    let one = projected_seconds(e);
+    let mut out = vec![
         format!(
             "estimate: {} particles ({}), peak memory about {} as placed, {} once packed",
             e.particles,
@@ -273,11 +297,22 @@ pub fn lines(e: &Estimate) -> Vec<String> {
             bytes(e.disk_series)
         ),
         format!(
-            "estimate: {} steps, about {} on one thread of this machine",
+            "estimate: {} steps, {:.3e} particle-steps, about {} on one thread of this machine",
             e.steps,
-            duration(projected_seconds(e))
+            e.particle_steps,
+            duration(one)
         ),
-    ]
+    ];
+    if one > 86400.0 {
+        let on = |n: f64| format!("{} on {n}", duration(one / n));
+        out.push(format!(
+            "estimate: at ideal scaling, at least {}, {} and {} cores",
+            on(16.0),
+            on(128.0),
+            on(1024.0)
+        ));
+    }
+    out
 }
 
 /// Memory available to a new process (bytes): `MemAvailable` of
