@@ -175,8 +175,8 @@ pub struct AnalyzeArgs {
 /// `scree reproduce`'s options.
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// The paper's case: drum-60, drum-100 or ledge.
-    #[arg(value_parser = ["drum-60", "drum-100", "ledge"])]
+    /// The case: drum-60, drum-100, ledge or furnace.
+    #[arg(value_parser = ["drum-60", "drum-100", "ledge", "furnace"])]
     pub case: String,
     /// Output directory: one run directory per combination, report.md, report.json, plots/, pictures/.
     #[arg(long, value_name = "DIR")]

@@ -18,7 +18,7 @@ use std::time::Instant;
 /// What a reproduction runs: the arguments of `scree reproduce`.
 #[derive(Clone, Debug, Default)]
 pub struct MatrixOptions {
-    /// The paper's case: `drum-60`, `drum-100` or `ledge`.
+    /// The case: `drum-60`, `drum-100`, `ledge` or `furnace`.
     pub case: String,
     /// The directory of the run directories and the report.
     pub out: PathBuf,
@@ -63,7 +63,7 @@ impl Matrix {
     pub fn load(o: &MatrixOptions) -> Result<Matrix, Error> {
         let Some(builtin) = CASES.iter().find(|c| c.0 == o.case) else {
             return Err(input(format!(
-                "unknown case `{}`; allowed: drum-60, drum-100, ledge",
+                "unknown case `{}`; allowed: drum-60, drum-100, ledge, furnace",
                 o.case
             )));
         };

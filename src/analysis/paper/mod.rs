@@ -18,12 +18,19 @@ use crate::scenario::Loaded;
 use serde_json::Value;
 use std::path::Path;
 
-/// The paper's cases, with their built-in scenarios.
-pub const CASES: [(&str, &str); 3] = [
+/// The paper's cases, with their built-in scenarios: its drum at 60 and
+/// 100 rpm and its ledge, and the furnace charging its introduction is
+/// about (`scenarios/furnace-lab.toml`).
+pub const CASES: [(&str, &str); 4] = [
     ("drum-60", include_str!("../../../scenarios/drum-60.toml")),
     ("drum-100", include_str!("../../../scenarios/drum-100.toml")),
     ("ledge", include_str!("../../../scenarios/ledge.toml")),
+    ("furnace", include_str!("../../../scenarios/furnace-lab.toml")),
 ];
+
+/// The seeds of each bending model's furnace runs: the run-to-run spread
+/// that a model's effect is measured against.
+pub const FURNACE_SEEDS: [u64; 3] = [1, 2, 3];
 
 /// One model combination.
 #[derive(Clone, Debug, PartialEq)]
@@ -34,18 +41,39 @@ pub struct Combo {
     pub label: String,
     /// `nrd` or `rd`.
     pub damping: &'static str,
-    /// `ssr` or `rsr`.
+    /// `ssr`, `rsr` or `objective`.
     pub bending: &'static str,
     /// Twisting friction on.
     pub twisting: bool,
     /// Rolling and twisting coefficients halved (the ledge's Fig. 4e).
     pub halved: bool,
+    /// `run.seed`, where the case repeats a combination over seeds; `None`:
+    /// the scenario's.
+    pub seed: Option<u64>,
 }
 
 /// The combinations of a case: damping x bending x twisting in the paper's
-/// figure order, and for the ledge Fig. 4e (RD SSR Twist, mu_r and mu_t halved).
+/// figure order, and for the ledge Fig. 4e (RD SSR Twist, mu_r and mu_t
+/// halved); for the furnace, NRD with twisting under each bending model
+/// (SSR, RSR, objective) on each of [`FURNACE_SEEDS`].
 pub fn combos(case: &str) -> Vec<Combo> {
     let mut out = Vec::new();
+    if case == "furnace" {
+        for bending in ["ssr", "rsr", "objective"] {
+            for seed in FURNACE_SEEDS {
+                out.push(Combo {
+                    name: format!("nrd-{bending}-twist-seed{seed}"),
+                    label: format!("NRD {} Twist, seed {seed}", bending.to_uppercase()),
+                    damping: "nrd",
+                    bending,
+                    twisting: true,
+                    halved: false,
+                    seed: Some(seed),
+                });
+            }
+        }
+        return out;
+    }
     for damping in ["nrd", "rd"] {
         for bending in ["ssr", "rsr"] {
             for twisting in [true, false] {
@@ -64,6 +92,7 @@ pub fn combos(case: &str) -> Vec<Combo> {
                     bending,
                     twisting,
                     halved: false,
+                    seed: None,
                 });
             }
         }
@@ -76,6 +105,7 @@ pub fn combos(case: &str) -> Vec<Combo> {
             bending: "ssr",
             twisting: true,
             halved: true,
+            seed: None,
         });
     }
     out
@@ -89,6 +119,9 @@ pub fn combo_sets(base: &Loaded, c: &Combo) -> Vec<String> {
         format!("contact.bending={}", c.bending),
         format!("contact.twisting={}", c.twisting),
     ];
+    if let Some(seed) = c.seed {
+        s.push(format!("run.seed={seed}"));
+    }
     if c.halved {
         let k = &base.scenario.contact;
         for (kind, p) in [("pp", &k.pp), ("wp", &k.wp)] {

@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// What a report is about, besides the outcomes.
 pub struct Report<'a> {
-    /// `drum-60`, `drum-100` or `ledge`.
+    /// `drum-60`, `drum-100`, `ledge` or `furnace`.
     pub case: &'a str,
     /// The directory the runs are in and the report goes to.
     pub out: &'a Path,
