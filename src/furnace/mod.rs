@@ -4,12 +4,13 @@
 //! The furnace's axis is the z axis through the origin, up is +z (a
 //! furnace scenario's gravity points along -z). A scenario's `[furnace]`
 //! table ([`spec`]) names the throat, the chute, the feeder tube and the
-//! charging program; [`expand`] turns it into ordinary walls and inflows,
-//! with the chute's triangles generated from its parameters
-//! ([`geometry`]), so a user changes a number, not a CAD file. [`Layout`]
-//! is what the analysis reads back. [`trajectory`] is the point-mass model
-//! of a particle's path down the chute and through the air. docs/furnace.md
-//! states the conventions and every metric.
+//! charging program; the scenario's validator turns it into ordinary walls
+//! and inflows, with the chute's triangles generated from its parameters
+//! ([`geometry`]) and the chute's tilt program and the batches' feed times
+//! from the rings ([`program`]), so a user changes a number, not a CAD
+//! file. [`Layout`] is what the analysis reads back. [`trajectory`] is the
+//! point-mass model of a particle's path down the chute and through the
+//! air. docs/furnace.md states the conventions and every metric.
 
 pub mod geometry;
 pub mod program;

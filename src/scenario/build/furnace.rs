@@ -60,7 +60,7 @@ pub(super) fn expand(c: &mut Check, s: &Scenario) -> Option<Scenario> {
     Some(out)
 }
 
-/// Resolves `f` as [`expand`] does, for a scenario that built.
+/// Resolves the `[furnace]` of a scenario that built, as its expansion did.
 pub fn resolve(s: &Scenario) -> Option<Resolved> {
     let f = s.furnace.as_ref()?;
     let mut c = Check::default();
