@@ -201,6 +201,7 @@ mod tests {
             radius: vec![0.007; points.len()],
             v: points.iter().map(|&(x, z)| DVec3::new(x, 0.0, z)).collect(),
             w: vec![DVec3::new(0.0, w, 0.0); points.len()],
+            material: vec![0; points.len()],
         }
     }
 

@@ -23,6 +23,10 @@ pub struct Frame {
     pub v: Vec<DVec3>,
     /// Angular velocities (rad/s).
     pub w: Vec<DVec3>,
+    /// Materials: the index into the scenario's `[[materials]]` of each
+    /// particle; 0 for every particle of a frame written without a
+    /// `material` array.
+    pub material: Vec<u16>,
 }
 
 impl Frame {
@@ -153,7 +157,11 @@ fn parse_vtu(bytes: &[u8]) -> Result<Frame, String> {
             .get(a.offset..a.offset + 8)
             .ok_or_else(|| format!("`{name}`: offset past the end"))?;
         let len = u64::from_le_bytes(head.try_into().expect("8 bytes")) as usize;
-        let width = if vtype == "Float64" { 8 } else { 4 } * comps;
+        let width = match vtype {
+            "Float64" => 8,
+            "UInt16" => 2,
+            _ => 4,
+        } * comps;
         if len != width * n {
             return Err(format!(
                 "`{name}`: {len} bytes for {n} points, expected {}",
@@ -174,8 +182,17 @@ fn parse_vtu(bytes: &[u8]) -> Result<Frame, String> {
             .map(|c| DVec3::new(c[0], c[1], c[2]))
             .collect()
     };
+    let material = if arrays.iter().any(|a| a.name == "material") {
+        block("material", "UInt16", 1)?
+            .chunks_exact(2)
+            .map(|c| u16::from_le_bytes(c.try_into().expect("2 bytes")))
+            .collect()
+    } else {
+        vec![0; n]
+    };
     Ok(Frame {
         time: f64::NAN,
+        material,
         id: block("id", "UInt32", 1)?
             .chunks_exact(4)
             .map(|c| u32::from_le_bytes(c.try_into().expect("4 bytes")))
@@ -228,6 +245,7 @@ mod tests {
         assert_eq!(f.radius, p.radius);
         assert_eq!(f.v, p.v);
         assert_eq!(f.w, p.w);
+        assert_eq!(f.material, p.material);
 
         let mut pvd = crate::output::Pvd::new(&dir.join("particles.pvd"));
         pvd.add(0.0, "p.vtu").unwrap();

@@ -3,14 +3,15 @@
 //! A run directory is read back as written by `scree run`: `summary.json`
 //! (the resolved scenario: geometry, gravity, densities), `series.csv` and
 //! the particle frames listed in `particles.pvd`. The case is told from the
-//! scenario: an outflow with an `orifice_diameter` makes a hopper; then
-//! from the walls: a rotating wall makes a drum, a fixed horizontal plate a
-//! ledge.
-//! Definitions: docs/reproduce.md.
+//! scenario: a `[furnace]` table makes a furnace; an outflow with an
+//! `orifice_diameter` a hopper; then from the walls: a rotating wall makes
+//! a drum, a fixed horizontal plate a ledge.
+//! Definitions: docs/reproduce.md, and docs/furnace.md for the furnace.
 
 pub mod drum;
 pub mod error;
 pub mod frames;
+pub mod furnace;
 pub mod hopper;
 pub mod ledge;
 pub mod paper;
@@ -20,6 +21,7 @@ pub mod stats;
 pub use drum::{DrumGeometry, DrumMetrics};
 pub use error::AnalysisError;
 pub use frames::Frame;
+pub use furnace::FurnaceMetrics;
 pub use hopper::{HopperGeometry, HopperMetrics};
 pub use ledge::{LedgeGeometry, LedgeMetrics};
 pub use series::Table;
@@ -52,9 +54,15 @@ pub enum Case {
         /// What the hopper metrics need from the scenario.
         geometry: HopperGeometry,
     },
+    /// A blast furnace charged through a rotating chute.
+    Furnace {
+        /// The furnace's throat, chute and charging program.
+        layout: crate::furnace::Layout,
+    },
 }
 
-/// The metrics of one run, tagged by case (`"case": "drum"`, `"ledge"` or `"hopper"`).
+/// The metrics of one run, tagged by case (`"case": "drum"`, `"ledge"`,
+/// `"hopper"` or `"furnace"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "case", rename_all = "lowercase")]
 pub enum Metrics {
@@ -64,6 +72,8 @@ pub enum Metrics {
     Ledge(LedgeMetrics),
     /// A hopper's metrics.
     Hopper(HopperMetrics),
+    /// A furnace's metrics, per batch.
+    Furnace(FurnaceMetrics),
 }
 
 /// A finished run directory.
@@ -171,15 +181,22 @@ impl RunDir {
                 };
                 hopper::metrics(&geometry, &self.series, at, self.density()).map(Metrics::Hopper)
             }
+            Case::Furnace { layout } => {
+                furnace::of_run(self, &layout, &furnace::Options::default()).map(Metrics::Furnace)
+            }
         }
     }
 }
 
-/// Tells the case from a scenario: the first outflow with an
-/// `orifice_diameter` makes a hopper; otherwise, from the walls, the first
-/// spinning wall makes a drum, or the first horizontal plate that is never
-/// removed a ledge.
+/// Tells the case from a scenario: a `[furnace]` table makes a furnace
+/// (before any other rule: its chute spins, but it is no drum); the first
+/// outflow with an `orifice_diameter` a hopper; otherwise, from the walls,
+/// the first spinning wall makes a drum, or the first horizontal plate
+/// that is never removed a ledge.
 pub fn case_of(loaded: &Loaded) -> Result<Case, AnalysisError> {
+    if let Some(layout) = crate::furnace::layout(loaded) {
+        return Ok(Case::Furnace { layout });
+    }
     let g = loaded.setup.params.gravity;
     let down = g.normalize_or_zero();
     if down == glam::DVec3::ZERO {

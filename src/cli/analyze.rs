@@ -1,5 +1,6 @@
 //! `scree analyze`: the case's metrics of a finished run directory (and,
-//! for a hopper, its flow-rate figure, `DIR/hopper-discharge.png`).
+//! for a hopper, its flow-rate figure, `DIR/hopper-discharge.png`; for a
+//! furnace, its profile, ore/coke and particle figures, `DIR/furnace-*.png`).
 
 use super::AnalyzeArgs;
 use crate::analysis::{Metrics, RunDir};
@@ -8,6 +9,9 @@ use crate::error::Error;
 
 /// Human-readable lines of the metrics.
 pub fn text(m: &Metrics) -> String {
+    if let Metrics::Furnace(f) = m {
+        return crate::analysis::furnace::table(f);
+    }
     let v = serde_json::to_value(m).unwrap_or_default();
     let mut out = String::new();
     if let Some(obj) = v.as_object() {
@@ -46,6 +50,11 @@ pub(crate) fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
         let fig = a.dir.join("hopper-discharge.png");
         crate::render::figures::hopper_discharge(&fig, &run.series, h)?;
         eprintln!("figure: {}", fig.display());
+    }
+    if let Metrics::Furnace(f) = &m {
+        for fig in crate::render::furnace::figures(&run, f, &a.dir)? {
+            eprintln!("figure: {}", fig.display());
+        }
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&m).unwrap_or_default());

@@ -8,9 +8,11 @@
 //! - [`line_plot`]: curves against time (the kinetic-energy figures);
 //! - [`histogram_plot`]: step histograms overlaid;
 //! - [`figures`]: the plots and pictures of a reproduced case;
+//! - [`furnace`]: the furnace figures of `scree analyze`;
 //! - [`write_report`]: a reproduced case's report with its figures.
 
 pub mod figures;
+pub mod furnace;
 mod plots;
 mod report;
 pub use plots::{Curve, Hist, histogram_plot, line_plot, line_plot_at, palette};
