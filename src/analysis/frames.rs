@@ -257,6 +257,26 @@ mod tests {
     }
 
     #[test]
+    fn a_frame_without_materials_reads_as_material_0() {
+        let mut p = Particles::default();
+        for k in 0..3u32 {
+            p.push_sphere(k, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, 0.001, 1000.0);
+            p.material[k as usize] = 2;
+        }
+        let path = test_dir("frames_no_material").join("p.vtu");
+        crate::output::vtu::write_particles(&path, &p).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(parse_particles(&bytes).unwrap().material, vec![2; 3]);
+        // the array renamed (same length, so every offset holds): as if absent
+        let text =
+            String::from_utf8_lossy(&bytes).replace("Name=\"material\"", "Name=\"materiaX\"");
+        let mut renamed = bytes.clone();
+        let head = text.find("<AppendedData").unwrap();
+        renamed[..head].copy_from_slice(&text.as_bytes()[..head]);
+        assert_eq!(parse_particles(&renamed).unwrap().material, vec![0; 3]);
+    }
+
+    #[test]
     fn refuses_what_it_cannot_read() {
         assert!(parse_particles(b"<VTKFile>").is_err());
         let mut p = Particles::default();

@@ -18,12 +18,19 @@ pub fn figures(
 ) -> Result<Vec<PathBuf>, AnalysisError> {
     let mut out = Vec::new();
     let profile = dir.join("furnace-profile.png");
+    let edge = m.bin_radius_m.len() as f64 * m.bin_width_m;
+    let stock = Curve {
+        name: "stock level",
+        points: vec![(0.0, 0.0), (edge, 0.0)],
+        color: 7,
+    };
     let curves: Vec<Curve> = (m.batches.iter().enumerate())
         .map(|(k, b)| Curve {
             name: &b.name,
             points: points(&m.bin_radius_m, &b.profile.height_m),
             color: k,
         })
+        .chain([stock])
         .collect();
     line_plot(
         &profile,

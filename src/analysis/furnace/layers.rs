@@ -189,13 +189,12 @@ mod tests {
         // simple cubic fraction pi / 6: pi (r_o^2 - r_i^2) t rho pi / 6,
         // within 5 % (the lattice's columns counted in an annulus five
         // spacings wide)
-        for i in 1..bins.count {
+        for (i, &mass) in mc.iter().enumerate().skip(1) {
             let (ri, ro) = (i as f64 * bins.width, (i + 1) as f64 * bins.width);
             let want = PI * (ro * ro - ri * ri) * 0.06 * 1050.0 * PI / 6.0;
             assert!(
-                (mc[i] / want - 1.0).abs() < 0.05,
-                "bin {i}: {} vs {want}",
-                mc[i]
+                (mass / want - 1.0).abs() < 0.05,
+                "bin {i}: {mass} vs {want}"
             );
         }
     }

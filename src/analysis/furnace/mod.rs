@@ -181,7 +181,7 @@ pub fn batch_of(batches: &[BatchInfo], material: u16, t: f64) -> Option<usize> {
 /// Whether batch `b` is coke (see the module's docs).
 pub fn is_coke(b: &BatchInfo, o: &Options) -> bool {
     match &o.coke_materials {
-        Some(list) => list.iter().any(|m| *m == b.material_name),
+        Some(list) => list.contains(&b.material_name),
         None => b.material_name.to_lowercase().contains("coke"),
     }
 }
@@ -279,13 +279,12 @@ pub fn metrics(
     let mut bins: Option<Bins> = None;
     let mut oc_mass = Vec::new();
     let last_end = ends.iter().flatten().max().copied();
-    for k in 0..times.len() {
+    for (k, &t) in times.iter().enumerate() {
         // frames after the last batch's end add nothing
         if last_end.is_some_and(|e| k > e) {
             break;
         }
         let f = read(k)?;
-        let t = times[k];
         let mut of = Vec::with_capacity(f.len());
         for i in 0..f.len() {
             let id = f.id[i];
