@@ -37,16 +37,18 @@
 //!   batch (from its feed start to its end frame).
 //! - **Chute torque and power** ([`chute`]) over the same window.
 
+pub mod batches;
 pub mod chute;
 pub mod landing;
 pub mod layers;
 pub mod profile;
 mod text;
 
+pub use batches::{batch_of, end_frames, is_coke};
 pub use text::table;
 
 use super::{AnalysisError, Frame, RunDir, series::Table};
-use crate::furnace::{BatchInfo, Layout};
+use crate::furnace::Layout;
 use layers::Grain;
 use profile::{Bins, Profile};
 use serde::{Deserialize, Serialize};
@@ -167,38 +169,6 @@ pub struct OreCoke {
     /// Ore layer thickness over coke layer thickness per annulus (m/m);
     /// `null` where a layer is missing or the coke's is not positive.
     pub oc_thickness_ratio: Vec<Option<f64>>,
-}
-
-/// The batch (index into `batches`) of a particle of `material` first
-/// seen at time `t` (s): of the batches of that material whose feed
-/// started at or before `t`, the one that started last.
-pub fn batch_of(batches: &[BatchInfo], material: u16, t: f64) -> Option<usize> {
-    (0..batches.len())
-        .filter(|&b| batches[b].material == material && batches[b].feed_start <= t)
-        .max_by(|&a, &b| batches[a].feed_start.total_cmp(&batches[b].feed_start))
-}
-
-/// Whether batch `b` is coke (see the module's docs).
-pub fn is_coke(b: &BatchInfo, o: &Options) -> bool {
-    match &o.coke_materials {
-        Some(list) => list.contains(&b.material_name),
-        None => b.material_name.to_lowercase().contains("coke"),
-    }
-}
-
-/// The index of each batch's end frame among frames at `times` (s): the
-/// last frame before the next batch's feed starts, else the last frame;
-/// `None` where that frame is before the batch's own feed start.
-pub fn end_frames(batches: &[BatchInfo], times: &[f64]) -> Vec<Option<usize>> {
-    (0..batches.len())
-        .map(|b| {
-            let k = match batches.get(b + 1) {
-                Some(next) => times.iter().rposition(|&t| t < next.feed_start)?,
-                None => times.len().checked_sub(1)?,
-            };
-            (times[k] >= batches[b].feed_start).then_some(k)
-        })
-        .collect()
 }
 
 /// What one batch's end frame gives.
