@@ -181,6 +181,9 @@ fn streams_land_where_they_are_thrown_and_batches_keep_their_particles() {
         "{} vs {coke}",
         c.burden_mass_kg
     );
+    let figs = scree::render::furnace::figures(&run, &m, &out).unwrap();
+    assert_eq!(figs.len(), 4);
+    assert!(figs.iter().all(|f| f.is_file()));
     // no chute wall in this run: no torque, and no note about frames
     assert_eq!(c.chute.torque_axis_nm, None);
     assert!(

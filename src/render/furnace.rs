@@ -77,12 +77,18 @@ pub fn figures(
         .map(|m| m.name.clone())
         .collect();
     let half = 2.0 * m.bin_width_m;
+    let big = m.throat_radius_m;
     let side = dir.join("furnace-side.png");
     material_picture(
         &side,
         &f,
         &walls,
-        View::front(),
+        (
+            View::front(),
+            [-big, big],
+            [m.stock_level_m, m.stock_level_m + 0.5 * big],
+            None,
+        ),
         |x| x.y.abs() < half,
         &names,
         &format!("Side view at {:.2} s, slab |y| < {half:.3} m", f.time),
@@ -97,10 +103,10 @@ pub fn figures(
         &top,
         &f,
         &walls,
-        above,
+        (above, [-big, big], [-big, big], Some(big)),
         |_| true,
         &names,
-        &format!("Top view at {:.2} s", f.time),
+        &format!("Top view at {:.2} s, throat circle r = {big:.3} m", f.time),
     )?;
     out.push(top);
     Ok(out)
@@ -114,13 +120,18 @@ fn points(r: &[f64], y: &[Option<f64>]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// How a picture looks at the scene: the view, the horizontal and
+/// vertical view ranges (m) it shows at least, and the radius (m) of a
+/// circle about the origin to outline (the throat, seen from above).
+type Scene = (View, [f64; 2], [f64; 2], Option<f64>);
+
 /// The particles of `f` that `keep` takes, coloured by material (legend
-/// from `names`), with the walls' outlines, seen along `view`.
+/// from `names`), with the walls' outlines, seen as `scene` says.
 fn material_picture(
     path: &Path,
     f: &Frame,
     walls: &WallSet,
-    view: View,
+    (view, sx, sy, circle): Scene,
     keep: impl Fn(DVec3) -> bool,
     names: &[String],
     title: &str,
@@ -128,6 +139,8 @@ fn material_picture(
     ensure_font();
     let mut b = Bounds::empty();
     b.add_walls(walls, &view);
+    b.add(sx[0], sy[0], 0.0);
+    b.add(sx[1], sy[1], 0.0);
     let chosen: Vec<usize> = (0..f.len()).filter(|&i| keep(f.x[i])).collect();
     for &i in &chosen {
         b.add(f.x[i].dot(view.right), f.x[i].dot(view.up), f.radius[i]);
@@ -184,6 +197,16 @@ fn material_picture(
                 }
             }
         }
+    }
+    if let Some(r) = circle {
+        let ring: Vec<(i32, i32)> = (0..=180)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 180.0;
+                px(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        root.draw(&PathElement::new(ring, BLACK.stroke_width(2)))
+            .map_err(&e)?;
     }
     let font = (FONT, 18).into_font().color(&BLACK);
     root.draw(&Text::new(title.to_string(), (8, 8), font))
