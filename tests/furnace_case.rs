@@ -118,6 +118,7 @@ fn furnace_bits_do_not_depend_on_threads_or_a_resume() {
         let f = format!("frames/particles_{k:06}.vtu");
         assert_eq!(read(&a, &f), read(&b, &f), "{f}");
     }
+    analysed_as_a_furnace(&a);
     // t = 1.0 s: the ore's second ring is being charged
     let from = "checkpoint-000000125000.bin";
     std::fs::remove_file(b.join("frames/particles_000006.vtu")).unwrap();
@@ -185,4 +186,36 @@ fn bad_furnace_keys_are_named() {
     let f = write(&dir, "clash.toml", &clash);
     let e = failed_with(&scree(&["check", arg(&f)]), 2);
     assert!(e.contains("walls[0] is also named \"chute\""), "{e}");
+}
+
+/// `scree analyze` takes a run with a `[furnace]` for a furnace, not for a
+/// drum (its chute turns): both batches, every particle charged assigned
+/// to its batch, each ring's stream landing inside the throat.
+fn analysed_as_a_furnace(dir: &std::path::Path) {
+    let o = scree_ok(&["analyze", arg(dir), "--json"]);
+    let m: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(m["case"], "furnace", "{m}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    let batches = m["batches"].as_array().unwrap();
+    let names: Vec<&str> = batches
+        .iter()
+        .map(|b| b["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["coke", "ore"]);
+    let charged: u64 = batches
+        .iter()
+        .map(|b| b["particles_charged"].as_u64().unwrap())
+        .sum();
+    assert_eq!(
+        charged,
+        summary["flow"]["particles_inserted"].as_u64().unwrap()
+    );
+    assert_eq!(m["unassigned_particles"], 0);
+    for b in batches {
+        for r in b["rings"].as_array().unwrap() {
+            let landed = r["landing_radius_mean_m"].as_f64().unwrap();
+            assert!(landed > 0.0 && landed < 0.1, "{r}");
+        }
+    }
 }

@@ -25,7 +25,10 @@ pub const CASES: [(&str, &str); 4] = [
     ("drum-60", include_str!("../../../scenarios/drum-60.toml")),
     ("drum-100", include_str!("../../../scenarios/drum-100.toml")),
     ("ledge", include_str!("../../../scenarios/ledge.toml")),
-    ("furnace", include_str!("../../../scenarios/furnace-lab.toml")),
+    (
+        "furnace",
+        include_str!("../../../scenarios/furnace-lab.toml"),
+    ),
 ];
 
 /// The seeds of each bending model's furnace runs: the run-to-run spread
