@@ -219,3 +219,74 @@ fn analysed_as_a_furnace(dir: &std::path::Path) {
         }
     }
 }
+
+/// `scree reproduce furnace` runs each bending model on three seeds and
+/// compares them: the seeds give different runs (a non-zero spread), and
+/// each model's mean landing radius per ring is the mean of its runs'
+/// own `scree analyze`.
+#[test]
+fn reproduce_furnace_compares_bending_models_against_the_seeds() {
+    let dir = tmpdir("furnace", "reproduce");
+    let scenario = write(&dir, "furnace.toml", FURNACE);
+    let out = dir.join("out");
+    scree_ok(&[
+        "reproduce",
+        "furnace",
+        "--scenario",
+        arg(&scenario),
+        "--out",
+        arg(&out),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let combos = report["combinations"].as_array().unwrap();
+    assert_eq!(combos.len(), 9);
+    let qs = report["quantities"].as_array().unwrap();
+    let names: Vec<&str> = qs.iter().map(|q| q["quantity"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        ["landing_radius_m", "profile_height_m", "oc_mass_ratio"]
+    );
+    let landing = &qs[0];
+    for (m, bending) in
+        landing["models"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(["ssr", "rsr", "objective"])
+    {
+        assert_eq!(m["bending"], bending);
+        assert_eq!(m["seeds"], serde_json::json!([1, 2, 3]));
+        let runs: Vec<serde_json::Value> = (1..=3)
+            .map(|seed| {
+                let d = out.join(format!("nrd-{bending}-twist-seed{seed}"));
+                let o = scree_ok(&["analyze", arg(&d), "--json"]);
+                serde_json::from_str(&stdout(&o)).unwrap()
+            })
+            .collect();
+        let ring = |r: &serde_json::Value, b: usize, j: usize| {
+            r["batches"][b]["rings"][j]["landing_radius_mean_m"]
+                .as_f64()
+                .unwrap()
+        };
+        for (p, (b, j)) in [(0, 0), (0, 1), (1, 0), (1, 1)].into_iter().enumerate() {
+            let mean = runs.iter().map(|r| ring(r, b, j)).sum::<f64>() / 3.0;
+            let got = m["mean"][p].as_f64().unwrap();
+            assert!(
+                (got - mean).abs() < 1e-12,
+                "{bending} point {p}: {got} vs {mean}"
+            );
+            assert!(m["std"][p].as_f64().unwrap() > 0.0, "the seeds differ");
+        }
+    }
+    for e in landing["effects"].as_array().unwrap() {
+        assert_eq!(e["reference"], "ssr");
+        assert!(e["rms_standard_error"].as_f64().unwrap() > 0.0);
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## What the bending model changes"), "{md}");
+    assert!(out.join("plots/furnace-landing.png").exists());
+}

@@ -13,6 +13,7 @@
 
 pub mod figures;
 pub mod furnace;
+mod furnace_report;
 mod plots;
 mod report;
 pub use plots::{Curve, Hist, histogram_plot, line_plot, line_plot_at, palette};

@@ -39,6 +39,7 @@
 
 pub mod batches;
 pub mod chute;
+pub mod compare;
 pub mod landing;
 pub mod layers;
 pub mod profile;
