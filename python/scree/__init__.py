@@ -180,7 +180,7 @@ class RunDir:
             return json.load(f)
 
     def analyze(self) -> Dict[str, Any]:
-        """The metrics of the finished run (drum or ledge), the same dict as
+        """The metrics of the finished run (drum, ledge, hopper or furnace), the same dict as
         ``scree analyze DIR --json`` prints."""
         return _scree.analyze(str(self.path))
 
@@ -251,9 +251,9 @@ def reproduce(
     quiet: bool = True,
 ) -> Dict[str, Any]:
     """Runs the paper's model matrix of ``case`` (``"drum-60"``,
-    ``"drum-100"`` or ``"ledge"``) into ``out``, one run directory per
-    combination, and writes its report (``report.md``, ``report.json``,
-    ``plots/``, ``pictures/``), as ``scree reproduce CASE --out OUT`` does
+    ``"drum-100"``, ``"ledge"`` or ``"furnace"``) into ``out``, one run
+    directory per combination, and writes its report (``report.md``,
+    ``report.json``, ``plots/``, and ``pictures/`` but for the furnace), as ``scree reproduce CASE --out OUT`` does
     (the same files, the same bits); returns ``report.json`` as a dict.
     ``duration``: simulated seconds per combination (default: the
     scenario's); ``jobs``: combinations run at once, each on one thread

@@ -10,9 +10,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Runs the paper's model matrix of `case` (`drum-60`, `drum-100` or
-/// `ledge`) into `out` and writes its report (`report.md`, `report.json`,
-/// `plots/`, `pictures/`), as `scree reproduce CASE --out OUT` does: the
+/// Runs the paper's model matrix of `case` (`drum-60`, `drum-100`,
+/// `ledge` or `furnace`) into `out` and writes its report (`report.md`,
+/// `report.json`, `plots/`, and `pictures/` but for the furnace), as `scree reproduce CASE --out OUT` does: the
 /// same files, the same bits. `duration` (s), `jobs`, `set`, `scenario`,
 /// `times`, `report_only` and `force` are the command line's options;
 /// `quiet=False` tells the progress on stderr. Ctrl-C stops every
