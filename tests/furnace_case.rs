@@ -218,6 +218,25 @@ fn analysed_as_a_furnace(dir: &std::path::Path) {
             assert!(landed > 0.0 && landed < 0.1, "{r}");
         }
     }
+    // the sectors and bins asked for; out of range refused
+    let o = scree_ok(&[
+        "analyze",
+        arg(dir),
+        "--json",
+        "--sectors",
+        "4",
+        "--bin-width",
+        "0.025",
+    ]);
+    let m: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(
+        m["batches"][1]["sector_mass_kg"].as_array().unwrap().len(),
+        4
+    );
+    assert_eq!(m["bin_width_m"], 0.025);
+    assert_eq!(m["bin_radius_m"].as_array().unwrap().len(), 4);
+    let e = failed_with(&scree(&["analyze", arg(dir), "--sectors", "0"]), 2);
+    assert!(e.contains("--sectors 0: allowed 1 to 360"), "{e}");
 }
 
 /// `scree reproduce furnace` runs each bending model on three seeds and

@@ -144,6 +144,11 @@ impl RunDir {
 
     /// The case's metrics.
     pub fn metrics(&self) -> Result<Metrics, AnalysisError> {
+        self.metrics_with(&furnace::Options::default())
+    }
+
+    /// The case's metrics, a furnace's with the choices `o`.
+    pub fn metrics_with(&self, o: &furnace::Options) -> Result<Metrics, AnalysisError> {
         if self.frames.is_empty() {
             return Err(AnalysisError::unfit(format!(
                 "{}: no particle frames",
@@ -181,9 +186,7 @@ impl RunDir {
                 };
                 hopper::metrics(&geometry, &self.series, at, self.density()).map(Metrics::Hopper)
             }
-            Case::Furnace { layout } => {
-                furnace::of_run(self, &layout, &furnace::Options::default()).map(Metrics::Furnace)
-            }
+            Case::Furnace { layout } => furnace::of_run(self, &layout, o).map(Metrics::Furnace),
         }
     }
 }

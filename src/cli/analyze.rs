@@ -44,7 +44,7 @@ pub(crate) fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
             a.dir.display()
         );
     }
-    let m = run.metrics()?;
+    let m = run.metrics_with(&furnace_options(a, &run)?)?;
     if let Metrics::Hopper(h) = &m {
         // the flow-rate figure beside the run's own outputs
         let fig = a.dir.join("hopper-discharge.png");
@@ -62,4 +62,55 @@ pub(crate) fn analyze(a: &AnalyzeArgs) -> Result<(), Error> {
         print!("{}", text(&m));
     }
     Ok(())
+}
+
+/// The furnace choices of `a`, refused where out of range or given for a
+/// run that is not a furnace.
+fn furnace_options(
+    a: &AnalyzeArgs,
+    run: &RunDir,
+) -> Result<crate::analysis::furnace::Options, Error> {
+    let mut o = crate::analysis::furnace::Options::default();
+    let given = a.bin_width.is_some() || a.sectors.is_some() || !a.coke.is_empty();
+    if !given {
+        return Ok(o);
+    }
+    if crate::furnace::layout(&run.loaded).is_none() {
+        return Err(crate::error::input(
+            "--bin-width, --sectors and --coke are for a furnace run (a scenario with [furnace]); this run is not one",
+        ));
+    }
+    if let Some(w) = a.bin_width {
+        if !(w.is_finite() && w > 0.0) {
+            return Err(crate::error::input(format!(
+                "--bin-width {w}: must be a positive width in m"
+            )));
+        }
+        o.bin_width = Some(w);
+    }
+    if let Some(n) = a.sectors {
+        if !(1..=360).contains(&n) {
+            return Err(crate::error::input(format!(
+                "--sectors {n}: allowed 1 to 360"
+            )));
+        }
+        o.sectors = n;
+    }
+    if !a.coke.is_empty() {
+        let names: Vec<&str> = run
+            .loaded
+            .scenario
+            .materials
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect();
+        if let Some(bad) = a.coke.iter().find(|c| !names.contains(&c.as_str())) {
+            return Err(crate::error::input(format!(
+                "--coke {bad}: not a material of the run; allowed: {}",
+                names.join(", ")
+            )));
+        }
+        o.coke_materials = Some(a.coke.clone());
+    }
+    Ok(o)
 }

@@ -170,6 +170,15 @@ pub struct AnalyzeArgs {
     /// Print the metrics as one JSON object (with `case`).
     #[arg(long)]
     pub json: bool,
+    /// Furnace: width of the radial bins (m; default twice the mean particle diameter of the first batch's burden).
+    #[arg(long, value_name = "M")]
+    pub bin_width: Option<f64>,
+    /// Furnace: number of equal circumferential sectors (1 to 360; default 8).
+    #[arg(long, value_name = "N")]
+    pub sectors: Option<usize>,
+    /// Furnace: a material counted as coke in the ore/coke ratio (repeatable; default: those whose name holds `coke`).
+    #[arg(long, value_name = "MATERIAL")]
+    pub coke: Vec<String>,
 }
 
 /// `scree reproduce`'s options.
