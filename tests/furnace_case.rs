@@ -309,3 +309,45 @@ fn reproduce_furnace_compares_bending_models_against_the_seeds() {
     assert!(md.contains("## What the bending model changes"), "{md}");
     assert!(out.join("plots/furnace-landing.png").exists());
 }
+
+/// The shipped laboratory case itself, over its first 0.4 s (the coke's
+/// first ring): the same bits on one and two threads, and across a resume
+/// from a checkpoint in mid-charge at 0.2 s.
+#[test]
+fn the_lab_case_keeps_its_bits_on_threads_and_a_resume() {
+    let dir = tmpdir("furnace", "lab");
+    let scenario = write(
+        &dir,
+        "furnace-lab.toml",
+        include_str!("../scenarios/furnace-lab.toml"),
+    );
+    let run = |name: &str, threads: &str| {
+        let out = dir.join(name);
+        scree_ok(&[
+            "run",
+            arg(&scenario),
+            "--out",
+            arg(&out),
+            "-q",
+            "--threads",
+            threads,
+            "--set",
+            "run.duration=0.4",
+            "--set",
+            "checkpoint.interval=0.2",
+        ]);
+        out
+    };
+    let (a, b) = (run("a", "2"), run("b", "1"));
+    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    let last = "frames/particles_000008.vtu";
+    assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
+    assert_eq!(read(&a, last), read(&b, last));
+    let from = "checkpoint-000000028986.bin";
+    std::fs::remove_file(b.join(last)).unwrap();
+    scree_ok(&["resume", arg(&b), "--from", from, "-q", "--threads", "2"]);
+    assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
+    assert_eq!(read(&a, last), read(&b, last), "after the resume");
+    let summary: serde_json::Value = serde_json::from_slice(&read(&a, "summary.json")).unwrap();
+    assert!(summary["flow"]["particles_inserted"].as_u64().unwrap() > 100);
+}
