@@ -82,7 +82,7 @@ fn verdict(q: &str, e: &compare::Effect) -> String {
         _ => "the ore/coke mass ratio against radius",
     };
     format!(
-        "{} {} {what}: rms difference {:.4}{unit} (largest {:.4}{unit}) against a standard error of {:.4}{unit} from the seeds, {:.1} times, over {} points",
+        "{} {} {what}: rms difference {:.4}{unit} (largest {:.4}{unit}) against a standard error of {:.4}{unit} from the seeds, {:.1} times, over {} points with a value in every run",
         e.bending.to_uppercase(),
         if e.changes {
             "changes"

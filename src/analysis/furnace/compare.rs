@@ -191,7 +191,13 @@ fn effect(name: &str, reference: &Spread, m: &Spread) -> Effect {
     }
     let n = points.max(1) as f64;
     let (d, e) = ((d2 / n).sqrt(), (e2 / n).sqrt());
-    let ratio = if points == 0 { f64::NAN } else { d / e };
+    // seeds that agree exactly (no spread): any difference is a change
+    let ratio = match (points, d > 0.0, e > 0.0) {
+        (0, _, _) => f64::NAN,
+        (_, _, true) => d / e,
+        (_, true, false) => f64::INFINITY,
+        (_, false, false) => 0.0,
+    };
     Effect {
         quantity: name.to_string(),
         bending: m.bending.clone(),
@@ -276,5 +282,14 @@ mod tests {
         let e = effect("x", &r, &m);
         assert_eq!(e.points, 1);
         assert!((e.max_difference - 0.5).abs() < 1e-12);
+        // no spread and no difference (a ratio of nothing to nothing): no change
+        let zero = |b: &str| Spread {
+            bending: b.into(),
+            seeds: vec![1, 2],
+            mean: vec![Some(0.0)],
+            std: vec![Some(0.0)],
+        };
+        let e = effect("x", &zero("ssr"), &zero("rsr"));
+        assert_eq!((e.ratio, e.changes), (0.0, false));
     }
 }
