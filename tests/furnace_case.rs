@@ -162,6 +162,11 @@ fn bad_furnace_keys_are_named() {
             "`furnace.batches[1].material`: value \"sinter\" is not a [[materials]] name",
         ),
         (
+            "material = \"ore\"\nmass",
+            "material = \"steel\"\nmass",
+            "`furnace.batches[1].material`: value \"steel\": the material has no density",
+        ),
+        (
             "rpm = 120.0",
             "rpm = 0.0",
             "`furnace.chute.rpm`: value 0 is not allowed",

@@ -212,6 +212,16 @@ fn check(c: &mut Check, s: &Scenario, f: &FurnaceSpec) -> Option<Resolved> {
         }
         names.push(&spec.name);
         material(c, join(&base, &["material"]), &spec.material);
+        let dense = s.materials.iter().find(|m| m.name == spec.material);
+        if dense.is_some_and(|m| m.density.is_none()) {
+            c.bad(
+                join(&base, &["material"]),
+                format!(
+                    "value \"{}\": the material has no density; a batch's particles need one",
+                    spec.material
+                ),
+            );
+        }
         c.positive(join(&base, &["mass"]), spec.mass, " kg");
         if let Some(d) = radius(c, &join(&base, &["radius"]), &spec.radius) {
             let (_, r_max) = d.bounds();
