@@ -8,8 +8,33 @@ mod support;
 
 use glam::DVec3;
 use scree::scenario::Loaded;
+use std::path::{Path, PathBuf};
 use support::binary::*;
 use support::scenarios::{FURNACE, edit};
+
+/// Runs `scenario` into `NAME` beside it on `threads`, with `--set`s.
+fn run(scenario: &Path, name: &str, threads: &str, sets: &[&str]) -> PathBuf {
+    let out = scenario.with_file_name(name);
+    let mut args = vec![
+        "run",
+        arg(scenario),
+        "--out",
+        arg(&out),
+        "-q",
+        "--threads",
+        threads,
+    ];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    scree_ok(&args);
+    out
+}
+
+/// A file of a run directory.
+fn read(dir: &Path, file: &str) -> Vec<u8> {
+    std::fs::read(dir.join(file)).unwrap()
+}
 
 fn loaded(text: &str, sets: &[&str]) -> Loaded {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -94,25 +119,11 @@ fn the_mass_charged_is_in_the_furnace_per_material() {
 fn furnace_bits_do_not_depend_on_threads_or_a_resume() {
     let dir = tmpdir("furnace", "bits");
     let scenario = write(&dir, "furnace.toml", FURNACE);
-    let run = |name: &str, threads: &str| {
-        let out = dir.join(name);
-        scree_ok(&[
-            "run",
-            arg(&scenario),
-            "--out",
-            arg(&out),
-            "-q",
-            "--threads",
-            threads,
-            "--set",
-            "checkpoint.interval=0.5",
-            "--set",
-            "checkpoint.keep=5",
-        ]);
-        out
-    };
-    let (a, b) = (run("a", "2"), run("b", "1"));
-    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    let sets = ["checkpoint.interval=0.5", "checkpoint.keep=5"];
+    let (a, b) = (
+        run(&scenario, "a", "2", &sets),
+        run(&scenario, "b", "1", &sets),
+    );
     assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
     for k in 0..=6 {
         let f = format!("frames/particles_{k:06}.vtu");
@@ -196,12 +207,11 @@ fn bad_furnace_keys_are_named() {
 /// `scree analyze` takes a run with a `[furnace]` for a furnace, not for a
 /// drum (its chute turns): both batches, every particle charged assigned
 /// to its batch, each ring's stream landing inside the throat.
-fn analysed_as_a_furnace(dir: &std::path::Path) {
+fn analysed_as_a_furnace(dir: &Path) {
     let o = scree_ok(&["analyze", arg(dir), "--json"]);
     let m: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert_eq!(m["case"], "furnace", "{m}");
-    let summary: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_slice(&read(dir, "summary.json")).unwrap();
     let batches = m["batches"].as_array().unwrap();
     let names: Vec<&str> = batches
         .iter()
@@ -326,25 +336,11 @@ fn the_lab_case_keeps_its_bits_on_threads_and_a_resume() {
         "furnace-lab.toml",
         include_str!("../scenarios/furnace-lab.toml"),
     );
-    let run = |name: &str, threads: &str| {
-        let out = dir.join(name);
-        scree_ok(&[
-            "run",
-            arg(&scenario),
-            "--out",
-            arg(&out),
-            "-q",
-            "--threads",
-            threads,
-            "--set",
-            "run.duration=0.4",
-            "--set",
-            "checkpoint.interval=0.2",
-        ]);
-        out
-    };
-    let (a, b) = (run("a", "2"), run("b", "1"));
-    let read = |d: &std::path::Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    let sets = ["run.duration=0.4", "checkpoint.interval=0.2"];
+    let (a, b) = (
+        run(&scenario, "a", "2", &sets),
+        run(&scenario, "b", "1", &sets),
+    );
     let last = "frames/particles_000008.vtu";
     assert_eq!(read(&a, "series.csv"), read(&b, "series.csv"));
     assert_eq!(read(&a, last), read(&b, last));

@@ -6,9 +6,8 @@
 
 use super::plots::{Curve, line_plot};
 use crate::analysis::furnace::compare::{self, Quantity, Run};
-use crate::analysis::paper::{Outcome, Report};
+use crate::analysis::paper::{self, Outcome, Report, overrides_note};
 use crate::analysis::{AnalysisError, Metrics};
-use crate::output::atomic::write_atomic;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -61,16 +60,8 @@ pub fn write(r: &Report, outcomes: &[Outcome]) -> Result<(), AnalysisError> {
     });
     let mut text = serde_json::to_vec_pretty(&report).map_err(AnalysisError::Json)?;
     text.push(b'\n');
-    put(&r.out.join("report.json"), &text)?;
-    put(&r.out.join("report.md"), markdown(r, &qs, &figs).as_bytes())
-}
-
-fn put(path: &Path, bytes: &[u8]) -> Result<(), AnalysisError> {
-    write_atomic(path, bytes).map_err(|source| AnalysisError::Io {
-        action: "write",
-        path: path.to_path_buf(),
-        source,
-    })
+    paper::write(&r.out.join("report.json"), &text)?;
+    paper::write(&r.out.join("report.md"), markdown(r, &qs, &figs).as_bytes())
 }
 
 /// What each effect says, in a sentence.
@@ -105,11 +96,7 @@ fn markdown(r: &Report, qs: &[Quantity], figs: &[(String, String)]) -> String {
         "scree {}; {} s simulated per run{}; each bending model on seeds {:?}, against {}; metrics as defined in docs/furnace.md.\n",
         env!("CARGO_PKG_VERSION"),
         r.duration,
-        if r.overrides.is_empty() {
-            String::new()
-        } else {
-            format!("; overrides: `{}`", r.overrides.join("` `"))
-        },
+        overrides_note(r),
         crate::analysis::paper::FURNACE_SEEDS,
         qs.first()
             .and_then(|q| q.models.first())

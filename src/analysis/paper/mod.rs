@@ -12,6 +12,7 @@ mod report;
 pub use findings::{Finding, findings};
 pub use matrix::{Job, Matrix, MatrixOptions, run_matrix};
 pub use report::{Report, write_text};
+pub(crate) use report::{overrides_note, write};
 
 use super::{Metrics, RunDir};
 use crate::scenario::Loaded;

@@ -42,7 +42,8 @@ pub fn write_text(
     write(&r.out.join("report.md"), md.as_bytes())
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<(), AnalysisError> {
+/// Writes `bytes` to `path` atomically.
+pub(crate) fn write(path: &Path, bytes: &[u8]) -> Result<(), AnalysisError> {
     write_atomic(path, bytes).map_err(|source| AnalysisError::Io {
         action: "write",
         path: path.to_path_buf(),
@@ -124,11 +125,7 @@ fn md_head(md: &mut String, r: &Report) {
         "scree {}; {} s simulated per combination{}; metrics as defined in docs/reproduce.md.\n",
         env!("CARGO_PKG_VERSION"),
         r.duration,
-        if r.overrides.is_empty() {
-            String::new()
-        } else {
-            format!("; overrides: `{}`", r.overrides.join("` `"))
-        }
+        overrides_note(r)
     );
     // Table 1's durations
     let full = match case {
@@ -164,5 +161,14 @@ fn md_table(md: &mut String, case: &str, outcomes: &[Outcome]) {
             }
         }
         let _ = writeln!(md, " {:.1} |", o.wall_seconds);
+    }
+}
+
+/// `; overrides: `A` `B`` for the report's header, or nothing.
+pub(crate) fn overrides_note(r: &Report) -> String {
+    if r.overrides.is_empty() {
+        String::new()
+    } else {
+        format!("; overrides: `{}`", r.overrides.join("` `"))
     }
 }

@@ -39,6 +39,8 @@ pub struct Resolved {
     pub feed_z: f64,
     /// The program in time.
     pub timeline: Timeline,
+    /// The chute's trough.
+    pub chute: Chute,
 }
 
 /// The scenario with the furnace's walls and inflows added, if it has a
@@ -274,7 +276,13 @@ fn check(c: &mut Check, s: &Scenario, f: &FurnaceSpec) -> Option<Resolved> {
             );
         }
     }
-    profile?;
+    let chute = Chute {
+        length,
+        width,
+        profile: profile?,
+        offset,
+        segments: ch.segments as usize,
+    };
     if c.issues
         .iter()
         .any(|(path, _)| path.first() == Some(&Seg::Key("furnace".into())))
@@ -290,6 +298,7 @@ fn check(c: &mut Check, s: &Scenario, f: &FurnaceSpec) -> Option<Resolved> {
             pivot_z,
             feed_z,
             timeline,
+            chute,
         }),
         Err(Overlap(b, end)) => {
             c.bad(
@@ -336,23 +345,6 @@ fn plan(b: &BatchSpec) -> BatchPlan {
         gap: b.gap,
         mass: b.mass,
         rings: b.rings.iter().map(|r| (r.tilt, r.rotations)).collect(),
-    }
-}
-
-/// The chute's trough of a valid `[furnace]`.
-pub fn chute_of(f: &FurnaceSpec) -> Chute {
-    let ch = &f.chute;
-    Chute {
-        length: ch.length,
-        width: ch.width,
-        profile: match ch.profile.as_str() {
-            "rectangle" => Profile::Rectangle {
-                depth: ch.depth.unwrap_or(0.5 * ch.width),
-            },
-            _ => Profile::Semicircle,
-        },
-        offset: ch.offset,
-        segments: ch.segments as usize,
     }
 }
 
@@ -443,7 +435,7 @@ fn walls(f: &FurnaceSpec, r: &Resolved) -> [WallSpec; 4] {
         ..motion("angles")
     };
     let chute = WallSpec {
-        triangles: Some(Arc::new(chute_of(f).triangles())),
+        triangles: Some(Arc::new(r.chute.triangles())),
         rotate_axis: Some([0.0, 0.0, 1.0]),
         rotate_degrees: Some(ch.azimuth),
         translate: Some([0.0, 0.0, r.pivot_z]),
